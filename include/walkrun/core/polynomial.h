@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// Dense univariate polynomials in a local phase time, the building block of every
+/// spline in walkrun (VRP interpolation (3.9), foot trajectories (Table 6.1)).
+
+#include <span>
+#include <vector>
+
+namespace walkrun {
+
+/// A polynomial p(t) = Σ_k c_k t^k with real coefficients, lowest order first.
+class Polynomial {
+ public:
+  /// The zero polynomial.
+  Polynomial() = default;
+  /// @param coefficients c_0, c_1, …, c_n (lowest order first); may be empty (zero).
+  explicit Polynomial(std::vector<double> coefficients);
+
+  /// Degree bound n (number of coefficients minus one; 0 for the zero polynomial).
+  [[nodiscard]] int degree() const;
+  /// Coefficients c_0 … c_n.
+  [[nodiscard]] std::span<const double> coefficients() const { return coefficients_; }
+  /// p(t) by Horner's rule.
+  [[nodiscard]] double operator()(double t) const;
+  /// The k-th derivative p^{(k)}(t) (k ≥ 0).
+  [[nodiscard]] double derivative(double t, int k) const;
+  /// The k-th derivative as a polynomial.
+  [[nodiscard]] Polynomial differentiated(int k = 1) const;
+
+  Polynomial& operator+=(const Polynomial& other);
+  /// Scales every coefficient by s.
+  Polynomial& operator*=(double s);
+
+ private:
+  std::vector<double> coefficients_;
+};
+
+[[nodiscard]] Polynomial operator+(Polynomial a, const Polynomial& b);
+[[nodiscard]] Polynomial operator*(double s, Polynomial p);
+
+}  // namespace walkrun

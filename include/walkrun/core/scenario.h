@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The validated input of every planner: robot, gait parameters, start stance and the
+/// sequence of walking/running footsteps (docs/formats.md gives the YAML form).
+/// All lengths in m, times in s, masses in kg, world frame z up.
+
+#include <Eigen/Core>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace walkrun {
+
+/// Which foot.
+enum class Foot { left, right };
+/// Gait of a plan sample or sequence.
+enum class Gait { stand, walk, run };
+/// Kind of a plan phase.
+enum class PhaseKind { stand, double_support, single_support, stance, flight };
+/// Placement of the two walking eCMP waypoints on each support foot (ch. 6).
+enum class EcmpPlacement {
+  foot_center,  ///< both waypoints at the sole centre (Fig. 6.1)
+  heel_to_toe   ///< heel_to_toe behind and ahead of the centre, along the step (Fig. 6.2)
+};
+
+[[nodiscard]] const char* to_string(Foot f);
+[[nodiscard]] const char* to_string(Gait g);
+[[nodiscard]] const char* to_string(PhaseKind k);
+[[nodiscard]] const char* to_string(EcmpPlacement e);
+
+/// Robot parameters.
+struct RobotParams {
+  double mass = 79.2;          ///< total mass m (kg); Toro, thesis ch. 8
+  double gravity = 9.81;       ///< g (m/s²), acting along −z
+  double foot_length = 0.22;   ///< sole length along x (m); the sole is centred on each footstep point
+  double foot_width = 0.10;    ///< sole width along y (m)
+};
+
+/// Walking parameters (ch. 3).
+struct WalkingParams {
+  double vrp_height = 0.85;      ///< Δz_vrp, VRP height above the eCMP (m), (3.5)
+  double double_support = 0.12;  ///< T_DS (s)
+  double single_support = 0.60;  ///< T_SS (s)
+  EcmpPlacement ecmp = EcmpPlacement::foot_center;
+  double heel_to_toe = 0.04;     ///< offset of the heel/toe waypoints from the sole centre (m)
+  /// Duration of each of the two phases around a computed stand–walk waypoint of 5.2.5 (s):
+  /// the weight shift from standing onto the first support foot and back to standing.
+  double transfer = 0.40;
+};
+
+/// Running parameters (ch. 4).
+struct RunningParams {
+  double stance = 0.12;            ///< T_s (s)
+  double apex_height = 0.90;       ///< Δz_apex,des above the next stance's floor (m), (4.10)
+  double touchdown_height = 0.86;  ///< CoM height above the floor at touchdown (m), (4.7)
+  double min_apex_drop = 0.01;     ///< guaranteed minimum drop from apex to touchdown (m), (4.7)
+  double focus_depth = 0.0;        ///< depth of the force focus point below the foot plane (m)
+};
+
+/// Swing-foot parameters (6.1).
+struct SwingParams {
+  double height = 0.08;  ///< apex clearance above the higher of the two footholds (m)
+};
+
+/// A footstep: where the swinging foot lands (sole centre, world frame, m).
+struct Footstep {
+  Foot foot = Foot::right;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// A gait sequence: its gait and the footsteps the swinging foot lands on, in order.
+struct Sequence {
+  Gait gait = Gait::walk;
+  std::vector<Footstep> footsteps;
+};
+
+/// A complete scenario. Construct it directly or from YAML (walkrun/io/scenario_yaml.h),
+/// then call validate().
+struct Scenario {
+  RobotParams robot;
+  WalkingParams walking;
+  std::optional<RunningParams> running;  ///< required only when a run sequence is present
+  SwingParams swing;
+  Eigen::Vector3d start_left{0.0, 0.1, 0.0};    ///< standing left sole centre (m)
+  Eigen::Vector3d start_right{0.0, -0.1, 0.0};  ///< standing right sole centre (m)
+  std::vector<Sequence> sequences;
+};
+
+/// An invalid scenario: names the field (a path such as `sequences[1].footsteps[0].foot`),
+/// what is wrong ("expected …") and the value found. what() is "FIELD: what is wrong (got X)".
+class ScenarioError : public std::invalid_argument {
+ public:
+  ScenarioError(std::string field, std::string expected, std::string got);
+  [[nodiscard]] const std::string& field() const { return field_; }
+  [[nodiscard]] const std::string& expected() const { return expected_; }
+  [[nodiscard]] const std::string& got() const { return got_; }
+
+ private:
+  std::string field_, expected_, got_;
+};
+
+/// Checks every semantic rule of the scenario format: finite, in-range parameters, start feet
+/// that do not overlap, feet that alternate across the whole plan, sequences that alternate
+/// walk and run and start and end with walking, running parameters present iff a run is.
+/// @throws ScenarioError naming the first offending field
+void validate(const Scenario& scenario);
+
+/// Formats a number as the scenario errors print it (shortest round-trip form).
+[[nodiscard]] std::string format_number(double v);
+
+}  // namespace walkrun

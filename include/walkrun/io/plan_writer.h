@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// Writers of a plan's outputs (docs/formats.md): trajectory.csv and plan.json.
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+
+#include "walkrun/core/plan.h"
+
+namespace walkrun {
+
+/// The exact header line of trajectory.csv (without the newline).
+[[nodiscard]] const char* trajectory_csv_header();
+
+/// Sample times t = k·dt for k·dt ≤ duration, plus the final time when it is not on the grid (s).
+/// @throws std::invalid_argument if dt is not positive and finite
+[[nodiscard]] std::vector<double> sample_times(double duration, double dt);
+
+/// Writes trajectory.csv: the header and one row per sample time, numbers with 17 significant digits.
+void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
+
+/// plan.json content: b, mass, gravity, duration and the phases with their supports.
+[[nodiscard]] nlohmann::json plan_json(const Plan& plan);
+
+/// Writes files so that either all appear or none does: each is written to a temporary name
+/// in the same directory, and all are renamed only after every one was written.
+/// @param files pairs of final path and a function writing the content
+/// @throws std::runtime_error if a file cannot be written (the temporary files are removed)
+void write_files_atomically(
+    const std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>>& files);
+
+}  // namespace walkrun

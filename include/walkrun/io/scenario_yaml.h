@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// The scenario YAML format (docs/formats.md): parsing with every key checked.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "walkrun/core/scenario.h"
+
+namespace walkrun {
+
+/// A file that cannot be read.
+class FileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses and validates a scenario from YAML text.
+/// @throws ScenarioError for unknown, missing or mistyped keys, YAML syntax errors (field
+///         `line L, column C`) and every rule of validate()
+[[nodiscard]] Scenario parse_scenario(const std::string& yaml);
+
+/// Reads, parses and validates a scenario file.
+/// @throws FileError if the file cannot be read; ScenarioError as parse_scenario()
+[[nodiscard]] Scenario load_scenario(const std::filesystem::path& file);
+
+}  // namespace walkrun

@@ -1,0 +1,57 @@
+# Every dependency of walkrun, found once here so that each part only links it.
+# All come from Debian packages installed by scripts/install-deps.sh.
+find_package(PkgConfig REQUIRED)
+
+# --- planner core and I/O ---------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+
+# --- verification -------------------------------------------------------------------
+find_package(SUNDIALS 6.4 REQUIRED)       # SUNDIALS::cvode, nvecserial, sunmatrixdense, sunlinsoldense
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+
+# SuiteSparse 5.12 ships neither a CMake nor a pkg-config file: find headers and libraries.
+find_path(SUITESPARSE_INCLUDE_DIR NAMES klu.h umfpack.h cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+set(_ss_targets)
+foreach(_lib klu umfpack cholmod amd colamd btf suitesparseconfig)
+  find_library(SUITESPARSE_${_lib}_LIBRARY NAMES ${_lib} REQUIRED)
+  if(NOT TARGET SuiteSparse::${_lib})
+    add_library(SuiteSparse::${_lib} UNKNOWN IMPORTED)
+    set_target_properties(SuiteSparse::${_lib} PROPERTIES
+      IMPORTED_LOCATION ${SUITESPARSE_${_lib}_LIBRARY}
+      INTERFACE_INCLUDE_DIRECTORIES ${SUITESPARSE_INCLUDE_DIR})
+  endif()
+endforeach()
+if(NOT TARGET SuiteSparse::SuiteSparse)
+  add_library(SuiteSparse::SuiteSparse INTERFACE IMPORTED)
+  target_link_libraries(SuiteSparse::SuiteSparse INTERFACE
+    SuiteSparse::klu SuiteSparse::umfpack SuiteSparse::cholmod SuiteSparse::amd
+    SuiteSparse::colamd SuiteSparse::btf SuiteSparse::suitesparseconfig)
+endif()
+
+# --- simulation and rendering ---------------------------------------------------------
+find_package(Simbody 3.7 REQUIRED)        # ${Simbody_LIBRARIES}, header Simbody.h
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)   # link -lOSMesa alone, never -lGL before it
+
+# --- benchmarks (optional; on by default in Release builds, never run by CI) ---------------
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(_bench_default ON)
+else()
+  set(_bench_default OFF)
+endif()
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  set(_bench_default OFF)
+endif()
+option(WALKRUN_BUILD_BENCHMARKS "Build build/bin/walkrun-bench (Google Benchmark)" ${_bench_default})
+
+message(STATUS "walkrun dependencies: Eigen ${Eigen3_VERSION}, SUNDIALS ${SUNDIALS_VERSION}, "
+               "SuiteSparse (${SUITESPARSE_INCLUDE_DIR}), Boost ${Boost_VERSION}, Simbody ${Simbody_VERSION}, "
+               "OSMesa ${OSMESA_VERSION}, GiNaC ${GINAC_VERSION}, yaml-cpp ${yaml-cpp_VERSION}, "
+               "nlohmann_json ${nlohmann_json_VERSION}, CLI11 ${CLI11_VERSION}, fmt ${fmt_VERSION}, "
+               "benchmarks ${WALKRUN_BUILD_BENCHMARKS}")

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages walkrun builds, tests and runs with, and nothing else.
+# Idempotent: asks dpkg first, runs `apt-get update` only when something must be installed,
+# and prints nothing when everything is present.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake make pkg-config git
+  # core numerics and formats
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev
+  # verification: ODEs, sparse solvers, symbolic algebra, tests, benchmarks
+  libsundials-dev libsuitesparse-dev libginac-dev libboost-test-dev libbenchmark-dev
+  # simulation and off-screen rendering
+  libsimbody-dev libosmesa6-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+[[ ${#missing[@]} -eq 0 ]] && exit 0
+
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1; then sudo=sudo
+  else echo "error: missing packages (${missing[*]}) and not root; install them with apt-get" >&2; exit 1
+  fi
+else sudo=
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

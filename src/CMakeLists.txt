@@ -1,0 +1,19 @@
+# Planner core: depends on Eigen only (no I/O, no simulator, no reporting code).
+walkrun_add_library(core
+  SOURCES core/polynomial.cpp core/dcm_walking.cpp core/scenario.cpp core/foot_trajectory.cpp
+          core/timeline.cpp core/plan.cpp core/planner.cpp
+  PUBLIC_DEPS Eigen3::Eigen)
+
+# Input and output formats: scenario YAML, trajectory CSV, plan JSON.
+walkrun_add_library(io
+  SOURCES io/scenario_yaml.cpp io/plan_writer.cpp
+  PUBLIC_DEPS walkrun::core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS yaml-cpp)
+
+# The command-line tool build/bin/walkrun.
+add_executable(walkrun cli/main.cpp)
+target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
+target_compile_definitions(walkrun PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
+                                           WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")
+target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io CLI11::CLI11 fmt::fmt)
+install(TARGETS walkrun EXPORT walkrunTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

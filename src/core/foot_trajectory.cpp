@@ -1,0 +1,82 @@
+#include "walkrun/core/foot_trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "walkrun/core/check.h"
+
+namespace walkrun {
+
+Eigen::Matrix<double, 6, 1> swing_horizontal_coefficients(double from, double to, double T) {
+  // Table 6.1, order 5:  χ(t) = χ_0 − 10 t³ Δ/T³ + 15 t⁴ Δ/T⁴ − 6 t⁵ Δ/T⁵,  Δ = χ_0 − χ_T.
+  const double d = from - to;
+  Eigen::Matrix<double, 6, 1> p;
+  p << from, 0.0, 0.0, -10.0 * d / std::pow(T, 3), 15.0 * d / std::pow(T, 4), -6.0 * d / std::pow(T, 5);
+  return p;
+}
+
+Eigen::Matrix<double, 7, 1> swing_vertical_coefficients(double z0, double zT, double za, double T) {
+  // Table 6.1, order 6 (zero velocity and acceleration at both ends, z(T/2) = z_apex):
+  //   z(t) = z_0 − 2t³(21z_0 + 11z_T − 32z_a)/T³ + 3t⁴(37z_0 + 27z_T − 64z_a)/T⁴
+  //              − 6t⁵(17z_0 + 15z_T − 32z_a)/T⁵ + 32t⁶(z_0 + z_T − 2z_a)/T⁶
+  Eigen::Matrix<double, 7, 1> p;
+  p << z0, 0.0, 0.0, -2.0 * (21.0 * z0 + 11.0 * zT - 32.0 * za) / std::pow(T, 3),
+      3.0 * (37.0 * z0 + 27.0 * zT - 64.0 * za) / std::pow(T, 4),
+      -6.0 * (17.0 * z0 + 15.0 * zT - 32.0 * za) / std::pow(T, 5), 32.0 * (z0 + zT - 2.0 * za) / std::pow(T, 6);
+  return p;
+}
+
+namespace {
+/// Value, first and second derivative of Σ p_k t^k (6.3).
+template <int N>
+Eigen::Vector3d poly_state(const Eigen::Matrix<double, N, 1>& p, double t) {
+  double v = 0.0, d1 = 0.0, d2 = 0.0;
+  for (int k = N - 1; k >= 0; --k) {
+    d2 = d2 * t + 2.0 * d1;
+    d1 = d1 * t + v;
+    v = v * t + p(k);
+  }
+  return {v, d1, d2};
+}
+}  // namespace
+
+FootState swing_state(const SwingSpec& s, double t) {
+  if (!(s.duration > 0.0))
+    throw std::invalid_argument("swing: expected a positive duration, got " + std::to_string(s.duration));
+  FootState state;
+  state.in_contact = false;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d q = poly_state<6>(swing_horizontal_coefficients(s.from(axis), s.to(axis), s.duration), t);
+    state.position(axis) = q(0);
+    state.velocity(axis) = q(1);
+    state.acceleration(axis) = q(2);
+  }
+  const Eigen::Vector3d q = poly_state<7>(swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration), t);
+  state.position.z() = q(0);
+  state.velocity.z() = q(1);
+  state.acceleration.z() = q(2);
+  return state;
+}
+
+FootTrack::FootTrack(const Eigen::Vector3d& position) : start_(position), position_(position) {}
+
+void FootTrack::add_swing(double t0, const Eigen::Vector3d& to, double apex_z, double duration) {
+  WALKRUN_CHECK(duration > 0.0, "swing duration must be positive");
+  WALKRUN_CHECK(swings_.empty() || t0 >= swings_.back().t0 + swings_.back().spec.duration - 1e-12,
+                "swings must not overlap");
+  swings_.push_back({t0, SwingSpec{position_, to, apex_z, duration}});
+  position_ = to;
+}
+
+FootState FootTrack::state(double t) const {
+  // Last swing starting at or before t.
+  auto it = std::upper_bound(swings_.begin(), swings_.end(), t, [](double tt, const Swing& s) { return tt < s.t0; });
+  if (it == swings_.begin()) return FootState{start_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), true};
+  const Swing& s = *std::prev(it);
+  if (t <= s.t0 + s.spec.duration) return swing_state(s.spec, t - s.t0);
+  return FootState{s.spec.to, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), true};  // (6.4)
+}
+
+}  // namespace walkrun

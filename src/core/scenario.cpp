@@ -1,0 +1,141 @@
+#include "walkrun/core/scenario.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace walkrun {
+
+const char* to_string(Foot f) { return f == Foot::left ? "left" : "right"; }
+const char* to_string(Gait g) {
+  switch (g) {
+    case Gait::stand: return "stand";
+    case Gait::walk: return "walk";
+    case Gait::run: return "run";
+  }
+  return "?";
+}
+const char* to_string(PhaseKind k) {
+  switch (k) {
+    case PhaseKind::stand: return "stand";
+    case PhaseKind::double_support: return "double_support";
+    case PhaseKind::single_support: return "single_support";
+    case PhaseKind::stance: return "stance";
+    case PhaseKind::flight: return "flight";
+  }
+  return "?";
+}
+const char* to_string(EcmpPlacement e) { return e == EcmpPlacement::foot_center ? "foot_center" : "heel_to_toe"; }
+
+ScenarioError::ScenarioError(std::string field, std::string expected, std::string got)
+    : std::invalid_argument(field + ": " + expected + " (got " + got + ")"),
+      field_(std::move(field)),
+      expected_(std::move(expected)),
+      got_(std::move(got)) {}
+
+std::string format_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Prefer the shortest representation that round-trips.
+  for (int p = 1; p <= 17; ++p) {
+    char shorter[64];
+    std::snprintf(shorter, sizeof shorter, "%.*g", p, v);
+    if (std::strtod(shorter, nullptr) == v || std::isnan(v)) return shorter;
+  }
+  return buf;
+}
+
+namespace {
+
+std::string vec_str(const Eigen::Vector3d& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+}
+
+void require_positive(const std::string& field, double v) {
+  if (!(std::isfinite(v) && v > 0.0)) throw ScenarioError(field, "expected a positive finite number", format_number(v));
+}
+void require_nonnegative(const std::string& field, double v) {
+  if (!(std::isfinite(v) && v >= 0.0))
+    throw ScenarioError(field, "expected a non-negative finite number", format_number(v));
+}
+void require_finite(const std::string& field, const Eigen::Vector3d& v) {
+  if (!v.allFinite()) throw ScenarioError(field, "expected three finite coordinates", vec_str(v));
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  require_positive("robot.mass", s.robot.mass);
+  require_positive("robot.gravity", s.robot.gravity);
+  require_positive("robot.foot.length", s.robot.foot_length);
+  require_positive("robot.foot.width", s.robot.foot_width);
+
+  require_positive("walking.vrp_height", s.walking.vrp_height);
+  require_positive("walking.double_support", s.walking.double_support);
+  require_positive("walking.single_support", s.walking.single_support);
+  require_positive("walking.transfer", s.walking.transfer);
+  require_nonnegative("walking.heel_to_toe", s.walking.heel_to_toe);
+  if (s.walking.heel_to_toe > 0.5 * s.robot.foot_length)
+    throw ScenarioError("walking.heel_to_toe",
+                        "expected at most half the foot length (" + format_number(0.5 * s.robot.foot_length) +
+                            " m), so the waypoints stay on the sole",
+                        format_number(s.walking.heel_to_toe));
+  require_positive("swing.height", s.swing.height);
+
+  require_finite("start.left", s.start_left);
+  require_finite("start.right", s.start_right);
+  {
+    // Axis-aligned soles (no foot orientation yet): they overlap when both extents overlap.
+    const Eigen::Vector3d d = s.start_left - s.start_right;
+    if (std::abs(d.x()) < s.robot.foot_length && std::abs(d.y()) < s.robot.foot_width)
+      throw ScenarioError("start.left", "expected a left sole that does not overlap the right one at " +
+                                            vec_str(s.start_right),
+                          vec_str(s.start_left));
+  }
+
+  if (s.sequences.empty()) throw ScenarioError("sequences", "expected at least one sequence", "an empty list");
+  bool has_run = false;
+  const Foot* previous_foot = nullptr;
+  for (std::size_t i = 0; i < s.sequences.size(); ++i) {
+    const Sequence& seq = s.sequences[i];
+    const std::string path = "sequences[" + std::to_string(i) + "]";
+    if (seq.gait == Gait::stand) throw ScenarioError(path + ".gait", "expected walk or run", "stand");
+    if (i == 0 && seq.gait != Gait::walk) throw ScenarioError(path + ".gait", "expected the first sequence to be walk", to_string(seq.gait));
+    if (i + 1 == s.sequences.size() && seq.gait != Gait::walk)
+      throw ScenarioError(path + ".gait", "expected the last sequence to be walk", to_string(seq.gait));
+    if (i > 0 && seq.gait == s.sequences[i - 1].gait)
+      throw ScenarioError(path + ".gait",
+                          std::string("expected walk and run to alternate (sequence ") + std::to_string(i - 1) +
+                              " is " + to_string(seq.gait) + " too)",
+                          to_string(seq.gait));
+    has_run = has_run || seq.gait == Gait::run;
+    if (seq.footsteps.empty()) throw ScenarioError(path + ".footsteps", "expected at least one footstep", "an empty list");
+    for (std::size_t k = 0; k < seq.footsteps.size(); ++k) {
+      const Footstep& f = seq.footsteps[k];
+      const std::string fpath = path + ".footsteps[" + std::to_string(k) + "]";
+      require_finite(fpath + ".at", f.position);
+      if (previous_foot != nullptr && f.foot == *previous_foot)
+        throw ScenarioError(fpath + ".foot",
+                            std::string("expected feet to alternate (the previous footstep is ") +
+                                to_string(*previous_foot) + " too)",
+                            to_string(f.foot));
+      previous_foot = &f.foot;
+    }
+  }
+  if (has_run && !s.running) throw ScenarioError("running", "expected running parameters, as a run sequence is present", "none");
+  if (s.running) {
+    const RunningParams& r = *s.running;
+    require_positive("running.stance", r.stance);
+    require_positive("running.apex_height", r.apex_height);
+    require_positive("running.touchdown_height", r.touchdown_height);
+    require_nonnegative("running.min_apex_drop", r.min_apex_drop);
+    require_nonnegative("running.focus_depth", r.focus_depth);
+    if (!(r.apex_height - r.touchdown_height >= r.min_apex_drop))
+      throw ScenarioError("running.apex_height",
+                          "expected at least touchdown_height + min_apex_drop = " +
+                              format_number(r.touchdown_height + r.min_apex_drop),
+                          format_number(r.apex_height));
+  }
+}
+
+}  // namespace walkrun
