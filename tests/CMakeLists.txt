@@ -1,1 +1,35 @@
+# One Boost.Test module per source file (Boost::unit_test_framework, not the header-only variant).
+function(walkrun_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name}_test ${name}_test.cpp)
+  target_compile_options(${name}_test PRIVATE ${WALKRUN_WARNINGS})
+  target_compile_definitions(${name}_test PRIVATE BOOST_TEST_DYN_LINK BOOST_TEST_MODULE=${name}
+    WALKRUN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios" WALKRUN_CLI="$<TARGET_FILE:walkrun>")
+  target_include_directories(${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name}_test PRIVATE ${ARG_LIBS} Boost::unit_test_framework)
+  add_test(NAME ${name} COMMAND ${name}_test)
+endfunction()
 
+walkrun_add_test(polynomial LIBS walkrun::core)
+walkrun_add_test(dcm_walking LIBS walkrun::core)
+walkrun_add_test(foot_trajectory LIBS walkrun::core)
+walkrun_add_test(scenario LIBS walkrun::core)
+walkrun_add_test(timeline LIBS walkrun::core)
+walkrun_add_test(plan LIBS walkrun::core walkrun::io)
+walkrun_add_test(planner LIBS walkrun::core walkrun::io)
+walkrun_add_test(scenario_yaml LIBS walkrun::io)
+walkrun_add_test(plan_writer LIBS walkrun::io)
+walkrun_add_test(cli LIBS walkrun::io)
+add_dependencies(cli_test walkrun)
+
+# Shipped scenarios are tests: each must plan through the CLI.
+file(GLOB _scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+foreach(_s ${_scenarios})
+  get_filename_component(_name ${_s} NAME_WE)
+  add_test(NAME scenario_${_name} COMMAND walkrun plan ${_s} --out ${PROJECT_BINARY_DIR}/scenario-out/${_name})
+endforeach()
+
+# An installed walkrun is found with find_package(walkrun) and links.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

@@ -24,8 +24,12 @@ std::vector<double> sample_times(double duration, double dt) {
     if (tk > duration) break;
     t.push_back(tk);
   }
-  // The final time, unless the grid already hits it (within 1 ns, far below any dt in use).
-  if (t.empty() || duration - t.back() > 1e-9) t.push_back(duration);
+  // The final time: appended, or replacing the last grid point when that is the final time up to
+  // the rounding of k·dt and of the summed phase durations (1 ns, far below any dt allowed).
+  if (!t.empty() && duration - t.back() <= 1e-9)
+    t.back() = duration;
+  else
+    t.push_back(duration);
   return t;
 }
 

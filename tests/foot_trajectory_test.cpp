@@ -1,0 +1,86 @@
+#include <boost/test/unit_test.hpp>
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "walkrun/core/foot_trajectory.h"
+
+using namespace walkrun;
+
+namespace {
+/// Row t^{(k)}(τ) of the time-mapping vectors of (6.1)/(6.2): d^k/dτ^k [1 τ τ² … τ^{n−1}].
+Eigen::RowVectorXd time_row(int n, double tau, int k) {
+  Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+  for (int j = k; j < n; ++j) {
+    double falling = 1.0;
+    for (int i = 0; i < k; ++i) falling *= j - i;
+    r(j) = falling * std::pow(tau, j - k);
+  }
+  return r;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(table_6_1_boundary_conditions_hold) {
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    SwingSpec s;
+    s.from = {u(rng), u(rng), 0.1 * u(rng)};
+    s.to = {u(rng), u(rng), 0.1 * u(rng)};
+    s.apex_z = std::max(s.from.z(), s.to.z()) + 0.05 + 0.05 * std::abs(u(rng));
+    s.duration = 0.2 + 0.5 * std::abs(u(rng));
+    const FootState a = swing_state(s, 0.0), m = swing_state(s, s.duration / 2), e = swing_state(s, s.duration);
+    // Values of size ≤ 1 m, coefficients ∝ Δ/T^k; evaluating at T cancels terms of size ≤ 64·|Δz| ≈ 10 m,
+    // so rounding stays below 1e-13 m; the velocity/acceleration scale by 1/T, 1/T² ≤ 25.
+    BOOST_TEST((a.position - s.from).cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST((e.position - s.to).cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST(a.velocity.cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST(e.velocity.cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST(a.acceleration.cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST(e.acceleration.cwiseAbs().maxCoeff() <= 1e-11);
+    BOOST_TEST(std::abs(m.position.z() - s.apex_z) <= 1e-12);
+    BOOST_TEST(!a.in_contact);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(closed_forms_equal_the_linear_system_6_1) {
+  // Solve T_c p = f_c of (6.1) numerically and compare with the printed closed forms of Table 6.1.
+  std::mt19937 rng(62);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const double T = 0.3 + 0.5 * std::abs(u(rng)), x0 = u(rng), xT = u(rng), z0 = 0.1 * u(rng), zT = 0.1 * u(rng);
+    const double za = std::max(z0, zT) + 0.08;
+    Eigen::Matrix<double, 6, 6> Tx;
+    Tx << time_row(6, 0, 0), time_row(6, 0, 1), time_row(6, 0, 2), time_row(6, T, 0), time_row(6, T, 1), time_row(6, T, 2);
+    Eigen::Matrix<double, 6, 1> fx;
+    fx << x0, 0, 0, xT, 0, 0;
+    Eigen::Matrix<double, 7, 7> Tz;
+    Tz << time_row(7, 0, 0), time_row(7, 0, 1), time_row(7, 0, 2), time_row(7, T / 2, 0), time_row(7, T, 0),
+        time_row(7, T, 1), time_row(7, T, 2);
+    Eigen::Matrix<double, 7, 1> fz;
+    fz << z0, 0, 0, za, zT, 0, 0;
+    const Eigen::Matrix<double, 6, 1> px = Tx.fullPivLu().solve(fx);
+    const Eigen::Matrix<double, 7, 1> pz = Tz.fullPivLu().solve(fz);
+    // The systems have condition numbers ≈ 1e4–1e6 for these T (monomial basis), so the numeric solution
+    // carries a relative error ≈ κε ≤ 1e-10; compare the trajectories (not raw coefficients) on a grid.
+    const auto cx = swing_horizontal_coefficients(x0, xT, T);
+    const auto cz = swing_vertical_coefficients(z0, zT, za, T);
+    for (int k = 0; k <= 10; ++k) {
+      const double tau = T * k / 10.0;
+      BOOST_TEST(std::abs((time_row(6, tau, 0) * (px - cx))(0)) <= 1e-9);
+      BOOST_TEST(std::abs((time_row(7, tau, 0) * (pz - cz))(0)) <= 1e-9);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(foot_track_stands_between_swings) {
+  FootTrack track(Eigen::Vector3d(0, 0.1, 0));
+  track.add_swing(1.0, Eigen::Vector3d(0.3, 0.1, 0.05), 0.13, 0.6);
+  BOOST_TEST(track.state(0.5).in_contact);
+  BOOST_TEST(track.state(0.5).position.x() == 0.0);
+  BOOST_TEST(!track.state(1.3).in_contact);
+  BOOST_TEST(std::abs(track.state(1.3).position.z() - 0.13) <= 1e-12);  // apex at mid-swing
+  BOOST_TEST(track.state(2.0).in_contact);
+  BOOST_TEST((track.state(2.0).position - Eigen::Vector3d(0.3, 0.1, 0.05)).norm() == 0.0);
+  BOOST_CHECK_THROW((void)swing_state(SwingSpec{}, 0.0), std::invalid_argument);
+}

@@ -1,0 +1,86 @@
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "walkrun/core/planner.h"
+#include "walkrun/io/plan_writer.h"
+#include "walkrun/io/scenario_yaml.h"
+
+using namespace walkrun;
+
+namespace {
+Plan walk_plan() { return make_plan(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml")); }
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(cell);
+  return out;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(sample_times_cover_the_grid_and_the_final_time) {
+  const auto t = sample_times(1.0025, 0.001);
+  BOOST_TEST(t.size() == 1004u);  // 0 … 1.002 (1003 grid points) and 1.0025
+  BOOST_TEST(t.front() == 0.0);
+  BOOST_TEST(t[1002] == 1002 * 0.001);
+  BOOST_TEST(t.back() == 1.0025);
+  BOOST_TEST(sample_times(1.0, 0.25).size() == 5u);  // on the grid: no duplicate final row
+  const auto r = sample_times(5.8000000000000007, 0.001);  // a duration summed from phases
+  BOOST_TEST(r.size() == 5801u);
+  BOOST_TEST(r.back() == 5.8000000000000007);
+  BOOST_CHECK_THROW((void)sample_times(1.0, 0.0), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(csv_has_the_exact_header_and_round_trip_values) {
+  const Plan plan = walk_plan();
+  std::ostringstream out;
+  write_trajectory_csv(plan, 0.01, out);
+  std::istringstream in(out.str());
+  std::string header, line;
+  std::getline(in, header);
+  BOOST_TEST(header == trajectory_csv_header());
+  BOOST_TEST(split(header).size() == 30u);
+  int rows = 0;
+  std::vector<std::string> last;
+  while (std::getline(in, line)) {
+    last = split(line);
+    BOOST_TEST(last.size() == 30u);
+    ++rows;
+  }
+  BOOST_TEST(rows == static_cast<int>(sample_times(plan.duration(), 0.01).size()));
+  BOOST_TEST(std::stod(last[0]) == plan.duration());
+  // 17 significant digits round-trip exactly.
+  const PlanSample end = plan.evaluate(plan.duration());
+  BOOST_TEST(std::stod(last[3]) == end.com.x());
+  BOOST_TEST(std::stod(last[23]) == end.leg_force.z());
+}
+
+BOOST_AUTO_TEST_CASE(json_lists_constants_and_phases) {
+  const Plan plan = walk_plan();
+  const nlohmann::json j = plan_json(plan);
+  BOOST_TEST(j["b"].get<double>() == plan.constants().b);
+  BOOST_TEST(j["mass"].get<double>() == 79.2);
+  BOOST_TEST(j["gravity"].get<double>() == 9.81);
+  BOOST_TEST(j["duration"].get<double>() == plan.duration());
+  BOOST_TEST(j["phases"].size() == plan.phases().size());
+  for (const auto& p : j["phases"]) {
+    const std::string kind = p["phase"];
+    BOOST_TEST(p["support"].size() == (kind == "single_support" ? 1u : 2u));
+    BOOST_TEST(p["gait"].get<std::string>() == "walk");
+    BOOST_TEST(p["t1"].get<double>() > p["t0"].get<double>());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(atomic_write_leaves_nothing_on_failure) {
+  const auto dir = std::filesystem::temp_directory_path() / ("walkrun-writer-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  BOOST_CHECK_THROW(write_files_atomically({{dir / "a.txt", [](std::ostream& o) { o << "a"; }},
+                                            {dir / "missing" / "b.txt", [](std::ostream& o) { o << "b"; }}}),
+                    std::runtime_error);
+  BOOST_TEST(std::filesystem::is_empty(dir));
+  write_files_atomically({{dir / "a.txt", [](std::ostream& o) { o << "a"; }}});
+  BOOST_TEST(std::filesystem::exists(dir / "a.txt"));
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,95 @@
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <limits>
+
+#include "walkrun/core/scenario.h"
+
+using namespace walkrun;
+
+namespace {
+Scenario valid() {
+  Scenario s;
+  s.sequences = {Sequence{Gait::walk, {Footstep{Foot::right, {0.25, -0.1, 0.0}}, Footstep{Foot::left, {0.5, 0.1, 0.0}}}}};
+  return s;
+}
+/// Returns the field named by validate(), or "" if it accepted the scenario.
+std::string rejected_field(const Scenario& s) {
+  try {
+    validate(s);
+  } catch (const ScenarioError& e) {
+    return e.field();
+  }
+  return "";
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(accepts_a_valid_walk) { BOOST_TEST(rejected_field(valid()) == ""); }
+
+BOOST_AUTO_TEST_CASE(rejects_each_rule_and_names_the_field) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    std::string field;
+    void (*edit)(Scenario&);
+  };
+  const Case cases[] = {
+      {"robot.mass", [](Scenario& s) { s.robot.mass = -1; }},
+      {"robot.gravity", [](Scenario& s) { s.robot.gravity = 0; }},
+      {"robot.foot.length", [](Scenario& s) { s.robot.foot_length = std::numeric_limits<double>::infinity(); }},
+      {"robot.foot.width", [](Scenario& s) { s.robot.foot_width = -0.1; }},
+      {"walking.vrp_height", [](Scenario& s) { s.walking.vrp_height = 0; }},
+      {"walking.double_support", [](Scenario& s) { s.walking.double_support = -0.1; }},
+      {"walking.single_support", [](Scenario& s) { s.walking.single_support = 0; }},
+      {"walking.transfer", [](Scenario& s) { s.walking.transfer = 0; }},
+      {"walking.heel_to_toe", [](Scenario& s) { s.walking.heel_to_toe = 0.2; }},
+      {"walking.heel_to_toe", [](Scenario& s) { s.walking.heel_to_toe = -0.01; }},
+      {"swing.height", [](Scenario& s) { s.swing.height = 0; }},
+      {"start.left", [](Scenario& s) { s.start_left = s.start_right; }},
+      {"sequences", [](Scenario& s) { s.sequences.clear(); }},
+      {"sequences[0].footsteps", [](Scenario& s) { s.sequences[0].footsteps.clear(); }},
+      {"sequences[0].footsteps[1].foot", [](Scenario& s) { s.sequences[0].footsteps[1].foot = Foot::right; }},
+      {"sequences[0].gait", [](Scenario& s) { s.sequences[0].gait = Gait::run; }},
+      {"sequences[0].gait", [](Scenario& s) { s.sequences[0].gait = Gait::stand; }},
+      {"sequences[1].gait", [](Scenario& s) { s.sequences.push_back(s.sequences[0]); }},
+      {"sequences[2].gait", [](Scenario& s) {
+         s.sequences.push_back(Sequence{Gait::run, {Footstep{Foot::right, {0.9, -0.1, 0}}}});
+         s.sequences.push_back(Sequence{Gait::run, {Footstep{Foot::left, {1.3, 0.1, 0}}}});
+       }},
+      {"running", [](Scenario& s) {
+         s.sequences.push_back(Sequence{Gait::run, {Footstep{Foot::right, {0.9, -0.1, 0}}}});
+         s.sequences.push_back(Sequence{Gait::walk, {Footstep{Foot::left, {1.3, 0.1, 0}}}});
+       }},
+      {"running.stance", [](Scenario& s) { s.running = RunningParams{}; s.running->stance = 0; }},
+      {"running.apex_height", [](Scenario& s) { s.running = RunningParams{}; s.running->apex_height = 0.8; }},
+      {"running.min_apex_drop", [](Scenario& s) { s.running = RunningParams{}; s.running->min_apex_drop = -1; }},
+      {"running.focus_depth", [](Scenario& s) { s.running = RunningParams{}; s.running->focus_depth = -1; }},
+  };
+  for (const Case& c : cases) {
+    Scenario s = valid();
+    c.edit(s);
+    BOOST_TEST(rejected_field(s) == c.field);
+  }
+  Scenario s = valid();
+  s.sequences[0].footsteps[0].position.y() = nan;
+  BOOST_TEST(rejected_field(s) == "sequences[0].footsteps[0].at");
+}
+
+BOOST_AUTO_TEST_CASE(message_says_expected_and_got) {
+  Scenario s = valid();
+  s.robot.mass = -2.5;
+  try {
+    validate(s);
+    BOOST_FAIL("accepted a negative mass");
+  } catch (const ScenarioError& e) {
+    BOOST_TEST(std::string(e.what()) == "robot.mass: expected a positive finite number (got -2.5)");
+    BOOST_TEST(e.got() == "-2.5");
+  }
+}
+
+BOOST_AUTO_TEST_CASE(names_and_numbers_print_as_documented) {
+  BOOST_TEST(std::string(to_string(PhaseKind::double_support)) == "double_support");
+  BOOST_TEST(std::string(to_string(Gait::run)) == "run");
+  BOOST_TEST(std::string(to_string(Foot::left)) == "left");
+  BOOST_TEST(std::string(to_string(EcmpPlacement::heel_to_toe)) == "heel_to_toe");
+  BOOST_TEST(format_number(0.1) == "0.1");
+  BOOST_TEST(format_number(1.0 / 3.0) == "0.3333333333333333");  // shortest round-trip form
+}
