@@ -29,26 +29,6 @@ Plan::Plan(PlanConstants constants, std::vector<TimelinePhase> phases, std::vect
   }
 }
 
-namespace {
-
-void evaluate_segment(const WalkingSegment& s, const PlanConstants& c, double t, PlanSample& out) {
-  // (5.54)/(3.16): ξ(t) = α_ξ v_0 + β_ξ v_T + γ_ξ ξ_T;  (5.55)/(3.21): x(t) = α_x v_0 + β_x v_T + γ_x ξ_T + δ_x x_0.
-  const DcmWeights d = s.phase.dcm_weights(t);
-  const ComWeights x = s.phase.com_weights(t);
-  const double f = s.phase.interpolation(t);
-  const Eigen::RowVector3d dcm = d.alpha * s.vrp_start + d.beta * s.vrp_end + d.gamma * s.dcm_end;
-  const Eigen::RowVector3d com = x.alpha * s.vrp_start + x.beta * s.vrp_end + x.gamma * s.dcm_end + x.delta * s.com_start;
-  const Eigen::RowVector3d vrp = (1.0 - f) * s.vrp_start + f * s.vrp_end;  // (3.9)
-  out.com = com.transpose();
-  out.dcm = dcm.transpose();
-  out.vrp = vrp.transpose();
-  out.com_velocity = (out.dcm - out.com) / c.b;                   // (3.2)
-  out.dcm_velocity = (out.dcm - out.vrp) / c.b;                   // (3.7)
-  out.com_acceleration = (out.com - out.vrp) / (c.b * c.b);       // (3.6) with ẍ = F_com/m
-}
-
-}  // namespace
-
 PlanSample Plan::evaluate_in_phase(std::size_t index, double t_local) const {
   if (index >= phases_.size())
     throw std::out_of_range("Plan::evaluate_in_phase: expected a phase index < " + std::to_string(phases_.size()) +
@@ -58,7 +38,13 @@ PlanSample Plan::evaluate_in_phase(std::size_t index, double t_local) const {
   out.t = phase.t0 + t_local;
   out.gait = phase.gait;
   out.phase = phase.kind;
-  std::visit([&](const auto& seg) { evaluate_segment(seg, constants_, t_local, out); }, segments_[index]);
+  const SegmentState d = evaluate_segment(segments_[index], constants_, t_local);
+  out.com = d.com;
+  out.com_velocity = d.com_velocity;
+  out.com_acceleration = d.com_acceleration;
+  out.dcm = d.dcm;
+  out.dcm_velocity = d.dcm_velocity;
+  out.vrp = d.vrp;
   out.ecmp = out.vrp - Eigen::Vector3d(0.0, 0.0, constants_.vrp_height);                   // (3.5)
   out.leg_force = constants_.mass / (constants_.b * constants_.b) * (out.com - out.ecmp);  // (3.4)
   out.left_foot = left_foot_.state(out.t);

@@ -4,12 +4,12 @@
 
 #include <Eigen/Core>
 #include <cstddef>
-#include <variant>
 #include <vector>
 
 #include "walkrun/core/dcm_walking.h"
 #include "walkrun/core/foot_trajectory.h"
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/segment.h"
 #include "walkrun/core/timeline.h"
 
 namespace walkrun {
@@ -29,26 +29,6 @@ struct PlanSample {
   Eigen::Vector3d leg_force = Eigen::Vector3d::Zero();    ///< F_leg = m/b² (x − r_ecmp) (N), (3.4)
   FootState left_foot;
   FootState right_foot;
-};
-
-/// Dynamics of one walking transition phase: the closed forms (5.54)/(5.55) with its waypoints.
-struct WalkingSegment {
-  WalkingPhase phase;
-  Eigen::RowVector3d vrp_start;  ///< v_wp,φ (m)
-  Eigen::RowVector3d vrp_end;    ///< v_wp,φ+1 (m)
-  Eigen::RowVector3d dcm_end;    ///< ξ_wp,φ+1 (m)
-  Eigen::RowVector3d com_start;  ///< x_wp,φ (m)
-};
-
-/// The per-phase dynamics of a plan (running segments join in the running planner).
-using Segment = std::variant<WalkingSegment>;
-
-/// Constants of a plan.
-struct PlanConstants {
-  double mass = 0.0;        ///< m (kg)
-  double gravity = 0.0;     ///< g (m/s²)
-  double vrp_height = 0.0;  ///< Δz_vrp (m)
-  double b = 0.0;           ///< √(Δz_vrp/g) (s), (3.5)
 };
 
 /// A planned trajectory. Immutable; every method is const and thread-safe.

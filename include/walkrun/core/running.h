@@ -1,0 +1,162 @@
+#pragma once
+/// @file
+/// Biologically inspired running (thesis ch. 4): ballistic flights (4.1), vertical quartic
+/// stance splines with apex targets (4.2), horizontal quintic stance splines with leg-force
+/// focusing on the foot (4.3), and the multi-step running sequence solved as one sparse system
+/// (4.25)–(4.32).
+///
+/// Naming: z_TD, ż_TD → `touchdown_height`, `touchdown_vz`; χ_TD, χ̇_TO → `touchdown`, `takeoff_velocity`;
+/// T_s → `stance_duration`, T_f → `flight_duration`; p_z, P_χ → polynomial coefficients (lowest order
+/// first, local stance time t ∈ [0, T_s]). Frames: world, z up; units SI.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "walkrun/core/plan.h"
+#include "walkrun/core/scenario.h"
+
+namespace walkrun {
+
+using Vector5d = Eigen::Matrix<double, 5, 1>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// ---------------------------------------------------------------- flight (4.1)
+
+/// Time to apex Δt_apex = ż/g (4.4) (s; negative after the apex).
+[[nodiscard]] double time_to_apex(double vz, double gravity);
+/// Time to touchdown at height z_TD (4.5): Δt_apex + √(Δt_apex² + 2(z − z_TD)/g) (s).
+/// @throws std::invalid_argument if the ballistic CoM never reaches z_TD (negative radicand)
+[[nodiscard]] double time_to_touchdown(double z, double vz, double touchdown_z, double gravity);
+/// Apex height z + ż²/(2g) of a ballistic flight (4.11) (m).
+[[nodiscard]] double apex_height(double z, double vz, double gravity);
+/// Touchdown height above the floor (4.7): min(Δz_TD,des, z − z_floor + ż²/(2g) − Δz_apex,TD,min) (m).
+[[nodiscard]] double touchdown_height_above_floor(double z, double vz, double floor_z, double desired, double min_drop,
+                                                  double gravity);
+
+/// A ballistic CoM state (4.2)/(4.3).
+struct BallisticState {
+  Eigen::Vector3d position;
+  Eigen::Vector3d velocity;
+};
+/// x(t) = x₀ + ẋ₀t + g t²/2, ẋ(t) = ẋ₀ + g t with g = [0 0 −g]ᵀ (4.2)/(4.3); with t = Δt_TD this is (4.6).
+[[nodiscard]] BallisticState ballistic_state(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                                             double gravity, double t);
+
+// ---------------------------------------------------------------- vertical stance (4.2)
+
+/// The vertical stance spline z(t) = t_zᵀ(t) p_z (4.8) meeting (4.9) and the apex target (4.10)/(4.11).
+struct VerticalStance {
+  Vector5d coefficients;  ///< p_z = p_z,0 + r_z p̃_z (4.12)
+  Vector5d particular;    ///< p_z,0 = B_zᵀ(B_z B_zᵀ)⁻¹ b_z, the minimum-norm particular solution (4.12)
+  Vector5d nullspace;     ///< r_z (4.13) = [0 0 0 −2T 1]ᵀ
+  double multiplier;      ///< p̃_z (4.15)
+};
+
+/// Solves one vertical stance.
+/// @param touchdown_height z_TD,i (m)
+/// @param touchdown_vz ż_TD,i (m/s)
+/// @param stance_duration T_s,i > 0 (s)
+/// @param apex_target z_apex,i,des (m)
+/// @param gravity g > 0 (m/s²)
+/// @param stance index i (for error messages)
+/// @throws std::invalid_argument if T_s ≤ 0, values are not finite, or the apex target is below the
+///         lowest apex reachable from this touchdown (negative radicand of Γ in (4.15)); the message names
+///         the stance, the target and the lowest reachable apex
+[[nodiscard]] VerticalStance vertical_stance(double touchdown_height, double touchdown_vz, double stance_duration,
+                                             double apex_target, double gravity, int stance);
+
+// ---------------------------------------------------------------- horizontal stance (4.3)
+
+/// The per-stance map (4.24): P_χ,i = a_p χ_TD,i + a_v χ̇_TO,i + e⊕ χ_foot,i (one column per axis).
+struct HorizontalStanceMap {
+  Vector6d a_p;       ///< maps the touchdown position
+  Vector6d a_v;       ///< maps the takeoff velocity
+  Vector6d e_foot;    ///< e⊕, maps the foot (focus) position
+  Vector6d nullspace; ///< r_χ (4.20)
+  Eigen::Matrix4d variation;  ///< M of (4.21) in the basis W = [μ ν π r] (see docs/math.md), 1/T ∫ (l−l̄)(l−l̄)ᵀ
+  Eigen::Vector4d mean;       ///< l̄ in the basis W: mean intersection = l̄ᵀ (coordinates)
+  Eigen::Matrix<double, 6, 4> basis;  ///< W = [μ ν π r]: columns 1, 2, 5 of B_χ⁺ and r_χ
+};
+
+/// Builds (4.24) for one stance.
+/// @param vertical p_z of the stance (known first)
+/// @param stance_duration T_s,i (s)
+/// @param flight_duration T_f,i ≥ 0 after the stance (s), in the fifth row of (4.17)
+/// @param focus_z height of the focus plane z_f = z_floor − focus_depth (m)
+/// @param gravity g (m/s²)
+/// @param quadrature_order Gauss–Legendre nodes for M (the integrand is a polynomial of degree ≤ 10 in this
+///        basis, so 6 suffice; 8 is the default)
+[[nodiscard]] HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double stance_duration,
+                                                        double flight_duration, double focus_z, double gravity,
+                                                        int quadrature_order = 8);
+
+/// The focus intersection χ_int(t) = χ(t) − κ(t) χ̈(t), κ = (z − z_f)/(z̈ + g), of the leg-force line with the
+/// focus plane for one axis (m). Defined inside the stance (0 < t < T_s).
+[[nodiscard]] double focus_intersection(const Vector6d& horizontal, const Vector5d& vertical, double focus_z,
+                                        double gravity, double t);
+
+// ---------------------------------------------------------------- multi-step sequence (4.25)–(4.32)
+
+/// Input of a running sequence of N ≥ 2 stances with flights between (and one after the last).
+struct RunningSequenceInput {
+  RunningParams params;                    ///< T_s, apex and touchdown heights, minimum drop, focus depth
+  double gravity = 9.81;                   ///< g (m/s²)
+  std::vector<Eigen::Vector3d> feet;       ///< foot (focus) positions of stances 1..N; z = floor of stance i (m)
+  Eigen::Vector3d first_touchdown{0, 0, 0};  ///< CoM at the first touchdown: χ_TD,1,des (4.26) and z_TD,1 (m)
+  double first_touchdown_vz = 0.0;          ///< ż_TD,1 (m/s)
+  Eigen::Vector2d final_takeoff_velocity{0, 0};  ///< χ̇_TO,N,des (4.27) (m/s)
+  Foot first_foot = Foot::left;           ///< foot of stance 1; feet alternate
+  double swing_height = 0.08;             ///< swing apex above the higher foothold (m), 6.1
+};
+
+/// One solved stance.
+struct RunningStance {
+  double t0 = 0.0;                 ///< start in sequence time (s)
+  double stance_duration = 0.0;    ///< T_s,i (s)
+  double flight_duration = 0.0;    ///< T_f,i of the following flight (s)
+  double floor_z = 0.0;            ///< z_floor,i (m)
+  double apex_target = 0.0;        ///< z_apex,i,des (4.10) (m)
+  VerticalStance vertical;
+  HorizontalStanceMap horizontal;
+  Eigen::Matrix<double, 6, 2> coefficients;  ///< P_χ,i (4.24), columns x and y
+};
+
+/// A solved running sequence: stances, flights and the waypoints ω_wp.
+struct RunningSequence {
+  std::vector<RunningStance> stances;
+  /// ω_wp (2N×2): rows χ_TD,1, χ̇_TO,1, …, χ_TD,N, χ̇_TO,N; columns x, y (4.30).
+  Eigen::Matrix<double, Eigen::Dynamic, 2> waypoints;
+  /// I − S_χ A_χ of (4.31), assembled sparse (2N×2N).
+  Eigen::SparseMatrix<double> system;
+  /// Right-hand side S_χ E_χ X_foot + χ_I + χ_T of (4.31) (2N×2).
+  Eigen::Matrix<double, Eigen::Dynamic, 2> rhs;
+  [[nodiscard]] double duration() const {
+    return stances.back().t0 + stances.back().stance_duration + stances.back().flight_duration;
+  }
+};
+
+/// Plans a running sequence: vertical stances forward (4.9)–(4.15) with flights (4.5)–(4.7), then the
+/// horizontal maps (4.24) and all waypoints in one sparse solve (4.31), then P_χ by (4.32).
+/// @throws std::invalid_argument naming the parameter and stance for T_s ≤ 0, an apex target below the
+///         touchdown height, an unreachable apex, fewer than 2 stances, or non-finite values
+[[nodiscard]] RunningSequence plan_running_sequence(const RunningSequenceInput& input);
+
+/// The sequence as an evaluable Plan (gait `run`, phases stance/flight, one flight after each stance):
+/// CoM from the splines and parabolas, DCM (3.1), VRP/eCMP (3.5)/(3.6) with the walking b, leg force (3.4).
+/// Feet: each foot stands on its first stance's foothold until it lifts off at the takeoff two stances
+/// before its next stance and swings (Table 6.1) through flight, stance and flight to land at that touchdown.
+[[nodiscard]] Plan running_plan(const RunningSequence& sequence, const RunningSequenceInput& input,
+                                const PlanConstants& constants);
+
+/// The dense matrices of (4.25)/(4.30) for a solved sequence: S_χ (2N×6N), A_χ (6N×2N), E_χ (6N×N),
+/// χ_I + χ_T (2N×2) — the thesis form, kept to cross-check the sparse solve.
+struct RunningDenseForm {
+  Eigen::MatrixXd S, A, E;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> boundary;
+  /// ω_wp by (4.31) with an explicit inverse, as printed.
+  [[nodiscard]] Eigen::Matrix<double, Eigen::Dynamic, 2> waypoints(const Eigen::MatrixXd& feet_xy) const;
+};
+[[nodiscard]] RunningDenseForm running_dense_form(const RunningSequence& sequence, const RunningSequenceInput& input);
+
+}  // namespace walkrun
