@@ -34,3 +34,11 @@ endforeach()
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# Benchmarks (Google Benchmark; a CMake option on by default in Release builds, not run by CI).
+if(WALKRUN_BUILD_BENCHMARKS)
+  add_executable(walkrun-bench benchmarks/walkrun_bench.cpp)
+  target_compile_options(walkrun-bench PRIVATE ${WALKRUN_WARNINGS})
+  target_compile_definitions(walkrun-bench PRIVATE WALKRUN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  target_link_libraries(walkrun-bench PRIVATE walkrun::core walkrun::io benchmark::benchmark)
+endif()
