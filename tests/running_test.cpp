@@ -124,8 +124,17 @@ BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) 
   BOOST_CHECK_THROW((void)vertical_stance(0.86, std::nan(""), 0.12, 0.9, g, 1), std::invalid_argument);
 }
 
+/// The default run over stepping stones of different heights (floors per stance, (4.10)).
+RunningSequenceInput stones_input() {
+  RunningSequenceInput in = default_input(7);
+  const double heights[] = {0.0, 0.05, 0.12, 0.06, -0.04, 0.0, 0.02};
+  for (int i = 0; i < 7; ++i) in.feet[i].z() = heights[i];
+  in.params.focus_depth = 0.3;
+  return in;
+}
+
 BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
-  const RunningSequenceInput in = default_input();
+ for (const RunningSequenceInput& in : {default_input(), stones_input()}) {
   const RunningSequence seq = plan_running_sequence(in);
   const int n = static_cast<int>(seq.stances.size());
   for (int i = 0; i < n; ++i) {
@@ -153,6 +162,10 @@ BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
   }
   BOOST_TEST(seq.waypoints.row(0).isApprox(in.first_touchdown.head<2>().transpose(), 1e-15));
   BOOST_TEST((seq.waypoints.row(2 * n - 1) - in.final_takeoff_velocity.transpose()).norm() <= 1e-12);
+  // Apex targets follow the next stance's floor (4.10).
+  for (int i = 0; i + 1 < n; ++i)
+    BOOST_TEST(seq.stances[i].apex_target == in.feet[i + 1].z() + in.params.apex_height);
+ }
 }
 
 BOOST_AUTO_TEST_CASE(focusing_matrix_is_psd_converged_and_optimal) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/polynomial.h"
 
 namespace walkrun {
 
@@ -28,32 +29,18 @@ Eigen::Matrix<double, 7, 1> swing_vertical_coefficients(double z0, double zT, do
   return p;
 }
 
-namespace {
-/// Value, first and second derivative of Σ p_k t^k (6.3).
-template <int N>
-Eigen::Vector3d poly_state(const Eigen::Matrix<double, N, 1>& p, double t) {
-  double v = 0.0, d1 = 0.0, d2 = 0.0;
-  for (int k = N - 1; k >= 0; --k) {
-    d2 = d2 * t + 2.0 * d1;
-    d1 = d1 * t + v;
-    v = v * t + p(k);
-  }
-  return {v, d1, d2};
-}
-}  // namespace
-
 FootState swing_state(const SwingSpec& s, double t) {
   if (!(s.duration > 0.0))
     throw std::invalid_argument("swing: expected a positive duration, got " + std::to_string(s.duration));
   FootState state;
   state.in_contact = false;
   for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::Vector3d q = poly_state<6>(swing_horizontal_coefficients(s.from(axis), s.to(axis), s.duration), t);
+    const Eigen::Vector3d q = polynomial_state<6>(swing_horizontal_coefficients(s.from(axis), s.to(axis), s.duration), t);
     state.position(axis) = q(0);
     state.velocity(axis) = q(1);
     state.acceleration(axis) = q(2);
   }
-  const Eigen::Vector3d q = poly_state<7>(swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration), t);
+  const Eigen::Vector3d q = polynomial_state<7>(swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration), t);
   state.position.z() = q(0);
   state.velocity.z() = q(1);
   state.acceleration.z() = q(2);

@@ -1,20 +1,10 @@
 #include "walkrun/core/segment.h"
 
+#include "walkrun/core/polynomial.h"
+
 namespace walkrun {
 
 namespace {
-
-/// Value, first and second derivative of Σ c_k t^k.
-template <int N>
-Eigen::Vector3d poly3(const Eigen::Matrix<double, N, 1>& c, double t) {
-  double v = 0.0, d1 = 0.0, d2 = 0.0;
-  for (int k = N - 1; k >= 0; --k) {
-    d2 = d2 * t + 2.0 * d1;
-    d1 = d1 * t + v;
-    v = v * t + c(k);
-  }
-  return {v, d1, d2};
-}
 
 SegmentState from_com(const Eigen::Vector3d& x, const Eigen::Vector3d& xd, const Eigen::Vector3d& xdd, double b) {
   SegmentState s;
@@ -47,7 +37,7 @@ struct Evaluator {
   }
 
   SegmentState operator()(const StanceSegment& s) const {
-    const Eigen::Vector3d px = poly3<6>(s.x, t), py = poly3<6>(s.y, t), pz = poly3<5>(s.z, t);  // (4.16), (4.8)
+    const Eigen::Vector3d px = polynomial_state<6>(s.x, t), py = polynomial_state<6>(s.y, t), pz = polynomial_state<5>(s.z, t);  // (4.16), (4.8)
     return from_com({px(0), py(0), pz(0)}, {px(1), py(1), pz(1)}, {px(2), py(2), pz(2)}, c.b);
   }
 

@@ -3,6 +3,7 @@
 /// Dense univariate polynomials in a local phase time, the building block of every
 /// spline in walkrun (VRP interpolation (3.9), foot trajectories (Table 6.1)).
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
 
@@ -34,6 +35,19 @@ class Polynomial {
  private:
   std::vector<double> coefficients_;
 };
+
+/// Value, first and second derivative of Σ_k c_k t^k for fixed-size coefficients (lowest order
+/// first) by Horner's rule — the time-mapping rows t, ṫ, ẗ of (4.8), (4.16), (6.3) applied at once.
+template <int N>
+[[nodiscard]] Eigen::Vector3d polynomial_state(const Eigen::Matrix<double, N, 1>& c, double t) {
+  double v = 0.0, d1 = 0.0, d2 = 0.0;
+  for (int k = N - 1; k >= 0; --k) {
+    d2 = d2 * t + 2.0 * d1;
+    d1 = d1 * t + v;
+    v = v * t + c(k);
+  }
+  return {v, d1, d2};
+}
 
 [[nodiscard]] Polynomial operator+(Polynomial a, const Polynomial& b);
 [[nodiscard]] Polynomial operator*(double s, Polynomial p);
