@@ -29,23 +29,25 @@ Eigen::Matrix<double, 7, 1> swing_vertical_coefficients(double z0, double zT, do
   return p;
 }
 
-FootState swing_state(const SwingSpec& s, double t) {
+SwingPolynomials swing_polynomials(const SwingSpec& s) {
   if (!(s.duration > 0.0))
     throw std::invalid_argument("swing: expected a positive duration, got " + std::to_string(s.duration));
+  return {swing_horizontal_coefficients(s.from.x(), s.to.x(), s.duration),
+          swing_horizontal_coefficients(s.from.y(), s.to.y(), s.duration),
+          swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration)};
+}
+
+FootState swing_state(const SwingPolynomials& p, double t) {
+  const Eigen::Vector3d qx = polynomial_state<6>(p.x, t), qy = polynomial_state<6>(p.y, t), qz = polynomial_state<7>(p.z, t);
   FootState state;
   state.in_contact = false;
-  for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::Vector3d q = polynomial_state<6>(swing_horizontal_coefficients(s.from(axis), s.to(axis), s.duration), t);
-    state.position(axis) = q(0);
-    state.velocity(axis) = q(1);
-    state.acceleration(axis) = q(2);
-  }
-  const Eigen::Vector3d q = polynomial_state<7>(swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration), t);
-  state.position.z() = q(0);
-  state.velocity.z() = q(1);
-  state.acceleration.z() = q(2);
+  state.position = {qx(0), qy(0), qz(0)};
+  state.velocity = {qx(1), qy(1), qz(1)};
+  state.acceleration = {qx(2), qy(2), qz(2)};
   return state;
 }
+
+FootState swing_state(const SwingSpec& s, double t) { return swing_state(swing_polynomials(s), t); }
 
 FootTrack::FootTrack(const Eigen::Vector3d& position) : start_(position), position_(position) {}
 
@@ -53,7 +55,8 @@ void FootTrack::add_swing(double t0, const Eigen::Vector3d& to, double apex_z, d
   WALKRUN_CHECK(duration > 0.0, "swing duration must be positive");
   WALKRUN_CHECK(swings_.empty() || t0 >= swings_.back().t0 + swings_.back().spec.duration - 1e-12,
                 "swings must not overlap");
-  swings_.push_back({t0, SwingSpec{position_, to, apex_z, duration}});
+  const SwingSpec spec{position_, to, apex_z, duration};
+  swings_.push_back({t0, spec, swing_polynomials(spec)});
   position_ = to;
 }
 
@@ -62,7 +65,7 @@ FootState FootTrack::state(double t) const {
   auto it = std::upper_bound(swings_.begin(), swings_.end(), t, [](double tt, const Swing& s) { return tt < s.t0; });
   if (it == swings_.begin()) return FootState{start_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), true};
   const Swing& s = *std::prev(it);
-  if (t <= s.t0 + s.spec.duration) return swing_state(s.spec, t - s.t0);
+  if (t <= s.t0 + s.spec.duration) return swing_state(s.polynomials, t - s.t0);
   return FootState{s.spec.to, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), true};  // (6.4)
 }
 

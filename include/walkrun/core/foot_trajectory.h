@@ -25,6 +25,17 @@ struct SwingSpec {
   double duration = 0.0;                           ///< T_sw > 0 (s)
 };
 
+/// The Table 6.1 polynomials of one swing, coefficients lowest order first.
+struct SwingPolynomials {
+  Eigen::Matrix<double, 6, 1> x, y;  ///< horizontal quintics
+  Eigen::Matrix<double, 7, 1> z;     ///< vertical sextic
+};
+
+/// Builds the polynomials of a swing.
+/// @throws std::invalid_argument if duration is not positive
+[[nodiscard]] SwingPolynomials swing_polynomials(const SwingSpec& swing);
+/// Swing state at local time t ∈ [0, T_sw] from precomputed polynomials (6.3).
+[[nodiscard]] FootState swing_state(const SwingPolynomials& swing, double t);
 /// Swing state at local time t ∈ [0, T_sw] from the closed forms of Table 6.1.
 /// @throws std::invalid_argument if duration is not positive
 [[nodiscard]] FootState swing_state(const SwingSpec& swing, double t);
@@ -50,8 +61,9 @@ class FootTrack {
   [[nodiscard]] const Eigen::Vector3d& final_position() const { return position_; }
 
   struct Swing {
-    double t0;
+    double t0;               ///< lift-off time (s)
     SwingSpec spec;
+    SwingPolynomials polynomials;  ///< built once, so evaluation does no std::pow
   };
   [[nodiscard]] const std::vector<Swing>& swings() const { return swings_; }
 
