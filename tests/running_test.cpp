@@ -143,6 +143,8 @@ BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
     for (int a = 0; a < 2; ++a) {
       const Vector6d P = s.coefficients.col(a);
       // (4.17): touchdown position, takeoff velocity, zero horizontal force at both ends, next touchdown.
+      // P has entries up to ≈ |χ|/T⁵ ≈ 1e5 from a balanced right inverse (relative error ≈ 1e-15), so each
+      // condition is met to ≈ 1e-15·Σ|p_k T^k|·(1/T²) ≲ 1e-12 in SI units; 1e-10 is the bound.
       BOOST_TEST(std::abs(poly<6>(P, 0, 0) - seq.waypoints(2 * i, a)) <= 1e-10);
       BOOST_TEST(std::abs(poly<6>(P, T, 1) - seq.waypoints(2 * i + 1, a)) <= 1e-10);
       BOOST_TEST(std::abs(poly<6>(P, 0, 2)) <= 1e-10);
@@ -154,6 +156,7 @@ BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
       double mean = 0;
       for (std::size_t k = 0; k < q.nodes.size(); ++k)
         mean += q.weights[k] / T * focus_intersection(P, s.vertical.coefficients, s.floor_z - in.params.focus_depth, g, q.nodes[k]);
+      // 40 nodes integrate the degree-5 polynomial χ_int exactly; the rest is rounding (≈ 1e-15 m).
       BOOST_TEST(std::abs(mean - in.feet[i](a)) <= 1e-10);
     }
     // Each flight reaches its apex target (4.10)/(4.11).

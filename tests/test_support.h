@@ -10,7 +10,7 @@
 namespace walkrun::test {
 
 /// Ranges of the random valid walking scenarios (documented in docs/formats.md, "Test ranges"):
-/// 1–8 footsteps in 1–3 sequences, step length 0–0.35 m, width 0.16–0.26 m, heights ±0.1 m,
+/// one walk sequence of 1–8 footsteps, step length 0–0.35 m, width 0.16–0.26 m, heights ±0.1 m,
 /// T_DS 0.08–0.3 s, T_SS 0.3–1.0 s, transfer 0.2–1.0 s, Δz_vrp 0.7–1.0 m, either eCMP placement.
 inline Scenario random_walk(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -28,26 +28,16 @@ inline Scenario random_walk(std::mt19937& rng) {
   s.start_left = {in(-0.1, 0.1), width / 2, in(-0.05, 0.05)};
   s.start_right = {s.start_left.x() + in(-0.05, 0.05), -width / 2, in(-0.05, 0.05)};
   const int steps = 1 + static_cast<int>(u(rng) * 8.0);
-  const int sequences = 1 + static_cast<int>(u(rng) * 3.0);
   Foot foot = u(rng) < 0.5 ? Foot::left : Foot::right;
   double x = s.start_left.x();
-  int k = 0;
-  for (int q = 0; q < sequences && k < steps; ++q) {
-    Sequence seq;
-    const int here = q + 1 == sequences ? steps - k : std::max(1, steps / sequences);
-    for (int i = 0; i < here && k < steps; ++i, ++k) {
-      x += in(0.0, 0.35);
-      const double y = (foot == Foot::left ? 1.0 : -1.0) * width / 2 + in(-0.02, 0.02);
-      seq.footsteps.push_back(Footstep{foot, Eigen::Vector3d(x, y, in(-0.1, 0.1))});
-      foot = foot == Foot::left ? Foot::right : Foot::left;
-    }
-    s.sequences.push_back(seq);
+  Sequence walk;
+  for (int k = 0; k < steps; ++k) {
+    x += in(0.0, 0.35);
+    const double y = (foot == Foot::left ? 1.0 : -1.0) * width / 2 + in(-0.02, 0.02);
+    walk.footsteps.push_back(Footstep{foot, Eigen::Vector3d(x, y, in(-0.1, 0.1))});
+    foot = foot == Foot::left ? Foot::right : Foot::left;
   }
-  // Only walk sequences are generated here; consecutive walks are one walk of the timeline,
-  // but the format requires alternation, so merge them into one sequence.
-  Sequence all;
-  for (const Sequence& q : s.sequences) all.footsteps.insert(all.footsteps.end(), q.footsteps.begin(), q.footsteps.end());
-  s.sequences = {all};
+  s.sequences = {walk};
   return s;
 }
 
