@@ -2,7 +2,7 @@
 walkrun_add_library(core
   SOURCES core/polynomial.cpp core/dcm_walking.cpp core/scenario.cpp core/foot_trajectory.cpp
           core/timeline.cpp core/segment.cpp core/plan.cpp core/planner.cpp
-          core/quadrature.cpp core/running.cpp
+          core/quadrature.cpp core/running.cpp core/dcm_tracking.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 
 # Input and output formats: scenario YAML, trajectory CSV, plan JSON.
