@@ -19,6 +19,8 @@ WalkingPhase::WalkingPhase(double duration, double b, Polynomial f)
   for (int j = 0; j <= n; ++j, bj *= b_) sigma_ += bj * f_.differentiated(j);
   bj = 1.0;
   for (int j = 0; j <= n; ++j, bj *= -b_) rho_ += bj * sigma_.differentiated(j);
+  sigma_end_ = sigma_(duration_);
+  rho_start_ = rho_(0.0);
 }
 
 WalkingPhase WalkingPhase::linear(double duration, double b) {
@@ -32,7 +34,7 @@ WalkingPhase WalkingPhase::linear(double duration, double b) {
 DcmWeights WalkingPhase::dcm_weights(double t) const {
   // (3.16): ξ(t) = (1 − σ(t) − e^{(t−T)/b}(1 − σ_T)) v_0 + (σ(t) − e^{(t−T)/b} σ_T) v_T + e^{(t−T)/b} ξ_T
   const double sigma_t = sigma_(t);
-  const double sigma_T = sigma_(duration_);
+  const double sigma_T = sigma_end_;
   const double e = std::exp((t - duration_) / b_);
   return {1.0 - sigma_t - e * (1.0 - sigma_T), sigma_t - e * sigma_T, e};
 }
@@ -50,8 +52,8 @@ ComWeights WalkingPhase::com_weights(double t) const {
   // (The extracted thesis text prints "1 + ρ_0" in α_x; the derivation gives 1 − ρ_0. For linear
   //  interpolation ρ_0 = 0 and both agree; tests/dcm_walking_test checks (3.17) numerically.)
   const double rho_t = rho_(t);
-  const double rho_0 = rho_(0.0);
-  const double sigma_T = sigma_(duration_);
+  const double rho_0 = rho_start_;
+  const double sigma_T = sigma_end_;
   const double em = std::exp(-t / b_);
   const double gamma = 0.5 * (std::exp((t - duration_) / b_) - std::exp(-(t + duration_) / b_));
   return {1.0 - em * (1.0 - rho_0) - rho_t - gamma * (1.0 - sigma_T), rho_t - em * rho_0 - gamma * sigma_T, gamma,

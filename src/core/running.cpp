@@ -7,6 +7,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/polynomial.h"
 #include "walkrun/core/quadrature.h"
 
 namespace walkrun {
@@ -28,9 +29,16 @@ Eigen::Matrix<double, 1, N> time_row(double t, int k) {
   return r;
 }
 
-template <int N>
-double poly(const Eigen::Matrix<double, N, 1>& c, double t, int k) {
-  return (time_row<N>(t, k) * c)(0);
+/// κ(t) = (z − z_f)/(z̈ + g): the leg-force line through the CoM with direction (χ̈, z̈ + g) meets the focus
+/// plane z = z_f at χ − κχ̈ ((4.21), the intersection of reference [10]). Unbounded at touchdown and takeoff.
+double focus_ratio(const Vector5d& vertical, double focus_z, double g, double t) {
+  const Eigen::Vector3d z = polynomial_state<5>(vertical, t);
+  return (z(0) - focus_z) / (z(2) + g);
+}
+
+/// f_i = t_χᵀ(T_s) + T_f t_χ̇ᵀ(T_s): maps P_χ,i to the next touchdown (4.18)/(4.28).
+Eigen::Matrix<double, 1, 6> next_touchdown_row(double stance_duration, double flight_duration) {
+  return time_row<6>(stance_duration, 0) + flight_duration * time_row<6>(stance_duration, 1);
 }
 
 void require_finite(const std::string& what, double v) {
@@ -100,9 +108,8 @@ VerticalStance vertical_stance(double z_td, double vz_td, double T, double z_ape
 }
 
 double focus_intersection(const Vector6d& horizontal, const Vector5d& vertical, double focus_z, double g, double t) {
-  // Leg-force line through the CoM with direction (χ̈, z̈ + g) meets z = z_f at χ − κ χ̈, κ = (z − z_f)/(z̈ + g).
-  const double kappa = (poly<5>(vertical, t, 0) - focus_z) / (poly<5>(vertical, t, 2) + g);
-  return poly<6>(horizontal, t, 0) - kappa * poly<6>(horizontal, t, 2);
+  const Eigen::Vector3d x = polynomial_state<6>(horizontal, t);
+  return x(0) - focus_ratio(vertical, focus_z, g, t) * x(2);
 }
 
 HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, double T_f, double focus_z, double g,
@@ -111,7 +118,7 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // (4.17): rows t_χᵀ(0), t_χ̇ᵀ(T), t_χ̈ᵀ(0), t_χ̈ᵀ(T), t_χᵀ(T) + T_f t_χ̇ᵀ(T) (the last is (4.18)).
   Eigen::Matrix<double, 5, 6> B;
   B << time_row<6>(0.0, 0), time_row<6>(T, 1), time_row<6>(0.0, 2), time_row<6>(T, 2),
-      time_row<6>(T, 0) + T_f * time_row<6>(T, 1);
+      next_touchdown_row(T, T_f);
   // In the monomial basis with T ≈ 0.1 s the columns of B differ by T⁵ ≈ 1e-5 and BBᵀ by its square,
   // so (4.19)'s Bᵀ(BBᵀ)⁻¹ loses ~10 digits. Any right inverse gives the same focused P (Ω r = 0 removes the
   // particular solution's nullspace part, (4.23)), so use the minimum-norm one of the balanced system
@@ -140,7 +147,7 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   Eigen::Matrix<double, 4, Eigen::Dynamic> L(4, quadrature_order);
   for (int k = 0; k < quadrature_order; ++k) {
     const double t = q.nodes[static_cast<std::size_t>(k)];
-    const double kappa = (poly<5>(vertical, t, 0) - focus_z) / (poly<5>(vertical, t, 2) + g);
+    const double kappa = focus_ratio(vertical, focus_z, g, t);
     L.col(k) = (m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose());
   }
   m.mean.setZero();
@@ -202,8 +209,8 @@ RunningSequence plan_running_sequence(const RunningSequenceInput& in) {
     const double next_floor = in.feet[static_cast<std::size_t>(std::min(i + 1, n - 1))].z();
     s.apex_target = next_floor + r.apex_height;  // (4.10)
     s.vertical = vertical_stance(z_td, vz_td, r.stance, s.apex_target, g, i + 1);
-    const double z_to = poly<5>(s.vertical.coefficients, r.stance, 0);
-    const double vz_to = poly<5>(s.vertical.coefficients, r.stance, 1);
+    const Eigen::Vector3d takeoff = polynomial_state<5>(s.vertical.coefficients, r.stance);  // (4.14)
+    const double z_to = takeoff(0), vz_to = takeoff(1);
     const double dz_td = touchdown_height_above_floor(z_to, vz_to, next_floor, r.touchdown_height, r.min_apex_drop, g);
     const double z_next = next_floor + dz_td;  // z_TD = z_floor + Δz_TD
     s.flight_duration = time_to_touchdown(z_to, vz_to, z_next, g);  // (4.5)
@@ -226,7 +233,7 @@ RunningSequence plan_running_sequence(const RunningSequenceInput& in) {
     const RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
     const RunningStance& next = seq.stances[static_cast<std::size_t>(i + 1)];
     // (4.28): χ_TD,i+1 = f_i P_i,  f_i = t_χᵀ(T_s) + T_f t_χ̇ᵀ(T_s).
-    const Eigen::Matrix<double, 1, 6> f = time_row<6>(s.stance_duration, 0) + s.flight_duration * time_row<6>(s.stance_duration, 1);
+    const Eigen::Matrix<double, 1, 6> f = next_touchdown_row(s.stance_duration, s.flight_duration);
     const int td_next = 2 * (i + 1);
     triplets.emplace_back(td_next, td_next, 1.0);
     triplets.emplace_back(td_next, 2 * i, -f.dot(s.horizontal.a_p));
@@ -277,8 +284,7 @@ RunningDenseForm running_dense_form(const RunningSequence& seq, const RunningSeq
     d.A.block<6, 1>(6 * i, 2 * i + 1) = s.horizontal.a_v;
     d.E.block<6, 1>(6 * i, i) = s.horizontal.e_foot;
     if (i + 1 < n) {
-      d.S.block<1, 6>(2 * (i + 1), 6 * i) =
-          time_row<6>(s.stance_duration, 0) + s.flight_duration * time_row<6>(s.stance_duration, 1);  // f_i (4.28)
+      d.S.block<1, 6>(2 * (i + 1), 6 * i) = next_touchdown_row(s.stance_duration, s.flight_duration);  // f_i (4.28)
       d.S.block<1, 6>(2 * i + 1, 6 * (i + 1)) = time_row<6>(0.0, 1);                                   // b_{i+1} (4.29)
     }
   }

@@ -12,7 +12,7 @@ SegmentState from_com(const Eigen::Vector3d& x, const Eigen::Vector3d& xd, const
   s.com_velocity = xd;
   s.com_acceleration = xdd;
   s.dcm = x + b * xd;           // (3.1)
-  s.dcm_velocity = xd + b * xdd;
+  s.dcm_velocity = xd + b * xdd;  // time derivative of (3.1)
   s.vrp = x - b * b * xdd;      // (3.6): m ẍ = m/b² (x − v)
   return s;
 }

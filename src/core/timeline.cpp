@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include "walkrun/core/check.h"
+
 namespace walkrun {
 
 namespace {
@@ -29,18 +31,16 @@ Timeline build_timeline(const Scenario& s) {
   tl.left_foot = FootTrack(s.start_left);
   tl.right_foot = FootTrack(s.start_right);
 
-  // All walking sequences of a walk-only plan form one walk from standing to standing.
-  std::vector<Footstep> steps;
-  for (const Sequence& seq : s.sequences) steps.insert(steps.end(), seq.footsteps.begin(), seq.footsteps.end());
-  std::vector<std::size_t> step_sequence;
-  for (std::size_t i = 0; i < s.sequences.size(); ++i)
-    for (std::size_t k = 0; k < s.sequences[i].footsteps.size(); ++k) step_sequence.push_back(i);
+  // Walk and run alternate and the plan starts and ends walking (validate()), so without runs it is one
+  // walk sequence from standing to standing.
+  WALKRUN_CHECK(s.sequences.size() == 1, "a walk-only scenario has exactly one sequence");
+  const std::vector<Footstep>& steps = s.sequences.front().footsteps;
 
   Eigen::Vector3d left = s.start_left, right = s.start_right;
   std::vector<Eigen::Vector3d> ecmp;
   double t = 0.0;
-  auto add_phase = [&](double duration, PhaseKind kind, std::vector<Eigen::Vector3d> support, std::size_t seq) {
-    tl.phases.push_back(TimelinePhase{t, t + duration, Gait::walk, kind, std::move(support), seq});
+  auto add_phase = [&](double duration, PhaseKind kind, std::vector<Eigen::Vector3d> support) {
+    tl.phases.push_back(TimelinePhase{t, t + duration, Gait::walk, kind, std::move(support), 0});
     t += duration;
   };
 
@@ -50,9 +50,8 @@ Timeline build_timeline(const Scenario& s) {
   ecmp.push_back(stand_start);  // standing eCMP between the feet (ch. 6)
   ecmp.push_back(stand_start);  // computed by 5.2.5
   walk.computed_rows.push_back(1);
-  const std::size_t last_seq = s.sequences.size() - 1;
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right}, 0);
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right}, 0);
+  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
+  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
 
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Footstep& f = steps[k];
@@ -64,18 +63,18 @@ Timeline build_timeline(const Scenario& s) {
     // Single support on `support`; the other foot swings to f (Table 6.1), apex clearance above the higher foothold.
     FootTrack& track = f.foot == Foot::left ? tl.left_foot : tl.right_foot;
     track.add_swing(t, f.position, std::max(swing.z(), f.position.z()) + s.swing.height, s.walking.single_support);
-    add_phase(s.walking.single_support, PhaseKind::single_support, {support}, step_sequence[k]);
+    add_phase(s.walking.single_support, PhaseKind::single_support, {support});
     swing = f.position;
     if (k + 1 < steps.size())
-      add_phase(s.walking.double_support, PhaseKind::double_support, {left, right}, step_sequence[k + 1]);
+      add_phase(s.walking.double_support, PhaseKind::double_support, {left, right});
   }
 
   const Eigen::Vector3d stand_end = 0.5 * (left + right);
   ecmp.push_back(stand_end);  // computed by 5.2.5
   walk.computed_rows.push_back(static_cast<Eigen::Index>(ecmp.size()) - 1);
   ecmp.push_back(stand_end);  // standing eCMP between the final feet
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right}, last_seq);
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right}, last_seq);
+  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
+  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
 
   walk.ecmp.resize(static_cast<Eigen::Index>(ecmp.size()), 3);
   for (std::size_t i = 0; i < ecmp.size(); ++i) walk.ecmp.row(static_cast<Eigen::Index>(i)) = ecmp[i].transpose();

@@ -71,6 +71,8 @@ class WalkingPhase {
   double duration_;
   double b_;
   Polynomial f_, sigma_, rho_;
+  double sigma_end_ = 0.0;  ///< σ_T,φ = σ(T), cached: every evaluation needs it
+  double rho_start_ = 0.0;  ///< ρ_0,φ = ρ(0)
 };
 
 /// DCM waypoints by backward recursion (3.27) from the terminal DCM ξ_N.
