@@ -30,7 +30,24 @@ const std::string kRunTail = R"(  - gait: run
       - {foot: right, at: [0.9, -0.1, 0.0]}
   - gait: walk
     footsteps:
-      - {foot: left, at: [1.2, 0.1, 0.0]}
+      - {foot: left, at: [1.3, 0.1, 0.0]}
+      - {foot: right, at: [1.3, -0.1, 0.0]}
+)";
+
+/// A run of one footstep, a walk of one footstep, a run and the final walk.
+const std::string kRunWalkRunTail = R"(  - gait: run
+    footsteps:
+      - {foot: right, at: [0.9, -0.1, 0.0]}
+  - gait: walk
+    footsteps:
+      - {foot: left, at: [1.3, 0.1, 0.0]}
+  - gait: run
+    footsteps:
+      - {foot: right, at: [1.7, -0.1, 0.0]}
+  - gait: walk
+    footsteps:
+      - {foot: left, at: [2.1, 0.1, 0.0]}
+      - {foot: right, at: [2.1, -0.1, 0.0]}
 )";
 
 struct Result {
@@ -94,6 +111,23 @@ BOOST_AUTO_TEST_CASE(valid_scenario_plans) {
   BOOST_TEST(files == 2);
 }
 
+BOOST_AUTO_TEST_CASE(walk_run_walk_plans_with_its_global_system) {
+  for (const std::string& tail : {kRunTail, kRunWalkRunTail}) {
+    const fs::path file = work_dir() / "run.yaml";
+    std::ofstream(file) << kValid + tail;
+    const fs::path out = work_dir() / "out-run";
+    const Result r = plan(file.string() + " --out " + out.string() + " --dt 0.01");
+    BOOST_TEST(r.status == 0, r.err);
+    std::ifstream json(out / "plan.json");
+    std::stringstream ss;
+    ss << json.rdbuf();
+    for (const char* key : {"\"global_system\"", "\"waypoints\"", "\"targets\"", "\"nonzeros\"", "\"solver\": \"klu\"",
+                            "\"rcond\"", "\"phase\": \"flight\"", "\"gait\": \"run\""})
+      BOOST_TEST(ss.str().find(key) != std::string::npos, key);
+    fs::remove_all(out);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(every_rejection_rule_exits_2_and_names_the_field) {
   struct Case {
     const char* name;
@@ -141,7 +175,14 @@ BOOST_AUTO_TEST_CASE(every_rejection_rule_exits_2_and_names_the_field) {
       {"apex_below_touchdown", replace(v, "apex_height: 0.90", "apex_height: 0.80") + kRunTail, "running.apex_height"},
       {"negative_focus_depth", replace(v, "focus_depth: 0.0", "focus_depth: -0.3") + kRunTail, "running.focus_depth"},
       {"missing_running_key", replace(v, ", focus_depth: 0.0", "") + kRunTail, "running.focus_depth"},
-      {"run_not_supported_yet", v + kRunTail, "sequences[1].gait"},
+      {"final_walk_of_one_footstep_after_a_run",
+       v + kRunTail.substr(0, kRunTail.rfind("      - {foot: right")), "sequences[2].footsteps"},
+      {"single_support_not_longer_than_the_stance",
+       replace(v, "single_support: 0.60", "single_support: 0.12") + kRunTail, "walking.single_support"},
+      {"one_footstep_walk_between_runs_too_short",
+       replace(v, "single_support: 0.60", "single_support: 0.24") + kRunWalkRunTail, "walking.single_support"},
+      {"unreachable_apex", replace(replace(v, "apex_height: 0.90", "apex_height: 0.40"), "touchdown_height: 0.86",
+                                   "touchdown_height: 0.30") + kRunTail, "sequences[1] (run): stance 1: expected an apex"},
       {"not_a_mapping", "- 1\n- 2\n", "(document)"},
       {"yaml_syntax", "robot: {mass: [1, 2}\n", "line "},
   };

@@ -80,7 +80,7 @@ BOOST_AUTO_TEST_CASE(vertical_stance_meets_4_9_and_the_apex) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 200; ++trial) {
     const double T = 0.08 + 0.2 * u(rng), z = 0.8 + 0.1 * u(rng), vz = -1.2 * u(rng), za = z + 0.02 + 0.1 * u(rng);
-    const VerticalStance v = vertical_stance(z, vz, T, za, g, 1);
+    const VerticalStance v = vertical_stance(z, vz, -g, T, za, g, 1);
     // (4.9), values O(1): rounding ≪ 1e-10.
     BOOST_TEST(std::abs(poly<5>(v.coefficients, 0, 0) - z) <= 1e-10);
     BOOST_TEST(std::abs(poly<5>(v.coefficients, 0, 1) - vz) <= 1e-10);
@@ -105,13 +105,13 @@ BOOST_AUTO_TEST_CASE(the_other_root_is_the_ballistic_continuation) {
   const double T = 0.12, za = 0.9, z = 0.86, vz = -std::sqrt(2 * g * (za - z));
   const double gamma = std::sqrt(g * (g * T * T - 4 * vz * T + 8 * (za - z)));
   BOOST_TEST(std::abs((2 * vz - g * T + gamma) / (4 * T * T * T)) <= 1e-10);
-  const VerticalStance v = vertical_stance(z, vz, T, za, g, 3);
+  const VerticalStance v = vertical_stance(z, vz, -g, T, za, g, 3);
   BOOST_TEST(v.multiplier < -1.0);  // the chosen root pushes
 }
 
 BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) {
   try {
-    (void)vertical_stance(0.86, -2.0, 0.12, 0.70, g, 4);
+    (void)vertical_stance(0.86, -2.0, -g, 0.12, 0.70, g, 4);
     BOOST_FAIL("accepted an unreachable apex");
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
@@ -120,8 +120,8 @@ BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) 
     const double lowest = 0.86 + (4 * -2.0 * 0.12 - g * 0.12 * 0.12) / 8;
     BOOST_TEST(m.find(format_number(lowest)) != std::string::npos, m);
   }
-  BOOST_CHECK_THROW((void)vertical_stance(0.86, -0.5, 0.0, 0.9, g, 1), std::invalid_argument);
-  BOOST_CHECK_THROW((void)vertical_stance(0.86, std::nan(""), 0.12, 0.9, g, 1), std::invalid_argument);
+  BOOST_CHECK_THROW((void)vertical_stance(0.86, -0.5, -g, 0.0, 0.9, g, 1), std::invalid_argument);
+  BOOST_CHECK_THROW((void)vertical_stance(0.86, std::nan(""), -g, 0.12, 0.9, g, 1), std::invalid_argument);
 }
 
 /// The default run over stepping stones of different heights (floors per stance, (4.10)).
@@ -177,12 +177,13 @@ BOOST_AUTO_TEST_CASE(focusing_matrix_is_psd_converged_and_optimal) {
   for (const RunningStance& s : seq.stances) {
     const HorizontalStanceMap& m = s.horizontal;
     BOOST_TEST((m.variation - m.variation.transpose()).cwiseAbs().maxCoeff() == 0.0);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(m.variation);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(m.variation);
     // PSD up to rounding of a sum of 8 products of O(‖M‖) terms.
     BOOST_TEST(eig.eigenvalues().minCoeff() >= -1e-14 * eig.eigenvalues().maxCoeff());
     // Doubling the Gauss–Legendre order changes M by < 1e-13 relative (the integrand is a degree-10 polynomial).
     const HorizontalStanceMap m16 =
-        horizontal_stance_map(s.vertical.coefficients, s.stance_duration, s.flight_duration, s.floor_z, g, 16);
+        horizontal_stance_map(s.vertical.coefficients, s.stance_duration, s.flight_duration, s.floor_z, g,
+                              StanceMapOptions{.quadrature_order = 16});
     BOOST_TEST((m16.variation - m.variation).norm() <= 1e-13 * m.variation.norm());
     BOOST_TEST((m16.mean - m.mean).norm() <= 1e-13 * m.mean.norm());
     // The focus optimum is a minimum: moving along the nullspace either way raises the variation.

@@ -41,10 +41,13 @@ BOOST_AUTO_TEST_CASE(walk_phases_supports_and_waypoints) {
   // Final standing point between the last two footholds.
   BOOST_TEST((tl.walks[0].ecmp.row(9) - Eigen::RowVector3d(0.625, 0.0, 0.0)).norm() <= 1e-15);
   // Swings: the right foot twice, the left once, each lasting T_SS and starting with its single support.
-  BOOST_TEST(tl.right_foot.swings().size() == 2u);
-  BOOST_TEST(tl.left_foot.swings().size() == 1u);
-  BOOST_TEST(tl.right_foot.swings()[0].t0 == tl.phases[2].t0);
-  BOOST_TEST((tl.right_foot.final_position() - Eigen::Vector3d(0.75, -0.1, 0.0)).norm() == 0.0);
+  const FootTrack right = build_foot_track(tl.phases, Foot::right, s.start_right, s.swing.height);
+  const FootTrack left = build_foot_track(tl.phases, Foot::left, s.start_left, s.swing.height);
+  BOOST_TEST(right.swings().size() == 2u);
+  BOOST_TEST(left.swings().size() == 1u);
+  BOOST_TEST(right.swings()[0].t0 == tl.phases[2].t0);
+  BOOST_TEST(right.swings()[0].spec.duration == s.walking.single_support, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST((right.final_position() - Eigen::Vector3d(0.75, -0.1, 0.0)).norm() == 0.0);
 }
 
 BOOST_AUTO_TEST_CASE(heel_to_toe_waypoints_lie_along_the_step) {
@@ -56,14 +59,109 @@ BOOST_AUTO_TEST_CASE(heel_to_toe_waypoints_lie_along_the_step) {
   BOOST_TEST((tl.walks[0].ecmp.row(5) - Eigen::RowVector3d(0.25 + h, -0.1, 0)).norm() <= 1e-15);
 }
 
-BOOST_AUTO_TEST_CASE(run_sequences_are_not_supported_yet) {
-  Scenario s = three_steps(EcmpPlacement::foot_center);
-  s.sequences.push_back(Sequence{Gait::run, {Footstep{Foot::left, {1.0, 0.1, 0}}}});
+namespace {
+/// walk (2 steps), run (2 steps), walk (2 steps): the smallest shape with both gait changes.
+Scenario walk_run_walk() {
+  Scenario s = three_steps(EcmpPlacement::heel_to_toe);
+  s.running = RunningParams{};
+  s.sequences = {Sequence{Gait::walk, {Footstep{Foot::right, {0.25, -0.1, 0}}, Footstep{Foot::left, {0.5, 0.1, 0}}}},
+                 Sequence{Gait::run, {Footstep{Foot::right, {0.9, -0.1, 0}}, Footstep{Foot::left, {1.3, 0.1, 0}}}},
+                 Sequence{Gait::walk, {Footstep{Foot::right, {1.7, -0.1, 0}}, Footstep{Foot::left, {1.95, 0.1, 0}}}}};
+  return s;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(walk_run_walk_phases_stances_and_focus) {
+  const Scenario s = walk_run_walk();
+  const Timeline tl = build_timeline(s);
+  const double Ts = s.running->stance;
+  BOOST_TEST(tl.walks.size() == 2u);
+  BOOST_TEST(tl.runs.size() == 1u);
+  // Walk 1: supports s_0 = left start, f_1, f_2 (a run follows): 2 + 2·3 = 8 waypoints, 7 phases.
+  BOOST_TEST(tl.walks[0].size() == 8);
+  BOOST_TEST((tl.walks[0].computed_rows == std::vector<Eigen::Index>{1}));
+  BOOST_TEST(!tl.walks[0].ends_standing);
+  // Its last single support (on f_2, the left foot at 0.5) is shortened by T_s (8.1).
+  const TimelinePhase& last_ss = tl.phases[tl.walks[0].first_phase + 6];
+  BOOST_TEST((last_ss.kind == PhaseKind::single_support));
+  BOOST_TEST(last_ss.duration() == s.walking.single_support - Ts, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST((last_ss.support_feet == std::vector<Foot>{Foot::left}));
+  // Run: N = 2 + 2 stances; the walk-to-run stance continues on that foot, the run-to-walk stance is on the
+  // next walk's first footstep.
+  const RunningStances& rs = tl.runs[0];
+  BOOST_TEST(rs.size() == 4u);
+  BOOST_TEST(rs.first_phase == tl.walks[0].first_phase + 7);
+  BOOST_TEST((rs.feet[0] - Eigen::Vector3d(0.5, 0.1, 0)).norm() == 0.0);
+  BOOST_TEST((rs.feet[3] - Eigen::Vector3d(1.7, -0.1, 0)).norm() == 0.0);
+  BOOST_TEST((rs.sides == std::vector<Foot>{Foot::left, Foot::right, Foot::left, Foot::right}));
+  // Stance, flight, stance, flight, stance, flight, stance: 2N − 1 phases, flights zero until planned.
+  for (std::size_t i = 0; i < 7; ++i) {
+    const TimelinePhase& p = tl.phases[rs.first_phase + i];
+    BOOST_TEST((p.kind == (i % 2 == 0 ? PhaseKind::stance : PhaseKind::flight)));
+    BOOST_TEST((p.gait == Gait::run));
+    BOOST_TEST(p.duration() == (i % 2 == 0 ? Ts : 0.0), boost::test_tools::tolerance(1e-14));
+  }
+  // Focus: the transition stances on the adjacent walking eCMP waypoints (heel-to-toe: toe of the last, heel of
+  // the first support), the middle ones focus_depth below the foot.
+  BOOST_TEST((rs.focus[0].transpose() - tl.walks[0].ecmp.bottomRows<1>()).norm() == 0.0);
+  BOOST_TEST((rs.focus[3].transpose() - tl.walks[1].ecmp.topRows<1>()).norm() == 0.0);
+  BOOST_TEST(rs.focus[0].x() > 0.5);   // toe of the left foot: the right swings from 0.25 to 0.9
+  BOOST_TEST(rs.focus[3].x() < 1.7);   // heel of the right foot
+  BOOST_TEST((rs.focus[1] - Eigen::Vector3d(0.9, -0.1, -s.running->focus_depth)).norm() == 0.0);
+  // Walk 2: supports f_1 (shortened by T_s (8.2)) only, then the final standing: 2 + 2 = 4 waypoints.
+  BOOST_TEST(tl.walks[1].size() == 4);
+  BOOST_TEST((tl.walks[1].computed_rows == std::vector<Eigen::Index>{2}));
+  const TimelinePhase& first_ss = tl.phases[tl.walks[1].first_phase];
+  BOOST_TEST(first_ss.duration() == s.walking.single_support - Ts, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(tl.walks[1].first_phase == rs.first_phase + 7);
+  BOOST_TEST(tl.phases.size() == tl.walks[1].first_phase + 3);
+}
+
+BOOST_AUTO_TEST_CASE(flights_shift_later_phases_and_feet_swing_through_them) {
+  const Scenario s = walk_run_walk();
+  Timeline tl = build_timeline(s);
+  const double before = tl.duration();
+  set_flight_durations(tl, 0, {0.1, 0.2, 0.3});
+  BOOST_TEST(tl.duration() == before + 0.6, boost::test_tools::tolerance(1e-14));
+  for (std::size_t i = 1; i < tl.phases.size(); ++i) BOOST_TEST(tl.phases[i].t0 == tl.phases[i - 1].t1);
+  BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1}), std::invalid_argument);
+  BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1, -0.2, 0.3}), std::invalid_argument);
+  // The right foot lifts at the start of walk 1's last single support and lands at stance 2 (after a flight).
+  const FootTrack right = build_foot_track(tl.phases, Foot::right, s.start_right, s.swing.height);
+  const RunningStances& rs = tl.runs[0];
+  const TimelinePhase& last_ss = tl.phases[rs.first_phase - 1];
+  bool found = false;
+  for (const FootTrack::Swing& sw : right.swings())
+    if (sw.t0 == last_ss.t0) {
+      found = true;
+      BOOST_TEST(sw.t0 + sw.spec.duration == tl.phases[rs.first_phase + 2].t0, boost::test_tools::tolerance(1e-14));
+      BOOST_TEST((sw.spec.to - rs.feet[1]).norm() == 0.0);
+    }
+  BOOST_TEST(found);
+  BOOST_TEST((right.final_position() - Eigen::Vector3d(1.7, -0.1, 0)).norm() == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(single_supports_too_short_for_the_gait_changes_are_rejected) {
+  Scenario s = walk_run_walk();
+  s.sequences.insert(s.sequences.begin() + 2,
+                     {Sequence{Gait::walk, {Footstep{Foot::right, {1.7, -0.1, 0}}}},
+                      Sequence{Gait::run, {Footstep{Foot::left, {2.1, 0.1, 0}}, Footstep{Foot::right, {2.5, -0.1, 0}}}}});
+  s.sequences.back().footsteps = {Footstep{Foot::left, {2.9, 0.1, 0}}, Footstep{Foot::right, {3.15, -0.1, 0}}};
+  validate(s);  // T_SS = 0.6 > 2 T_s = 0.24
+  s.walking.single_support = 0.24;
   try {
-    (void)build_timeline(s);
-    BOOST_FAIL("accepted a run sequence");
+    validate(s);
+    BOOST_FAIL("accepted T_SS = 2 T_s for a one-footstep walk between runs");
   } catch (const ScenarioError& e) {
-    BOOST_TEST(e.field() == "sequences[1].gait");
-    BOOST_TEST(std::string(e.what()).find("not supported yet") != std::string::npos);
+    BOOST_TEST(e.field() == "walking.single_support");
+    BOOST_TEST(std::string(e.what()).find("sequences[2]") != std::string::npos, e.what());
+  }
+  s = walk_run_walk();
+  s.sequences.back().footsteps.pop_back();
+  try {
+    validate(s);
+    BOOST_FAIL("accepted a final walk of one footstep after a run");
+  } catch (const ScenarioError& e) {
+    BOOST_TEST(e.field() == "sequences[2].footsteps");
   }
 }

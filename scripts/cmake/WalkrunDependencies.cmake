@@ -15,24 +15,8 @@ find_package(SUNDIALS 6.4 REQUIRED)       # SUNDIALS::cvode, nvecserial, sunmatr
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 
-# SuiteSparse 5.12 ships neither a CMake nor a pkg-config file: find headers and libraries.
-find_path(SUITESPARSE_INCLUDE_DIR NAMES klu.h umfpack.h cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-set(_ss_targets)
-foreach(_lib klu umfpack cholmod amd colamd btf suitesparseconfig)
-  find_library(SUITESPARSE_${_lib}_LIBRARY NAMES ${_lib} REQUIRED)
-  if(NOT TARGET SuiteSparse::${_lib})
-    add_library(SuiteSparse::${_lib} UNKNOWN IMPORTED)
-    set_target_properties(SuiteSparse::${_lib} PROPERTIES
-      IMPORTED_LOCATION ${SUITESPARSE_${_lib}_LIBRARY}
-      INTERFACE_INCLUDE_DIRECTORIES ${SUITESPARSE_INCLUDE_DIR})
-  endif()
-endforeach()
-if(NOT TARGET SuiteSparse::SuiteSparse)
-  add_library(SuiteSparse::SuiteSparse INTERFACE IMPORTED)
-  target_link_libraries(SuiteSparse::SuiteSparse INTERFACE
-    SuiteSparse::klu SuiteSparse::umfpack SuiteSparse::cholmod SuiteSparse::amd
-    SuiteSparse::colamd SuiteSparse::btf SuiteSparse::suitesparseconfig)
-endif()
+# SuiteSparse (KLU, UMFPACK, …): its own module, installed with walkrun since the core links it.
+include(${CMAKE_CURRENT_LIST_DIR}/WalkrunFindSuiteSparse.cmake)
 
 # --- simulation and rendering ---------------------------------------------------------
 find_package(Simbody 3.7 REQUIRED)        # ${Simbody_LIBRARIES}, header Simbody.h

@@ -34,5 +34,6 @@ function(walkrun_install_package)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/walkrunConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/walkrunConfig.cmake ${PROJECT_BINARY_DIR}/walkrunConfigVersion.cmake
+                ${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindSuiteSparse.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/walkrun)
 endfunction()

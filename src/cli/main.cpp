@@ -36,19 +36,24 @@ int run_plan(const std::string& scenario_file, const std::filesystem::path& out_
   if (!(std::isfinite(dt) && dt >= 1e-6 && dt <= 10.0))
     throw BadInput{fmt::format("--dt: expected a time step in [1e-06, 10] s (got {})", dt)};
   const walkrun::Scenario scenario = load(scenario_file);
-  walkrun::Plan plan = [&] {
+  // A valid scenario may still be unplannable (an unreachable apex, a pulling leg force): the planner's
+  // std::invalid_argument names the sequence and stance, and it is bad input too.
+  const walkrun::PlanStages stages = [&] {
     try {
-      return walkrun::make_plan(scenario);
-    } catch (const walkrun::ScenarioError& e) {
+      return walkrun::plan_stages(scenario);
+    } catch (const std::invalid_argument& e) {
       throw BadInput{scenario_file + ": " + e.what()};
     }
   }();
+  const walkrun::Plan plan = walkrun::build_plan(stages);
+  nlohmann::json json = walkrun::plan_json(plan);
+  json["global_system"] = walkrun::global_system_json(stages.system, stages.solution);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error(out_dir.string() + ": cannot create directory (" + ec.message() + ")");
   walkrun::write_files_atomically({
       {out_dir / "trajectory.csv", [&](std::ostream& o) { walkrun::write_trajectory_csv(plan, dt, o); }},
-      {out_dir / "plan.json", [&](std::ostream& o) { o << walkrun::plan_json(plan).dump(2) << '\n'; }},
+      {out_dir / "plan.json", [&](std::ostream& o) { o << json.dump(2) << '\n'; }},
   });
   std::cout << "walkrun plan: " << plan.phases().size() << " phases, " << plan.duration() << " s -> "
             << (out_dir / "trajectory.csv").string() << ", " << (out_dir / "plan.json").string() << '\n';

@@ -4,41 +4,66 @@
 #include <vector>
 
 #include "walkrun/core/check.h"
-#include "walkrun/core/timeline.h"
 
 namespace walkrun {
 
-Plan make_plan(const Scenario& scenario) {
+PlanStages plan_stages(const Scenario& scenario, const PlannerOptions& options) {
   validate(scenario);
-  Timeline tl = build_timeline(scenario);
-
-  PlanConstants c;
+  PlanStages st;
+  PlanConstants& c = st.constants;
   c.mass = scenario.robot.mass;
   c.gravity = scenario.robot.gravity;
   c.vrp_height = scenario.walking.vrp_height;
   c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
+  st.timeline = build_timeline(scenario);
+  st.vertical = plan_vertical(st.timeline, c, scenario.running ? &*scenario.running : nullptr);
+  for (std::size_t r = 0; r < st.timeline.runs.size(); ++r)
+    set_flight_durations(st.timeline, r, st.vertical.runs[r].flights);
+  st.system = assemble_global_system(st.timeline, st.vertical, c);
+  st.solution = solve_global_system(st.system, options.solver);
+  return st;
+}
 
+Plan build_plan(const PlanStages& st) {
+  const Timeline& tl = st.timeline;
+  const GlobalLayout& L = st.system.layout;
+  const GlobalSolution& sol = st.solution;
+  const PlanConstants& c = st.constants;
   std::vector<Segment> segments;
   segments.reserve(tl.phases.size());
-  for (const WalkingWaypoints& walk : tl.walks) {
-    const Eigen::Index n = walk.ecmp.rows();
-    std::vector<WalkingPhase> phases;
-    phases.reserve(static_cast<std::size_t>(n - 1));
-    for (Eigen::Index p = 0; p + 1 < n; ++p)
-      phases.push_back(WalkingPhase::linear(tl.phases[walk.first_phase + static_cast<std::size_t>(p)].duration(), c.b));
-
-    WaypointMatrix vrp = walk.ecmp;
-    vrp.col(2).array() += c.vrp_height;  // (3.8)
-    WALKRUN_CHECK(walk.computed_rows.size() == 2, "a standing-to-standing walk has two computed waypoints");
-    vrp = solve_rest_waypoints(phases, vrp, walk.computed_rows[0], walk.computed_rows[1]);  // (5.48)–(5.53)
-    const WaypointMatrix dcm = dcm_waypoints(phases, vrp, vrp.row(n - 1));  // (3.25)/(3.27)
-    const WaypointMatrix com = com_waypoints(phases, vrp, dcm, vrp.row(0));  // (3.30)/(3.33)
-    for (Eigen::Index p = 0; p + 1 < n; ++p)
-      segments.emplace_back(WalkingSegment{phases[static_cast<std::size_t>(p)], vrp.row(p), vrp.row(p + 1),
-                                           dcm.row(p + 1), com.row(p)});
+  auto point = [](const Eigen::RowVector2d& xy, double z) { return Eigen::RowVector3d(xy.x(), xy.y(), z); };
+  for (std::size_t j = 0; j < tl.walks.size(); ++j) {
+    const GlobalLayout::Walk& w = L.walks[j];
+    const WalkVertical& v = st.vertical.walks[j];
+    const std::vector<WalkingPhase> phases = walking_phases(tl, tl.walks[j], c.b);
+    // (5.54)/(5.55): each transition phase from its VRP, end DCM and start CoM waypoints.
+    for (Eigen::Index k = 0; k + 1 < w.size; ++k)
+      segments.emplace_back(WalkingSegment{phases[static_cast<std::size_t>(k)],
+                                           point(sol.targets.row(w.vrp(k)), v.vrp(k)),
+                                           point(sol.targets.row(w.vrp(k + 1)), v.vrp(k + 1)),
+                                           point(sol.waypoints.row(w.dcm(k + 1)), v.dcm(k + 1)),
+                                           point(sol.waypoints.row(w.com(k)), v.com(k))});
+    if (j < tl.runs.size()) {
+      const RunVertical& rv = st.vertical.runs[j];
+      const double Ts = tl.phases[tl.runs[j].first_phase].duration();
+      for (std::size_t i = 0; i < tl.runs[j].size(); ++i) {
+        const Eigen::Matrix<double, 6, 2> P = stance_coefficients(st.system, sol, j, i);  // (5.56)
+        const StanceSegment stance{P.col(0), P.col(1), rv.stances[i].coefficients};
+        segments.emplace_back(stance);
+        if (i + 1 < tl.runs[j].size()) {
+          const SegmentState to = evaluate_segment(stance, c, Ts);
+          segments.emplace_back(FlightSegment{to.com, to.com_velocity});  // (4.2)/(4.3)
+        }
+      }
+    }
   }
   WALKRUN_CHECK(segments.size() == tl.phases.size(), "one segment per phase");
-  return Plan(c, std::move(tl.phases), std::move(segments), std::move(tl.left_foot), std::move(tl.right_foot));
+  return Plan(c, tl.phases, std::move(segments), build_foot_track(tl.phases, Foot::left, tl.start_left, tl.swing_height),
+              build_foot_track(tl.phases, Foot::right, tl.start_right, tl.swing_height));
+}
+
+Plan make_plan(const Scenario& scenario, const PlannerOptions& options) {
+  return build_plan(plan_stages(scenario, options));
 }
 
 }  // namespace walkrun

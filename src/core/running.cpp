@@ -17,18 +17,6 @@ namespace {
 std::string num(double v) { return format_number(v); }
 std::string stance_name(int i) { return "stance " + std::to_string(i); }
 
-/// Time-mapping rows of (4.8)/(4.16): d^k/dt^k [1 t … t^{n−1}].
-template <int N>
-Eigen::Matrix<double, 1, N> time_row(double t, int k) {
-  Eigen::Matrix<double, 1, N> r = Eigen::Matrix<double, 1, N>::Zero();
-  for (int j = k; j < N; ++j) {
-    double falling = 1.0;
-    for (int i = 0; i < k; ++i) falling *= j - i;
-    r(j) = falling * std::pow(t, j - k);
-  }
-  return r;
-}
-
 /// κ(t) = (z − z_f)/(z̈ + g): the leg-force line through the CoM with direction (χ̈, z̈ + g) meets the focus
 /// plane z = z_f at χ − κχ̈ ((4.21), the intersection of reference [10]). Unbounded at touchdown and takeoff.
 double focus_ratio(const Vector5d& vertical, double focus_z, double g, double t) {
@@ -70,40 +58,107 @@ BallisticState ballistic_state(const Eigen::Vector3d& x, const Eigen::Vector3d& 
   return {x + v * t + g * (0.5 * t * t), v + g * t};  // (4.2)/(4.3)
 }
 
-VerticalStance vertical_stance(double z_td, double vz_td, double T, double z_apex, double g, int stance) {
+FlightToTouchdown flight_to_touchdown(const Vector5d& p, double T, double next_floor, const RunningParams& r,
+                                      double g) {
+  const Eigen::Vector3d takeoff = polynomial_state<5>(p, T);  // (4.14)
+  const double z_to = takeoff(0), vz_to = takeoff(1);
+  FlightToTouchdown f;
+  f.touchdown_height =
+      next_floor + touchdown_height_above_floor(z_to, vz_to, next_floor, r.touchdown_height, r.min_apex_drop, g);
+  f.duration = time_to_touchdown(z_to, vz_to, f.touchdown_height, g);  // (4.5)
+  f.touchdown_vz = vz_to - g * f.duration;                            // (4.6)
+  return f;
+}
+
+double min_vertical_force_per_mass(const Vector5d& p, double T, double g) {
+  // z̈(t) = 2p₂ + 6p₃t + 12p₄t² is quadratic: its minimum on [0, T] is at an end or at the vertex.
+  auto acc = [&](double t) { return polynomial_state<5>(p, t)(2); };
+  double lowest = std::min(acc(0.0), acc(T));
+  if (p(4) > 0.0) {
+    const double vertex = -6.0 * p(3) / (24.0 * p(4));
+    if (vertex > 0.0 && vertex < T) lowest = std::min(lowest, acc(vertex));
+  }
+  return lowest + g;
+}
+
+namespace {
+
+/// Rejects a stance whose vertical leg force m(z̈ + g) would pull (the foot cannot pull on the floor).
+/// The tolerance 1e-9 m/s² absorbs the rounding of z̈ + g at an end where it vanishes by construction.
+void require_pushing(const Vector5d& p, double T, double g, const std::string& who) {
+  const double lowest = min_vertical_force_per_mass(p, T, g);
+  if (lowest < -1e-9)
+    throw std::invalid_argument(who + ": expected a pushing vertical leg force (z̈ + g ≥ 0) throughout the stance, got " +
+                                num(lowest) + " m/s² at its minimum");
+}
+
+}  // namespace
+
+VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T, double z_apex, double g, int stance) {
   const std::string who = stance_name(stance);
   if (!(std::isfinite(T) && T > 0.0))
     throw std::invalid_argument(who + ": expected a positive finite stance duration T_s, got " + num(T));
   require_finite(who + " touchdown height", z_td);
   require_finite(who + " touchdown vertical velocity", vz_td);
+  require_finite(who + " touchdown vertical acceleration", az_td);
   require_finite(who + " apex target", z_apex);
-  // (4.9): b_z = [z_TD ż_TD −g −g]ᵀ = B_z p_z with rows t_zᵀ(0), t_żᵀ(0), t_z̈ᵀ(0), t_z̈ᵀ(T).
+  // (4.9)/Table 5.2: b_z = [z_TD ż_TD z̈_TD −g]ᵀ = B_z p_z with rows t_zᵀ(0), t_żᵀ(0), t_z̈ᵀ(0), t_z̈ᵀ(T).
   Eigen::Matrix<double, 4, 5> B;
   B << time_row<5>(0.0, 0), time_row<5>(0.0, 1), time_row<5>(0.0, 2), time_row<5>(T, 2);
-  const Eigen::Vector4d b(z_td, vz_td, -g, -g);
+  const Eigen::Vector4d b(z_td, vz_td, az_td, -g);
   VerticalStance out;
-  // (4.12): minimum-norm particular solution p_z,0 = B_zᵀ (B_z B_zᵀ)⁻¹ b_z (= [z_TD ż_TD −g/2 0 0]ᵀ).
+  // (4.12): minimum-norm particular solution p_z,0 = B_zᵀ (B_z B_zᵀ)⁻¹ b_z
+  //   = [z_TD, ż_TD, z̈_TD/2, −(z̈_TD + g)/(6T(1 + 4T²)), −(z̈_TD + g)/(3(1 + 4T²))]ᵀ (sympy, docs/math.md).
   out.particular = B.transpose() * (B * B.transpose()).ldlt().solve(b);
   // (4.13): r_z = [−B_square⁻¹ b_final; 1] (= [0 0 0 −2T 1]ᵀ: z̈_r = 12t(t − T) vanishes at both ends).
   out.nullspace.head<4>() = -B.leftCols<4>().partialPivLu().solve(B.col(4));
   out.nullspace(4) = 1.0;
-  // (4.15): the apex condition z_TO + ż_TO²/(2g) = z_apex,des (4.11) is quadratic in p̃; the root
-  //   p̃ = (2ż_TD − gT − Γ)/(4T³),  Γ = √(g(gT² − 4ż_TD T + 8(z_apex − z_TD)))
-  // is exact for the minimum-norm p_z,0. The other root (+Γ) is, on level ground, the force-free ballistic
-  // continuation; −Γ is the one with a pushing vertical leg force z̈ + g = −12 p̃ t(T − t) > 0.
-  const double radicand = g * (g * T * T - 4.0 * vz_td * T + 8.0 * (z_apex - z_td));
+  // (5.13): the apex condition z_TO + ż_TO²/(2g) = z_apex,des (4.11) is quadratic in p̃; with the minimum-norm
+  // p_z,0 its valid root is
+  //   p̃ = [6(1+4T²)ż_TD + (3T+16T³)z̈_TD + 4T³g − 3g(1+4T²)Γ] / (12(4T⁵+T³)),
+  //   Γ = √((24 z_apex − 24 z_TD − 12T ż_TD − 2T² z̈_TD + T² g)/(3g)).
+  // (The (1+4T²) factors come from the minimum-norm particular solution, hence the non-homogeneous units.)
+  // For z̈_TD = −g it is (4.15): p̃ = (2ż_TD − gT − gΓ)/(4T³) with gΓ = √(g(gT² − 4ż_TD T + 8(z_apex − z_TD))).
+  // The other root (+Γ) is, on level ground, the force-free ballistic continuation.
+  const double radicand = (24.0 * z_apex - 24.0 * z_td - 12.0 * T * vz_td - 2.0 * T * T * az_td + T * T * g) / (3.0 * g);
   if (!(radicand >= 0.0)) {
-    const double lowest = z_td + (4.0 * vz_td * T - g * T * T) / 8.0;  // radicand = 0
+    const double lowest = z_td + (12.0 * T * vz_td + 2.0 * T * T * az_td - T * T * g) / 24.0;  // radicand = 0
     throw std::invalid_argument(who + ": expected an apex target of at least " + num(lowest) +
                                 " m (the lowest apex reachable from touchdown at " + num(z_td) + " m with " +
                                 num(vz_td) + " m/s in " + num(T) + " s), got " + num(z_apex) + " m");
   }
   const double gamma = std::sqrt(radicand);
-  out.multiplier = (2.0 * vz_td - g * T - gamma) / (4.0 * T * T * T);
-  if (!(out.multiplier < 0.0))
-    throw std::invalid_argument(who + ": expected an apex target that needs a pushing vertical leg force, got " +
-                                num(z_apex) + " m (touchdown at " + num(z_td) + " m, " + num(vz_td) + " m/s)");
+  const double c = 1.0 + 4.0 * T * T, T3 = T * T * T;
+  out.multiplier = (6.0 * c * vz_td + (3.0 * T + 16.0 * T3) * az_td + 4.0 * T3 * g - 3.0 * g * c * gamma) /
+                   (12.0 * (4.0 * T3 * T * T + T3));
   out.coefficients = out.particular + out.nullspace * out.multiplier;  // (4.12)
+  require_pushing(out.coefficients, T, g, who);
+  return out;
+}
+
+Eigen::Matrix<double, 5, 5> run_to_walk_rows(double T, double b) {
+  Eigen::Matrix<double, 5, 5> B;
+  B << time_row<5>(0.0, 0), time_row<5>(0.0, 1), time_row<5>(0.0, 2),
+      time_row<5>(T, 0) - b * b * time_row<5>(T, 2),  // (5.6): VRP v_z = z − b²z̈
+      time_row<5>(T, 0) + b * time_row<5>(T, 1);      // (5.3): DCM ξ_z = z + bż
+  return B;
+}
+
+VerticalStance vertical_stance_to_walk(double z_td, double vz_td, double T, double vrp_z, double dcm_z, double b,
+                                       double g, int stance) {
+  const std::string who = stance_name(stance);
+  if (!(std::isfinite(T) && T > 0.0))
+    throw std::invalid_argument(who + ": expected a positive finite stance duration T_s, got " + num(T));
+  require_finite(who + " touchdown height", z_td);
+  require_finite(who + " touchdown vertical velocity", vz_td);
+  Vector5d rhs;
+  rhs << z_td, vz_td, -g, vrp_z, dcm_z;  // b_z,N of Table 5.2
+  VerticalStance out;
+  out.coefficients = run_to_walk_rows(T, b).partialPivLu().solve(rhs);  // (5.14)
+  out.particular = out.coefficients;
+  out.nullspace.setZero();
+  out.multiplier = 0.0;
+  require_pushing(out.coefficients, T, g, who);
   return out;
 }
 
@@ -113,9 +168,12 @@ double focus_intersection(const Vector6d& horizontal, const Vector5d& vertical, 
 }
 
 HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, double T_f, double focus_z, double g,
-                                          int quadrature_order) {
+                                          const StanceMapOptions& options) {
   WALKRUN_CHECK(T > 0.0 && T_f >= 0.0, "stance and flight durations");
-  // (4.17): rows t_χᵀ(0), t_χ̇ᵀ(T), t_χ̈ᵀ(0), t_χ̈ᵀ(T), t_χᵀ(T) + T_f t_χ̇ᵀ(T) (the last is (4.18)).
+  const int order = options.quadrature_order;
+  WALKRUN_CHECK(order >= 6, "at least 6 quadrature nodes");
+  // (4.17): rows t_χᵀ(0), t_χ̇ᵀ(T), t_χ̈ᵀ(0), t_χ̈ᵀ(T), t_χᵀ(T) + T_f t_χ̇ᵀ(T) (the last is (4.18); with T_f = 0 it
+  // is l_N of (5.16)).
   Eigen::Matrix<double, 5, 6> B;
   B << time_row<6>(0.0, 0), time_row<6>(T, 1), time_row<6>(0.0, 2), time_row<6>(T, 2),
       next_touchdown_row(T, T_f);
@@ -136,44 +194,58 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   rq(5) = 1.0;
   m.nullspace = d.cwiseInverse().asDiagonal() * rq;
   m.nullspace /= m.nullspace(5);
-  m.basis << B_pinv.col(0), B_pinv.col(1), B_pinv.col(4), m.nullspace;
+  // W = [μ ν π r α_TD α_TO]; an acceleration column is zero unless that end acceleration is a variable (5.24).
+  m.basis.setZero();
+  m.basis.col(0) = B_pinv.col(0);
+  m.basis.col(1) = B_pinv.col(1);
+  m.basis.col(2) = B_pinv.col(4);
+  m.basis.col(3) = m.nullspace;
+  if (options.free_touchdown_acceleration) m.basis.col(4) = B_pinv.col(2);
+  if (options.free_takeoff_acceleration) m.basis.col(5) = B_pinv.col(3);
   // (4.21): M = 1/T ∫ (l − l̄)(l − l̄)ᵀ dt with χ_int(t) = l(t)ᵀP, l = t_χ − κ t_χ̈.
-  // On the full coefficient space M diverges: z̈ + g = −12p̃ t(T − t) vanishes at both ends, so κ ~ 1/t.
-  // Every admissible P lies in span W, W = [μ ν π r] (B W = [e1 e2 e5 0]: zero end accelerations), where
-  // χ̈ = t(T − t)(α + βt) cancels the pole: lᵀW is a polynomial of degree ≤ 5 and the integrand of degree
-  // ≤ 10, integrated exactly by ≥ 6 Gauss–Legendre nodes (which avoid the 0/0 ends). The default 8 nodes
-  // are checked against 16 in tests/running_test.cpp (relative change < 1e-13).
-  const GaussLegendre q = gauss_legendre(quadrature_order, 0.0, T);
-  Eigen::Matrix<double, 4, Eigen::Dynamic> L(4, quadrature_order);
-  for (int k = 0; k < quadrature_order; ++k) {
+  // On the full coefficient space M diverges: after a flight z̈ + g vanishes at touchdown, before one at takeoff,
+  // so κ ~ 1/t there. Every admissible P lies in span W, whose members have χ̈ = 0 at each such end (B W has zero
+  // rows 3/4 there), which cancels the pole: the integrand is bounded. With both ends ballistic it is a polynomial
+  // of degree ≤ 10 (exact with ≥ 6 Gauss–Legendre nodes, which avoid the 0/0 ends); at a walking end z̈ + g ≠ 0
+  // and it is a smooth rational function (16 nodes, checked against 32 in tests/running_test.cpp).
+  const GaussLegendre q = gauss_legendre(order, 0.0, T);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> L(6, order);
+  for (int k = 0; k < order; ++k) {
     const double t = q.nodes[static_cast<std::size_t>(k)];
     const double kappa = focus_ratio(vertical, focus_z, g, t);
-    L.col(k) = (m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose());
+    L.col(k) = m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose();
   }
   m.mean.setZero();
-  for (int k = 0; k < quadrature_order; ++k) m.mean += q.weights[static_cast<std::size_t>(k)] / T * L.col(k);
+  for (int k = 0; k < order; ++k) m.mean += q.weights[static_cast<std::size_t>(k)] / T * L.col(k);
   m.variation.setZero();
-  for (int k = 0; k < quadrature_order; ++k) {
-    const Eigen::Vector4d d = L.col(k) - m.mean;
-    m.variation += q.weights[static_cast<std::size_t>(k)] / T * d * d.transpose();
+  for (int k = 0; k < order; ++k) {
+    const Vector6d dl = L.col(k) - m.mean;
+    m.variation += q.weights[static_cast<std::size_t>(k)] / T * dl * dl.transpose();
   }
   m.variation = 0.5 * (m.variation + m.variation.transpose()).eval();
   const double rMr = m.variation(3, 3);
   WALKRUN_CHECK(rMr > 0.0, "the nullspace direction must change the focus intersection");
-  // (4.22)/(4.23): Ω = I − r rᵀM/(rᵀMr); in W coordinates Ω e_j = e_j − e_4 M_{4j}/M_{44}.
+  // (4.22)/(4.23): Ω = I − r rᵀM/(rᵀMr); in W coordinates Ω e_j = e_j − e_r M_rj/M_rr.
   auto omega = [&](int j) {
-    Eigen::Vector4d e = Eigen::Vector4d::Unit(j);
+    Vector6d e = Vector6d::Unit(j);
     e(3) -= m.variation(3, j) / rMr;
     return e;
   };
-  const Eigen::Vector4d w_mu = omega(0), w_nu = omega(1), w_pi = omega(2);
-  // (4.24): choose χ_TD,i+1 so that the mean intersection l̄ᵀP equals the foot: e⊕ = Ωπ/(l̄ᵀΩπ).
+  // (4.24)/(5.24): choose χ_TD,i+1 (the π coordinate) so that the mean intersection l̄ᵀP equals the foot:
+  // e⊕ = Ωπ/(l̄ᵀΩπ); every other variable c maps by Q e_c = (I − e⊕ l̄ᵀ) Ω e_c (5.24)/(5.25).
+  const Vector6d w_pi = omega(2);
   const double mean_pi = m.mean.dot(w_pi);
   WALKRUN_CHECK(std::abs(mean_pi) > 1e-12, "the next touchdown must move the mean intersection");
-  const Eigen::Vector4d e_foot = w_pi / mean_pi;
+  const Vector6d e_foot = w_pi / mean_pi;
+  auto column = [&](int j) -> Vector6d {
+    const Vector6d w = omega(j);
+    return m.basis * (w - e_foot * m.mean.dot(w));
+  };
   m.e_foot = m.basis * e_foot;
-  m.a_p = m.basis * (w_mu - e_foot * m.mean.dot(w_mu));
-  m.a_v = m.basis * (w_nu - e_foot * m.mean.dot(w_nu));
+  m.a_p = column(0);
+  m.a_v = column(1);
+  m.a_atd = options.free_touchdown_acceleration ? column(4) : Vector6d::Zero();
+  m.a_ato = options.free_takeoff_acceleration ? column(5) : Vector6d::Zero();
   return m;
 }
 
@@ -208,14 +280,11 @@ RunningSequence plan_running_sequence(const RunningSequenceInput& in) {
     s.floor_z = in.feet[static_cast<std::size_t>(i)].z();
     const double next_floor = in.feet[static_cast<std::size_t>(std::min(i + 1, n - 1))].z();
     s.apex_target = next_floor + r.apex_height;  // (4.10)
-    s.vertical = vertical_stance(z_td, vz_td, r.stance, s.apex_target, g, i + 1);
-    const Eigen::Vector3d takeoff = polynomial_state<5>(s.vertical.coefficients, r.stance);  // (4.14)
-    const double z_to = takeoff(0), vz_to = takeoff(1);
-    const double dz_td = touchdown_height_above_floor(z_to, vz_to, next_floor, r.touchdown_height, r.min_apex_drop, g);
-    const double z_next = next_floor + dz_td;  // z_TD = z_floor + Δz_TD
-    s.flight_duration = time_to_touchdown(z_to, vz_to, z_next, g);  // (4.5)
-    vz_td = vz_to - g * s.flight_duration;                          // (4.6)
-    z_td = z_next;
+    s.vertical = vertical_stance(z_td, vz_td, -g, r.stance, s.apex_target, g, i + 1);
+    const FlightToTouchdown f = flight_to_touchdown(s.vertical.coefficients, r.stance, next_floor, r, g);
+    s.flight_duration = f.duration;
+    vz_td = f.touchdown_vz;
+    z_td = f.touchdown_height;
     t0 += r.stance + s.flight_duration;
   }
   // Horizontal maps (4.24), then the sparse system (4.31): ω = [χ_TD,1; χ̇_TO,1; …; χ_TD,N; χ̇_TO,N].
@@ -308,11 +377,12 @@ Plan running_plan(const RunningSequence& seq, const RunningSequenceInput& in, co
     const RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
     const Eigen::Vector3d& foot = in.feet[static_cast<std::size_t>(i)];
     StanceSegment st{s.coefficients.col(0), s.coefficients.col(1), s.vertical.coefficients};
-    phases.push_back(TimelinePhase{s.t0, s.t0 + s.stance_duration, Gait::run, PhaseKind::stance, {foot}, 0});
+    const Foot side = i % 2 == 0 ? in.first_foot : second;
+    phases.push_back(TimelinePhase{s.t0, s.t0 + s.stance_duration, Gait::run, PhaseKind::stance, {foot}, {side}, 0});
     const SegmentState to = evaluate_segment(st, c, s.stance_duration);
     segments.emplace_back(st);
     phases.push_back(TimelinePhase{s.t0 + s.stance_duration, s.t0 + s.stance_duration + s.flight_duration, Gait::run,
-                                   PhaseKind::flight, {}, 0});
+                                   PhaseKind::flight, {}, {}, 0});
     segments.emplace_back(FlightSegment{to.com, to.com_velocity});
     // The foot of stance i + 2 (same foot) swings from this takeoff to that touchdown.
     if (i + 2 < n) {

@@ -135,6 +135,27 @@ void validate(const Scenario& s) {
                           "expected at least touchdown_height + min_apex_drop = " +
                               format_number(r.touchdown_height + r.min_apex_drop),
                           format_number(r.apex_height));
+    // Gait changes shorten the adjacent walking single supports by T_s (8.1)/(8.2).
+    for (std::size_t i = 0; i < s.sequences.size(); ++i) {
+      const Sequence& seq = s.sequences[i];
+      if (seq.gait != Gait::walk) continue;
+      const std::string path = "sequences[" + std::to_string(i) + "]";
+      const bool after_run = i > 0, before_run = i + 1 < s.sequences.size();
+      if (after_run && !before_run && seq.footsteps.size() < 2)
+        throw ScenarioError(path + ".footsteps",
+                            "expected at least 2 footsteps in the final walk after a run (the run-to-walk stance "
+                            "lands on the first, the other foot on the second)",
+                            std::to_string(seq.footsteps.size()));
+      const int shortenings = after_run && before_run && seq.footsteps.size() == 1 ? 2 : (after_run || before_run ? 1 : 0);
+      if (shortenings > 0 && !(s.walking.single_support > shortenings * r.stance))
+        throw ScenarioError("walking.single_support",
+                            "expected more than " + std::string(shortenings == 2 ? "2·" : "") +
+                                "running.stance = " + format_number(shortenings * r.stance) + " s, since " + path +
+                                (shortenings == 2 ? " (one footstep between two runs) shortens its single support by "
+                                                    "T_s twice (8.1)/(8.2)"
+                                                  : " shortens a single support by T_s at its gait change (8.1)/(8.2)"),
+                            format_number(s.walking.single_support));
+    }
   }
 }
 

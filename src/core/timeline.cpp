@@ -1,6 +1,8 @@
 #include "walkrun/core/timeline.h"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "walkrun/core/check.h"
@@ -9,8 +11,31 @@ namespace walkrun {
 
 namespace {
 
-/// The two walking eCMP waypoints on support foot `centre` (ch. 6): both at the centre, or
-/// heel-to-toe along the step direction `step` (horizontal; zero when stepping in place).
+Foot other(Foot f) { return f == Foot::left ? Foot::right : Foot::left; }
+
+/// The footsteps of all sequences as one stream of landings (feet alternate across the whole plan).
+struct Stream {
+  std::vector<Footstep> steps;
+  Eigen::Vector3d start_left, start_right;
+
+  /// Where stream[i]'s foot stood before it lands there: its previous landing, or its start position.
+  [[nodiscard]] Eigen::Vector3d origin(long i) const {
+    if (i >= 2) return steps[static_cast<std::size_t>(i - 2)].position;
+    const Foot f = steps[static_cast<std::size_t>(i)].foot;
+    return f == Foot::left ? start_left : start_right;
+  }
+  /// The support foothold of stream index i; i = −1 is s_0, the start foot that does not step first.
+  [[nodiscard]] Eigen::Vector3d at(long i) const {
+    if (i >= 0) return steps[static_cast<std::size_t>(i)].position;
+    return steps.front().foot == Foot::left ? start_right : start_left;
+  }
+  [[nodiscard]] Foot side(long i) const {
+    return i >= 0 ? steps[static_cast<std::size_t>(i)].foot : other(steps.front().foot);
+  }
+};
+
+/// The two walking eCMP waypoints on a support foot (ch. 6): both at the centre, or heel-to-toe along the
+/// swing foot's step `step` (horizontal; zero when stepping in place).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> support_waypoints(const Scenario& s, const Eigen::Vector3d& centre,
                                                               Eigen::Vector3d step) {
   if (s.walking.ecmp == EcmpPlacement::foot_center) return {centre, centre};
@@ -20,66 +45,176 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> support_waypoints(const Scenario& s,
   return {centre - s.walking.heel_to_toe * dir, centre + s.walking.heel_to_toe * dir};
 }
 
+class Builder {
+ public:
+  Builder(const Scenario& s, Timeline& tl) : s_(s), tl_(tl) {
+    stream_.start_left = s.start_left;
+    stream_.start_right = s.start_right;
+    for (const Sequence& q : s.sequences) {
+      first_.push_back(static_cast<long>(stream_.steps.size()));
+      stream_.steps.insert(stream_.steps.end(), q.footsteps.begin(), q.footsteps.end());
+    }
+    left_ = s.start_left;
+    right_ = s.start_right;
+  }
+
+  void walk(std::size_t j) {
+    const long a = first_[j], n = static_cast<long>(s_.sequences[j].footsteps.size());
+    WalkingWaypoints w;
+    w.sequence = j;
+    w.first_phase = tl_.phases.size();
+    w.starts_standing = j == 0;
+    w.ends_standing = j + 1 == s_.sequences.size();
+    const double t_s = s_.running ? s_.running->stance : 0.0;
+    std::vector<Eigen::Vector3d> ecmp;
+    if (w.starts_standing) {
+      const Eigen::Vector3d stand = 0.5 * (left_ + right_);
+      ecmp.push_back(stand);  // standing eCMP between the feet (ch. 6)
+      ecmp.push_back(stand);  // computed by 5.2.5
+      w.computed_rows.push_back(1);
+      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+    }
+    const long first = w.starts_standing ? a - 1 : a;
+    const long last = w.ends_standing ? a + n - 2 : a + n - 1;
+    WALKRUN_CHECK(last >= first, "a walk has at least one support foot (validate())");
+    for (long k = first; k <= last; ++k) {
+      const Eigen::Vector3d support = stream_.at(k);
+      const Foot side = stream_.side(k);
+      const auto [heel, toe] = support_waypoints(s_, support, stream_.at(k + 1) - stream_.origin(k + 1));
+      ecmp.push_back(heel);
+      ecmp.push_back(toe);
+      double ss = s_.walking.single_support;
+      if (k == first && !w.starts_standing) ss -= t_s;  // (8.2): the run-to-walk stance took T_s of it
+      if (k == last && !w.ends_standing) ss -= t_s;     // (8.1): the walk-to-run stance takes T_s of it
+      WALKRUN_CHECK(ss > 0.0, "shortened single support is positive (validate())");
+      add(ss, Gait::walk, PhaseKind::single_support, {{side, support}}, j);
+      if (k < last || w.ends_standing) land(k + 1);  // the swing foot lands within this walk
+      if (k < last) add(s_.walking.double_support, Gait::walk, PhaseKind::double_support, both(), j);
+    }
+    if (w.ends_standing) {
+      const Eigen::Vector3d stand = 0.5 * (left_ + right_);
+      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+      ecmp.push_back(stand);  // computed by 5.2.5
+      w.computed_rows.push_back(static_cast<Eigen::Index>(ecmp.size()) - 1);
+      ecmp.push_back(stand);  // standing eCMP between the final feet
+    }
+    w.ecmp.resize(static_cast<Eigen::Index>(ecmp.size()), 3);
+    for (std::size_t i = 0; i < ecmp.size(); ++i) w.ecmp.row(static_cast<Eigen::Index>(i)) = ecmp[i].transpose();
+    if (!w.starts_standing) tl_.runs.back().focus.back() = w.ecmp.row(0).transpose();  // run-to-walk focus
+    tl_.walks.push_back(std::move(w));
+  }
+
+  void run(std::size_t j) {
+    const RunningParams& r = *s_.running;
+    const long a = first_[j], m = static_cast<long>(s_.sequences[j].footsteps.size());
+    RunningStances rs;
+    rs.sequence = j;
+    rs.first_phase = tl_.phases.size();
+    for (long k = a - 1; k <= a + m; ++k) {
+      const Eigen::Vector3d foot = stream_.at(k);
+      rs.feet.push_back(foot);
+      rs.sides.push_back(stream_.side(k));
+      rs.focus.push_back(foot - Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      if (k > a - 1) land(k);
+      add(r.stance, Gait::run, PhaseKind::stance, {{stream_.side(k), foot}}, j);
+      if (k < a + m) add(0.0, Gait::run, PhaseKind::flight, {}, j);  // T_f from the vertical plan
+    }
+    rs.focus.front() = tl_.walks.back().ecmp.bottomRows<1>().transpose();  // walk-to-run focus (ch. 6)
+    tl_.runs.push_back(std::move(rs));
+  }
+
+ private:
+  std::vector<std::pair<Foot, Eigen::Vector3d>> both() const { return {{Foot::left, left_}, {Foot::right, right_}}; }
+  void land(long k) { (stream_.side(k) == Foot::left ? left_ : right_) = stream_.at(k); }
+  void add(double duration, Gait gait, PhaseKind kind, const std::vector<std::pair<Foot, Eigen::Vector3d>>& contacts,
+           std::size_t sequence) {
+    TimelinePhase p;
+    p.t0 = t_;
+    p.t1 = t_ + duration;
+    p.gait = gait;
+    p.kind = kind;
+    p.sequence = sequence;
+    for (const auto& [foot, at] : contacts) {
+      p.support_feet.push_back(foot);
+      p.support.push_back(at);
+    }
+    tl_.phases.push_back(std::move(p));
+    t_ += duration;
+  }
+
+  const Scenario& s_;
+  Timeline& tl_;
+  Stream stream_;
+  std::vector<long> first_;
+  Eigen::Vector3d left_, right_;
+  double t_ = 0.0;
+};
+
 }  // namespace
 
 Timeline build_timeline(const Scenario& s) {
-  for (std::size_t i = 0; i < s.sequences.size(); ++i)
-    if (s.sequences[i].gait == Gait::run)
-      throw ScenarioError("sequences[" + std::to_string(i) + "].gait",
-                          "expected walk: run sequences are not supported yet", "run");
   Timeline tl;
-  tl.left_foot = FootTrack(s.start_left);
-  tl.right_foot = FootTrack(s.start_right);
-
-  // Walk and run alternate and the plan starts and ends walking (validate()), so without runs it is one
-  // walk sequence from standing to standing.
-  WALKRUN_CHECK(s.sequences.size() == 1, "a walk-only scenario has exactly one sequence");
-  const std::vector<Footstep>& steps = s.sequences.front().footsteps;
-
-  Eigen::Vector3d left = s.start_left, right = s.start_right;
-  std::vector<Eigen::Vector3d> ecmp;
-  double t = 0.0;
-  auto add_phase = [&](double duration, PhaseKind kind, std::vector<Eigen::Vector3d> support) {
-    tl.phases.push_back(TimelinePhase{t, t + duration, Gait::walk, kind, std::move(support), 0});
-    t += duration;
-  };
-
-  WalkingWaypoints walk;
-  walk.first_phase = 0;
-  const Eigen::Vector3d stand_start = 0.5 * (left + right);
-  ecmp.push_back(stand_start);  // standing eCMP between the feet (ch. 6)
-  ecmp.push_back(stand_start);  // computed by 5.2.5
-  walk.computed_rows.push_back(1);
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
-
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    const Footstep& f = steps[k];
-    Eigen::Vector3d& swing = f.foot == Foot::left ? left : right;
-    const Eigen::Vector3d& support = f.foot == Foot::left ? right : left;
-    const auto [heel, toe] = support_waypoints(s, support, f.position - swing);
-    ecmp.push_back(heel);
-    ecmp.push_back(toe);
-    // Single support on `support`; the other foot swings to f (Table 6.1), apex clearance above the higher foothold.
-    FootTrack& track = f.foot == Foot::left ? tl.left_foot : tl.right_foot;
-    track.add_swing(t, f.position, std::max(swing.z(), f.position.z()) + s.swing.height, s.walking.single_support);
-    add_phase(s.walking.single_support, PhaseKind::single_support, {support});
-    swing = f.position;
-    if (k + 1 < steps.size())
-      add_phase(s.walking.double_support, PhaseKind::double_support, {left, right});
+  tl.start_left = s.start_left;
+  tl.start_right = s.start_right;
+  tl.swing_height = s.swing.height;
+  Builder b(s, tl);
+  for (std::size_t j = 0; j < s.sequences.size(); ++j) {
+    if (s.sequences[j].gait == Gait::walk) b.walk(j);
+    else b.run(j);
   }
-
-  const Eigen::Vector3d stand_end = 0.5 * (left + right);
-  ecmp.push_back(stand_end);  // computed by 5.2.5
-  walk.computed_rows.push_back(static_cast<Eigen::Index>(ecmp.size()) - 1);
-  ecmp.push_back(stand_end);  // standing eCMP between the final feet
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
-  add_phase(s.walking.transfer, PhaseKind::double_support, {left, right});
-
-  walk.ecmp.resize(static_cast<Eigen::Index>(ecmp.size()), 3);
-  for (std::size_t i = 0; i < ecmp.size(); ++i) walk.ecmp.row(static_cast<Eigen::Index>(i)) = ecmp[i].transpose();
-  tl.walks.push_back(std::move(walk));
+  WALKRUN_CHECK(tl.walks.size() == tl.runs.size() + 1, "walks and runs alternate, starting and ending with a walk");
   return tl;
+}
+
+void set_flight_durations(Timeline& tl, std::size_t run, const std::vector<double>& durations) {
+  WALKRUN_CHECK(run < tl.runs.size(), "run index");
+  const RunningStances& rs = tl.runs[run];
+  if (durations.size() + 1 != rs.size())
+    throw std::invalid_argument("set_flight_durations: expected " + std::to_string(rs.size() - 1) + " flights, got " +
+                                std::to_string(durations.size()));
+  for (std::size_t i = 0; i < durations.size(); ++i) {
+    const double d = durations[i];
+    if (!(std::isfinite(d) && d >= 0.0))
+      throw std::invalid_argument("set_flight_durations: expected a non-negative finite flight duration, got " +
+                                  format_number(d));
+    const std::size_t p = rs.first_phase + 2 * i + 1;
+    WALKRUN_CHECK(tl.phases[p].kind == PhaseKind::flight, "flight phase index");
+    const double shift = d - tl.phases[p].duration();
+    tl.phases[p].t1 += shift;
+    for (std::size_t q = p + 1; q < tl.phases.size(); ++q) {
+      tl.phases[q].t0 += shift;
+      tl.phases[q].t1 += shift;
+    }
+  }
+  // Boundaries contiguous to the bit: each start is the previous end.
+  for (std::size_t q = 1; q < tl.phases.size(); ++q) tl.phases[q].t0 = tl.phases[q - 1].t1;
+}
+
+FootTrack build_foot_track(const std::vector<TimelinePhase>& phases, Foot foot, const Eigen::Vector3d& start,
+                           double swing_height) {
+  FootTrack track(start);
+  Eigen::Vector3d at = start;
+  double lift = 0.0;
+  bool airborne = false;
+  for (const TimelinePhase& p : phases) {
+    const auto it = std::find(p.support_feet.begin(), p.support_feet.end(), foot);
+    if (it == p.support_feet.end()) {
+      if (!airborne) lift = p.t0;
+      airborne = true;
+      continue;
+    }
+    const Eigen::Vector3d& contact = p.support[static_cast<std::size_t>(it - p.support_feet.begin())];
+    if (airborne) {
+      track.add_swing(lift, contact, std::max(at.z(), contact.z()) + swing_height, p.t0 - lift);
+      airborne = false;
+    }
+    WALKRUN_CHECK((contact - track.final_position()).norm() == 0.0, "a foot in contact does not move");
+    at = contact;
+  }
+  WALKRUN_CHECK(!airborne, "every swing lands before the plan ends");
+  return track;
 }
 
 }  // namespace walkrun

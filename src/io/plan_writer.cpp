@@ -89,6 +89,17 @@ nlohmann::json plan_json(const Plan& plan) {
   return j;
 }
 
+nlohmann::json global_system_json(const GlobalSystem& system, const GlobalSolution& solution) {
+  return {{"waypoints", system.layout.waypoints},
+          {"targets", system.layout.targets},
+          {"unknowns", solution.unknowns},
+          {"nonzeros", solution.nonzeros},
+          {"factor_nonzeros", solution.factor_nonzeros},
+          {"solver", to_string(solution.solver)},
+          {"rcond", solution.rcond},
+          {"condest", solution.condest}};
+}
+
 void write_files_atomically(
     const std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>>& files) {
   std::vector<std::filesystem::path> temporaries;

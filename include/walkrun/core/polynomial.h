@@ -49,6 +49,20 @@ template <int N>
   return {v, d1, d2};
 }
 
+/// The time-mapping row d^k/dt^k [1 t … t^{N−1}] of (4.8) (N = 5, t_z) and (4.16) (N = 6, t_χ):
+/// p^{(k)}(t) = time_row<N>(t, k) · c.
+template <int N>
+[[nodiscard]] Eigen::Matrix<double, 1, N> time_row(double t, int k) {
+  Eigen::Matrix<double, 1, N> r = Eigen::Matrix<double, 1, N>::Zero();
+  for (int j = k; j < N; ++j) {
+    double falling = 1.0, power = 1.0;
+    for (int i = 0; i < k; ++i) falling *= j - i;
+    for (int i = 0; i < j - k; ++i) power *= t;
+    r(j) = falling * power;
+  }
+  return r;
+}
+
 [[nodiscard]] Polynomial operator+(Polynomial a, const Polynomial& b);
 [[nodiscard]] Polynomial operator*(double s, Polynomial p);
 

@@ -43,6 +43,17 @@ struct BallisticState {
 [[nodiscard]] BallisticState ballistic_state(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                              double gravity, double t);
 
+/// The flight after a stance to the next touchdown (4.5)–(4.7).
+struct FlightToTouchdown {
+  double duration = 0.0;          ///< T_f (s), (4.5)
+  double touchdown_height = 0.0;  ///< z_TD of the next stance (m): its floor + Δz_TD (4.7)
+  double touchdown_vz = 0.0;      ///< ż_TD of the next stance (m/s), (4.6)
+};
+/// Flies from the takeoff of the stance p_z (duration T_s) to the next stance on the floor `next_floor`.
+/// @throws std::invalid_argument if the ballistic CoM never reaches that touchdown height
+[[nodiscard]] FlightToTouchdown flight_to_touchdown(const Vector5d& vertical, double stance_duration,
+                                                    double next_floor, const RunningParams& params, double gravity);
+
 // ---------------------------------------------------------------- vertical stance (4.2)
 
 /// The vertical stance spline z(t) = t_zᵀ(t) p_z (4.8) meeting (4.9) and the apex target (4.10)/(4.11).
@@ -53,43 +64,83 @@ struct VerticalStance {
   double multiplier;      ///< p̃_z (4.15)
 };
 
-/// Solves one vertical stance.
+/// Solves one vertical stance with four linear boundary conditions and the apex target in the nullspace:
+/// b_z = [z_TD ż_TD z̈_TD −g]ᵀ = B_z p_z (4.9) and z_TO + ż_TO²/(2g) = z_apex,des (4.10)/(4.11).
+/// The root is (5.13) on the minimum-norm particular solution; with z̈_TD = −g (a touchdown after a flight,
+/// the middle stances of Table 5.2) it reduces to (4.15); with the walking z̈_TD of (5.5) it is the
+/// walk-to-run stance (Table 5.2, stance 1).
 /// @param touchdown_height z_TD,i (m)
 /// @param touchdown_vz ż_TD,i (m/s)
+/// @param touchdown_az z̈_TD,i (m/s²): −g after a flight, (5.5) after walking
 /// @param stance_duration T_s,i > 0 (s)
 /// @param apex_target z_apex,i,des (m)
 /// @param gravity g > 0 (m/s²)
 /// @param stance index i (for error messages)
-/// @throws std::invalid_argument if T_s ≤ 0, values are not finite, or the apex target is below the
-///         lowest apex reachable from this touchdown (negative radicand of Γ in (4.15)); the message names
-///         the stance, the target and the lowest reachable apex
-[[nodiscard]] VerticalStance vertical_stance(double touchdown_height, double touchdown_vz, double stance_duration,
-                                             double apex_target, double gravity, int stance);
+/// @throws std::invalid_argument if T_s ≤ 0, values are not finite, the apex target is below the lowest apex
+///         reachable from this touchdown (negative radicand of Γ in (5.13)/(4.15)), or the stance would need a
+///         pulling vertical leg force (z̈ + g < 0 somewhere); the message names the stance and the values
+[[nodiscard]] VerticalStance vertical_stance(double touchdown_height, double touchdown_vz, double touchdown_az,
+                                             double stance_duration, double apex_target, double gravity, int stance);
+
+/// The run-to-walk stance (Table 5.2, stance N), fully determined: B_z,N p_z = b_z,N, solved by (5.14), with
+/// rows t_zᵀ(0), t_żᵀ(0), t_z̈ᵀ(0), t_zᵀ(T) − b²t_z̈ᵀ(T) (5.6), t_zᵀ(T) + b t_żᵀ(T) (5.3).
+/// @return B_z,N (5×5)
+[[nodiscard]] Eigen::Matrix<double, 5, 5> run_to_walk_rows(double stance_duration, double b);
+
+/// Solves (5.14): touchdown after a flight (z̈_TD = −g), takeoff into walking with the VRP (5.6) and DCM (5.3)
+/// of the next walk's first waypoint.
+/// @param vrp_z v_z,1,w_{j+1} (m)
+/// @param dcm_z ξ_z,1,w_{j+1} (m)
+/// @param b DCM time constant (s)
+/// @throws std::invalid_argument if the stance would need a pulling vertical leg force
+[[nodiscard]] VerticalStance vertical_stance_to_walk(double touchdown_height, double touchdown_vz,
+                                                     double stance_duration, double vrp_z, double dcm_z, double b,
+                                                     double gravity, int stance);
+
+/// Minimum over t ∈ [0, T] of z̈(t) + g, the vertical leg force per unit mass (m/s²), of a quartic p_z.
+[[nodiscard]] double min_vertical_force_per_mass(const Vector5d& vertical, double stance_duration, double gravity);
 
 // ---------------------------------------------------------------- horizontal stance (4.3)
 
-/// The per-stance map (4.24): P_χ,i = a_p χ_TD,i + a_v χ̇_TO,i + e⊕ χ_foot,i (one column per axis).
+/// The per-stance map (4.24)/(5.24): P_χ,i = a_p χ_TD,i + a_v χ̇_TO,i + a_atd χ̈_TD,i + a_ato χ̈_TO,i + e⊕ χ_foot,i
+/// (one column per axis). χ̈_TD and χ̈_TO are zero except in the transition stances (Table 5.4): the
+/// walk-to-run stance has a free touchdown acceleration (5.21), the run-to-walk stance a free takeoff
+/// acceleration (5.22); the corresponding a_atd / a_ato are zero otherwise.
 struct HorizontalStanceMap {
-  Vector6d a_p;       ///< maps the touchdown position
-  Vector6d a_v;       ///< maps the takeoff velocity
+  Vector6d a_p;       ///< q_c1: maps the touchdown position
+  Vector6d a_v;       ///< q_c2: maps the takeoff velocity
+  Vector6d a_atd;     ///< q_c3: maps the touchdown acceleration (zero unless free)
+  Vector6d a_ato;     ///< q_c4: maps the takeoff acceleration (zero unless free)
   Vector6d e_foot;    ///< e⊕, maps the foot (focus) position
   Vector6d nullspace; ///< r_χ (4.20)
-  Eigen::Matrix4d variation;  ///< M of (4.21) in the basis W = [μ ν π r] (see docs/math.md), 1/T ∫ (l−l̄)(l−l̄)ᵀ
-  Eigen::Vector4d mean;       ///< l̄ in the basis W: mean intersection = l̄ᵀ (coordinates)
-  Eigen::Matrix<double, 6, 4> basis;  ///< W = [μ ν π r]: columns 1, 2, 5 of B_χ⁺ and r_χ
+  /// M of (4.21) in the basis W = [μ ν π r α_TD α_TO] (see docs/math.md), 1/T ∫ (l−l̄)(l−l̄)ᵀ; rows and columns
+  /// of accelerations that are not free are zero.
+  Eigen::Matrix<double, 6, 6> variation;
+  Vector6d mean;      ///< l̄ in the basis W: mean intersection = l̄ᵀ (coordinates)
+  /// W: columns 1, 2, 5 of B_χ⁺, r_χ, and columns 3, 4 of B_χ⁺ where that acceleration is free (else zero).
+  Eigen::Matrix<double, 6, 6> basis;
 };
 
-/// Builds (4.24) for one stance.
+/// Options of horizontal_stance_map().
+struct StanceMapOptions {
+  bool free_touchdown_acceleration = false;  ///< walk-to-run stance: χ̈_TD is a variable (5.21)
+  bool free_takeoff_acceleration = false;    ///< run-to-walk stance: χ̈_TO is a variable (5.22)
+  /// Gauss–Legendre nodes for M. With both end accelerations zero the integrand is a polynomial of degree ≤ 10
+  /// (6 nodes are exact, 8 the default); at a free end z̈ + g ≠ 0 and the integrand is a smooth rational function,
+  /// for which the planner uses 16 (tests check 16 against 32).
+  int quadrature_order = 8;
+};
+
+/// Builds (4.24)/(5.24) for one stance.
 /// @param vertical p_z of the stance (known first)
 /// @param stance_duration T_s,i (s)
-/// @param flight_duration T_f,i ≥ 0 after the stance (s), in the fifth row of (4.17)
-/// @param focus_z height of the focus plane z_f = z_floor − focus_depth (m)
+/// @param flight_duration T_f,i ≥ 0 after the stance (s), in the fifth row of (4.17); 0 for the run-to-walk
+///        stance, where the fifth row becomes χ_TO,N = l_N P (5.16)
+/// @param focus_z height of the focus plane z_f (m)
 /// @param gravity g (m/s²)
-/// @param quadrature_order Gauss–Legendre nodes for M (the integrand is a polynomial of degree ≤ 10 in this
-///        basis, so 6 suffice; 8 is the default)
 [[nodiscard]] HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double stance_duration,
                                                         double flight_duration, double focus_z, double gravity,
-                                                        int quadrature_order = 8);
+                                                        const StanceMapOptions& options = {});
 
 /// The focus intersection χ_int(t) = χ(t) − κ(t) χ̈(t), κ = (z − z_f)/(z̈ + g), of the leg-force line with the
 /// focus plane for one axis (m). Defined inside the stance (0 < t < T_s).

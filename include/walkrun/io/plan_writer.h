@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 
+#include "walkrun/core/global_system.h"
 #include "walkrun/core/plan.h"
 
 namespace walkrun {
@@ -23,6 +24,11 @@ void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
 
 /// plan.json content: b, mass, gravity, duration and the phases with their supports.
 [[nodiscard]] nlohmann::json plan_json(const Plan& plan);
+
+/// plan.json's `global_system` object: the sizes of the horizontal system (5.46) — `waypoints` N_wp,
+/// `targets` N_t, `unknowns` (N_wp + 2 with the rest conditions of 5.2.5), `nonzeros` of the factored matrix,
+/// `factor_nonzeros` of its L + U — and the `solver`, its pivot ratio `rcond` and (KLU) the 1-norm `condest`.
+[[nodiscard]] nlohmann::json global_system_json(const GlobalSystem& system, const GlobalSolution& solution);
 
 /// Writes files so that either all appear or none does: each is written to a temporary name
 /// in the same directory, and all are renamed only after every one was written.
