@@ -1,8 +1,10 @@
-// The walking planner end to end: rest at both ends, continuity at every boundary, closed forms vs
-// dense matrices, on the shipped scenarios and on ≥ 200 seeded random walks.
+// The planner end to end: rest at both ends, continuity at every phase and gait boundary, the transition
+// conditions ①–⑧ (Tables 5.1, 5.3), flight apexes and pushing leg forces, on the shipped scenarios, ≥ 200
+// seeded random walks and ≥ 200 seeded random walk–run–walk scenarios.
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "test_support.h"
 #include "walkrun/core/planner.h"
@@ -49,7 +51,120 @@ int check_plan(const Plan& plan) {
   return boundaries;
 }
 
+/// Jump bound at boundaries with runs, in SI units after scaling velocities by b and accelerations by b²: the
+/// requirement of the gait-transition planner (1e-9). Its sources are the global solve (backward error O(ε)
+/// after one refinement step, condest ≤ 1e5 here) and the closed forms' rounding; measured ≤ 6e-12 on 1000
+/// random scenarios, so the bound holds with a wide margin.
+constexpr double kJump = 1e-9;
+
+/// The invariants of a walk–run–walk plan; returns the number of gait changes checked.
+int check_walk_run_plan(const PlanStages& st, const Plan& plan) {
+  const double b = plan.constants().b, g = plan.constants().gravity;
+  const std::vector<TimelinePhase>& ph = plan.phases();
+  for (std::size_t i = 0; i + 1 < ph.size(); ++i) {
+    BOOST_TEST_CONTEXT("boundary after phase " << i << " (" << to_string(ph[i].kind) << " → " << to_string(ph[i + 1].kind)
+                                               << ")") {
+      const PlanSample l = plan.evaluate_in_phase(i, ph[i].duration());
+      const PlanSample r = plan.evaluate_in_phase(i + 1, 0.0);
+      BOOST_TEST(max_abs(l.com - r.com) <= kJump);
+      BOOST_TEST(b * max_abs(l.com_velocity - r.com_velocity) <= kJump);
+      BOOST_TEST(b * b * max_abs(l.com_acceleration - r.com_acceleration) <= kJump);
+      BOOST_TEST(max_abs(l.dcm - r.dcm) <= kJump);
+      BOOST_TEST(max_abs(l.vrp - r.vrp) <= kJump);
+      BOOST_TEST(max_abs(l.left_foot.position - r.left_foot.position) <= kJump);
+      BOOST_TEST(max_abs(l.right_foot.position - r.right_foot.position) <= kJump);
+    }
+  }
+  int changes = 0;
+  for (std::size_t r = 0; r < st.timeline.runs.size(); ++r) {
+    const RunningStances& rs = st.timeline.runs[r];
+    // The transition conditions of Tables 5.1/5.3 at both gait changes, by name: ① ξ, ③ x, ⑤ ẋ, ⑦ ẍ (walk-to-run)
+    // and ② ξ, ④ x, ⑥ ẋ, ⑧ ẍ (run-to-walk), in all three axes.
+    const std::size_t w2r = rs.first_phase, r2w = rs.first_phase + 2 * (rs.size() - 1);
+    for (const auto& [last, first, names] :
+         {std::tuple{w2r - 1, w2r, "①③⑤⑦"}, std::tuple{r2w, r2w + 1, "②④⑥⑧"}}) {
+      BOOST_TEST_CONTEXT("run " << r << " conditions " << names) {
+        BOOST_TEST((ph[last].gait != ph[first].gait));
+        const PlanSample a = plan.evaluate_in_phase(last, ph[last].duration());
+        const PlanSample c = plan.evaluate_in_phase(first, 0.0);
+        BOOST_TEST(max_abs(a.dcm - c.dcm) <= kJump);
+        BOOST_TEST(max_abs(a.com - c.com) <= kJump);
+        BOOST_TEST(b * max_abs(a.com_velocity - c.com_velocity) <= kJump);
+        BOOST_TEST(b * b * max_abs(a.com_acceleration - c.com_acceleration) <= kJump);
+        ++changes;
+      }
+    }
+    const RunVertical& rv = st.vertical.runs[r];
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const std::size_t p = rs.first_phase + 2 * i;
+      BOOST_TEST_CONTEXT("run " << r << " stance " << i + 1) {
+        // Vertical leg force m(z̈ + g) ≥ 0 throughout the stance (exact minimum of the quadratic z̈; the bound
+        // −1e-9 m/s² is rounding of z̈ + g where it vanishes by construction, at a touchdown or takeoff).
+        BOOST_TEST(min_vertical_force_per_mass(rv.stances[i].coefficients, ph[p].duration(), g) >= -1e-9);
+        for (int k = 0; k <= 20; ++k) BOOST_TEST(plan.evaluate_in_phase(p, ph[p].duration() * k / 20.0).leg_force.z() >= -1e-6);
+        if (i + 1 < rs.size()) {
+          // Every flight reaches its apex target (4.10)/(4.11): the parabola's top, inside the flight. Values O(1) m.
+          const PlanSample to = plan.evaluate_in_phase(p + 1, 0.0);
+          const double apex = to.com.z() + to.com_velocity.z() * to.com_velocity.z() / (2 * g);
+          BOOST_TEST(std::abs(apex - rv.apex_targets[i]) <= 1e-9);
+          BOOST_TEST(to.com_velocity.z() > 0.0);
+          BOOST_TEST(plan.evaluate_in_phase(p + 1, ph[p + 1].duration()).com_velocity.z() < 0.0);
+          // Ballistic: ẍ = (0, 0, −g) in flight.
+          BOOST_TEST(max_abs(to.com_acceleration - Eigen::Vector3d(0, 0, -g)) <= 1e-9);
+        }
+      }
+    }
+  }
+  // Rest at both ends (5.48)/(5.49) in x, y and z; the solve's residual after refinement is O(ε).
+  for (const PlanSample& s : {plan.evaluate(0.0), plan.evaluate(plan.duration())}) {
+    BOOST_TEST(max_abs(s.com - s.vrp) <= 1e-10);
+    BOOST_TEST(max_abs(s.dcm - s.vrp) <= 1e-10);
+    BOOST_TEST(b * max_abs(s.com_velocity) <= 1e-10);
+    BOOST_TEST(b * b * max_abs(s.com_acceleration) <= 1e-10);
+  }
+  return changes;
+}
+
 }  // namespace
+
+BOOST_AUTO_TEST_CASE(shipped_walk_run_scenarios_meet_every_transition_condition) {
+  int planned = 0;
+  for (const auto& file : test::shipped_scenarios()) {
+    const Scenario s = load_scenario(file);
+    BOOST_TEST_CONTEXT(file.filename().string()) {
+      const PlanStages st = plan_stages(s);
+      const int changes = check_walk_run_plan(st, build_plan(st));
+      BOOST_TEST(changes == 2 * static_cast<int>(st.timeline.runs.size()));
+      planned += changes > 0;
+    }
+  }
+  BOOST_TEST(planned >= 3);  // thesis, thesis-heel-to-toe, stepping-stones
+}
+
+BOOST_AUTO_TEST_CASE(random_walk_run_scenarios_meet_every_transition_condition) {
+  std::mt19937 rng(20211214);
+  int changes = 0;
+  for (int trial = 0; trial < 250; ++trial) {
+    const Scenario s = test::random_walk_run(rng);
+    BOOST_TEST_CONTEXT("trial " << trial) {
+      const PlanStages st = plan_stages(s);
+      changes += check_walk_run_plan(st, build_plan(st));
+    }
+  }
+  BOOST_TEST(changes >= 2 * 250);
+}
+
+BOOST_AUTO_TEST_CASE(klu_and_umfpack_plan_the_same_trajectory) {
+  const Scenario s = load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml");
+  const Plan klu = make_plan(s, {SparseSolver::klu});
+  const Plan umf = make_plan(s, {SparseSolver::umfpack});
+  // Both solve the same system to O(ε) backward error (refinement); condest ≈ 1e3 bounds the difference.
+  for (int k = 0; k <= 200; ++k) {
+    const double t = klu.duration() * k / 200.0;
+    BOOST_TEST(max_abs(klu.evaluate(t).com - umf.evaluate(t).com) <= 1e-11);
+    BOOST_TEST(max_abs(klu.evaluate(t).dcm - umf.evaluate(t).dcm) <= 1e-11);
+  }
+}
 
 BOOST_AUTO_TEST_CASE(shipped_walk_scenarios_plan_to_rest_and_are_continuous) {
   int planned = 0;

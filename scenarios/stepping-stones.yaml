@@ -1,0 +1,39 @@
+# Fig. 6.8 of the thesis: walking and running over stepping stones of different heights and lateral offsets.
+# Walk three stones up to +6 cm, run over four stones between −2 and +5 cm with lateral offsets up to
+# ±6 cm, walk two stones, run three more, and walk down to the floor.
+# - apex_height 0.95 m above the next stone: at least 0.06 m above the walking CoM height (Δz_vrp = 0.85 m
+#   above the current stone) even when the next stone is 5 cm lower, so every apex stays reachable from the
+#   walk-to-run stance and no flight is shorter than ≈ 0.1 s.
+# - touchdown_height 0.87 m: a 8 cm ballistic drop; the landing speed ≈ 1.25 m/s is braked in T_s = 0.14 s.
+# - heel-to-toe walking eCMP (Fig. 6.2 style) and a focus 0.1 m below each stone.
+robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}
+walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: heel_to_toe, heel_to_toe: 0.03, transfer: 0.40}
+running: {stance: 0.14, apex_height: 0.95, touchdown_height: 0.87, min_apex_drop: 0.01, focus_depth: 0.1}
+swing:   {height: 0.10}
+start:   {left: [0.0, 0.1, 0.0], right: [0.0, -0.1, 0.0]}
+sequences:
+  - gait: walk
+    footsteps:
+      - {foot: right, at: [0.25, -0.12, 0.02]}
+      - {foot: left,  at: [0.50,  0.10, 0.04]}
+      - {foot: right, at: [0.75, -0.08, 0.06]}
+  - gait: run
+    footsteps:
+      - {foot: left,  at: [1.15,  0.14, 0.05]}
+      - {foot: right, at: [1.55, -0.04, 0.02]}
+      - {foot: left,  at: [1.95,  0.16, -0.02]}
+      - {foot: right, at: [2.35, -0.10, 0.00]}
+  - gait: walk
+    footsteps:
+      - {foot: left,  at: [2.75,  0.10, 0.03]}
+      - {foot: right, at: [3.00, -0.12, 0.03]}
+  - gait: run
+    footsteps:
+      - {foot: left,  at: [3.40,  0.06, 0.00]}
+      - {foot: right, at: [3.80, -0.14, -0.02]}
+      - {foot: left,  at: [4.20,  0.10, 0.01]}
+  - gait: walk
+    footsteps:
+      - {foot: right, at: [4.60, -0.10, 0.0]}
+      - {foot: left,  at: [4.85,  0.10, 0.0]}
+      - {foot: right, at: [4.85, -0.10, 0.0]}
