@@ -1,0 +1,74 @@
+// SuiteSparse KLU and UMFPACK against a dense LU on seeded random sparse systems; errors on bad input.
+#include <boost/test/unit_test.hpp>
+#include <Eigen/Dense>
+#include <random>
+
+#include "walkrun/core/sparse_solve.h"
+
+using namespace walkrun;
+
+namespace {
+
+/// A random sparse n×n matrix with ~4 entries per row plus a dominant-enough diagonal to be regular.
+Eigen::SparseMatrix<double> random_matrix(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> col(0, n - 1);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 3.0 + u(rng));
+    for (int k = 0; k < 4; ++k) t.emplace_back(i, col(rng), u(rng));
+  }
+  Eigen::SparseMatrix<double> a(n, n);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(klu_and_umfpack_match_a_dense_lu) {
+  std::mt19937 rng(5150);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 5 + trial * 7;
+    const Eigen::SparseMatrix<double> a = random_matrix(rng, n);
+    const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 2);
+    const Eigen::MatrixXd dense = Eigen::MatrixXd(a);
+    const Eigen::MatrixXd x = dense.partialPivLu().solve(b);
+    // κ₁ = ‖A‖₁‖A⁻¹‖₁ with the induced 1-norm (the largest column sum of |entries|).
+    auto norm1 = [](const Eigen::MatrixXd& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+    const double kappa = norm1(dense) * norm1(dense.inverse());
+    for (SparseSolver s : {SparseSolver::klu, SparseSolver::umfpack}) {
+      BOOST_TEST_CONTEXT("n = " << n << ", " << to_string(s)) {
+        const SparseSolution sol = solve_sparse(a, b, s);
+        // Backward-stable solvers: forward error ≤ κ·ε·small constant; 1e3·ε·κ leaves room for the growth factor.
+        BOOST_TEST((sol.x - x).cwiseAbs().maxCoeff() <= 1e3 * 2.2e-16 * kappa * x.cwiseAbs().maxCoeff());
+        BOOST_TEST(sol.matrix_nonzeros == a.nonZeros());
+        BOOST_TEST(sol.factor_nonzeros >= n);
+        BOOST_TEST(sol.rcond > 0.0);
+        BOOST_TEST(sol.rcond <= 1.0);
+        if (s == SparseSolver::klu) {
+          // Hager–Higham's estimate is a lower bound of κ₁, in practice within a small factor.
+          BOOST_TEST(sol.condest <= kappa * (1 + 1e-10));
+          BOOST_TEST(sol.condest >= 0.1 * kappa);
+        }
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_and_singular_matrices_are_errors) {
+  Eigen::SparseMatrix<double> rect(3, 4);
+  BOOST_CHECK_THROW((void)solve_sparse(rect, Eigen::MatrixXd::Zero(3, 1)), std::invalid_argument);
+  Eigen::SparseMatrix<double> sq(3, 3);
+  sq.insert(0, 0) = 1.0;
+  sq.insert(1, 1) = 1.0;  // row and column 2 empty: structurally singular
+  BOOST_CHECK_THROW((void)solve_sparse(sq, Eigen::MatrixXd::Zero(2, 1)), std::invalid_argument);
+  for (SparseSolver s : {SparseSolver::klu, SparseSolver::umfpack})
+    BOOST_CHECK_THROW((void)solve_sparse(sq, Eigen::MatrixXd::Ones(3, 1), s), std::runtime_error);
+  Eigen::SparseMatrix<double> num(2, 2);  // numerically singular: rank 1
+  num.insert(0, 0) = 1.0;
+  num.insert(0, 1) = 2.0;
+  num.insert(1, 0) = 2.0;
+  num.insert(1, 1) = 4.0;
+  for (SparseSolver s : {SparseSolver::klu, SparseSolver::umfpack})
+    BOOST_CHECK_THROW((void)solve_sparse(num, Eigen::MatrixXd::Ones(2, 1), s), std::runtime_error);
+}
