@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <tuple>
+#include <algorithm>
 
 #include "test_support.h"
 #include "walkrun/core/planner.h"
@@ -74,6 +75,19 @@ int check_walk_run_plan(const PlanStages& st, const Plan& plan) {
       BOOST_TEST(max_abs(l.left_foot.position - r.left_foot.position) <= kJump);
       BOOST_TEST(max_abs(l.right_foot.position - r.right_foot.position) <= kJump);
     }
+  }
+  // Feet: in contact exactly where the timeline says, at the support position; swinging (through flights too)
+  // otherwise. Checked mid-phase.
+  for (std::size_t i = 0; i < ph.size(); ++i) {
+    const PlanSample m = plan.evaluate_in_phase(i, 0.5 * ph[i].duration());
+    for (const auto& [foot, state] : {std::pair{Foot::left, m.left_foot}, std::pair{Foot::right, m.right_foot}}) {
+      const auto it = std::find(ph[i].support_feet.begin(), ph[i].support_feet.end(), foot);
+      const bool contact = it != ph[i].support_feet.end();
+      BOOST_TEST(state.in_contact == contact);
+      if (contact) BOOST_TEST(max_abs(state.position - ph[i].support[static_cast<std::size_t>(it - ph[i].support_feet.begin())]) == 0.0);
+    }
+    if (ph[i].kind == PhaseKind::flight) BOOST_TEST(!m.left_foot.in_contact);
+    if (ph[i].kind == PhaseKind::flight) BOOST_TEST(!m.right_foot.in_contact);
   }
   int changes = 0;
   for (std::size_t r = 0; r < st.timeline.runs.size(); ++r) {

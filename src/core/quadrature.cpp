@@ -9,13 +9,13 @@
 
 namespace walkrun {
 
-GaussLegendre gauss_legendre(int n, double a, double b) {
-  if (n < 1 || n > 200) throw std::invalid_argument("gauss_legendre: expected 1 <= n <= 200, got " + std::to_string(n));
-  if (!(a < b)) throw std::invalid_argument("gauss_legendre: expected a < b");
+namespace {
+
+/// The n-point rule on [−1, 1]: nodes x_i (descending) and weights w_i.
+GaussLegendre reference_rule(int n) {
   GaussLegendre q;
   q.nodes.resize(static_cast<std::size_t>(n));
   q.weights.resize(static_cast<std::size_t>(n));
-  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
   for (int i = 0; i < n; ++i) {
     // Newton on P_n from the Chebyshev-like initial guess; converges quadratically to the i-th root.
     double x = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
@@ -33,8 +33,34 @@ GaussLegendre gauss_legendre(int n, double a, double b) {
       if (std::abs(dx) < 1e-16) break;
     }
     WALKRUN_CHECK(std::abs(x) < 1.0, "Gauss-Legendre node outside (-1, 1)");
-    q.nodes[static_cast<std::size_t>(i)] = mid - half * x;
-    q.weights[static_cast<std::size_t>(i)] = half * 2.0 / ((1.0 - x * x) * dp * dp);
+    q.nodes[static_cast<std::size_t>(i)] = x;
+    q.weights[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
+  }
+  return q;
+}
+
+constexpr int kCached = 32;
+
+/// Rules 1 … 32 computed once (thread-safe static initialisation): the planner asks for 8 and 16 per stance.
+const GaussLegendre& cached_rule(int n) {
+  static const std::vector<GaussLegendre> table = [] {
+    std::vector<GaussLegendre> t;
+    for (int k = 1; k <= kCached; ++k) t.push_back(reference_rule(k));
+    return t;
+  }();
+  return table[static_cast<std::size_t>(n - 1)];
+}
+
+}  // namespace
+
+GaussLegendre gauss_legendre(int n, double a, double b) {
+  if (n < 1 || n > 200) throw std::invalid_argument("gauss_legendre: expected 1 <= n <= 200, got " + std::to_string(n));
+  if (!(a < b)) throw std::invalid_argument("gauss_legendre: expected a < b");
+  GaussLegendre q = n <= kCached ? cached_rule(n) : reference_rule(n);
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+  for (std::size_t i = 0; i < q.nodes.size(); ++i) {
+    q.nodes[i] = mid - half * q.nodes[i];
+    q.weights[i] *= half;
   }
   return q;
 }

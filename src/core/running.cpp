@@ -177,20 +177,23 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   Eigen::Matrix<double, 5, 6> B;
   B << time_row<6>(0.0, 0), time_row<6>(T, 1), time_row<6>(0.0, 2), time_row<6>(T, 2),
       next_touchdown_row(T, T_f);
-  // In the monomial basis with T ≈ 0.1 s the columns of B differ by T⁵ ≈ 1e-5 and BBᵀ by its square,
-  // so (4.19)'s Bᵀ(BBᵀ)⁻¹ loses ~10 digits. Any right inverse gives the same focused P (Ω r = 0 removes the
-  // particular solution's nullspace part, (4.23)), so use the minimum-norm one of the balanced system
-  // B̃ = R B D⁻¹, D = diag(T^k), R = diag(1, T, T², T², 1) (entries O(1)), mapped back: B⁺ := D⁻¹ B̃⁺ R.
+  // In the monomial basis with T ≈ 0.1 s the columns of B differ by T⁵ ≈ 1e-5, so work with the balanced
+  // system B̃ = R B D⁻¹, D = diag(T^k), R = diag(1, T, T², T², 1) (entries O(1)). Any right inverse of B gives
+  // the same focused P: the columns of two right inverses differ by multiples of r, and Ω r = 0 removes them
+  // (4.23). The cheapest is the square one, B⁺ = D⁻¹ [B̃_sq⁻¹; 0] R (the particular solutions with p₅ = 0),
+  // from the LU of B̃_sq that also gives the nullspace (4.20): r = D⁻¹ [−B̃_sq⁻¹ b̃₆; 1].
   Eigen::Matrix<double, 6, 1> d;
-  for (int k = 0; k < 6; ++k) d(k) = std::pow(T, k);
+  d(0) = 1.0;
+  for (int k = 1; k < 6; ++k) d(k) = d(k - 1) * T;
   const Eigen::Matrix<double, 5, 1> rs(1.0, T, T * T, T * T, 1.0);
   const Eigen::Matrix<double, 5, 6> Bs = rs.asDiagonal() * B * d.cwiseInverse().asDiagonal();
-  const Eigen::Matrix<double, 6, 5> Bs_pinv = Bs.completeOrthogonalDecomposition().pseudoInverse();
-  const Eigen::Matrix<double, 6, 5> B_pinv = d.cwiseInverse().asDiagonal() * Bs_pinv * rs.asDiagonal();
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(Bs.leftCols<5>());
+  Eigen::Matrix<double, 6, 5> Bs_inv = Eigen::Matrix<double, 6, 5>::Zero();
+  Bs_inv.topRows<5>() = lu.inverse();
+  const Eigen::Matrix<double, 6, 5> B_pinv = d.cwiseInverse().asDiagonal() * Bs_inv * rs.asDiagonal();
   HorizontalStanceMap m;
-  // (4.20): r_χ = [−B_square⁻¹ b_final; 1], from the balanced system and rescaled to a last entry of 1.
   Eigen::Matrix<double, 6, 1> rq;
-  rq.head<5>() = -Bs.leftCols<5>().partialPivLu().solve(Bs.col(5));
+  rq.head<5>() = -lu.solve(Bs.col(5));
   rq(5) = 1.0;
   m.nullspace = d.cwiseInverse().asDiagonal() * rq;
   m.nullspace /= m.nullspace(5);

@@ -16,6 +16,12 @@ const walkrun::Scenario& walk_scenario() {
   return s;
 }
 
+const walkrun::Scenario& thesis_scenario() {
+  static const walkrun::Scenario s =
+      walkrun::load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml");
+  return s;
+}
+
 walkrun::RunningSequenceInput ten_stance_run() {
   walkrun::RunningSequenceInput in;
   in.gravity = 9.81;
@@ -51,6 +57,53 @@ void plan_ten_stance_run(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(walkrun::plan_running_sequence(in));
 }
 BENCHMARK(plan_ten_stance_run)->Iterations(1)->Repetitions(1000)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
+/// Parsed scenario → evaluable plan for thesis.yaml (walk, run, walk, run, walk; 37 phases, 74 unknowns).
+void plan_thesis(benchmark::State& state) {
+  const walkrun::Scenario& s = thesis_scenario();
+  for (auto _ : state) benchmark::DoNotOptimize(walkrun::make_plan(s));
+}
+BENCHMARK(plan_thesis)->Repetitions(20)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
+/// The stages of plan_thesis separately: timeline, vertical plan, assembly (with the stance maps), solve.
+void thesis_stages(benchmark::State& state) {
+  const walkrun::Scenario& s = thesis_scenario();
+  const walkrun::PlanStages st = walkrun::plan_stages(s);
+  const int which = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    switch (which) {
+      case 0: benchmark::DoNotOptimize(walkrun::build_timeline(s)); break;
+      case 1: benchmark::DoNotOptimize(walkrun::plan_vertical(st.timeline, st.constants, &*s.running)); break;
+      case 2: benchmark::DoNotOptimize(walkrun::assemble_global_system(st.timeline, st.vertical, st.constants)); break;
+      case 3: benchmark::DoNotOptimize(walkrun::solve_global_system(st.system)); break;
+      default: benchmark::DoNotOptimize(walkrun::build_plan(st)); break;
+    }
+  }
+  static const char* names[] = {"timeline", "vertical", "assemble", "solve", "build_plan"};
+  state.SetLabel(names[which]);
+}
+BENCHMARK(thesis_stages)->DenseRange(0, 4)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
+/// The thesis global system solved by KLU (0) and UMFPACK (1): analysis, factorisation, solve.
+void solve_thesis_system(benchmark::State& state) {
+  const walkrun::PlanStages st = walkrun::plan_stages(thesis_scenario());
+  const auto solver = state.range(0) == 0 ? walkrun::SparseSolver::klu : walkrun::SparseSolver::umfpack;
+  for (auto _ : state) benchmark::DoNotOptimize(walkrun::solve_global_system(st.system, solver));
+  state.SetLabel(walkrun::to_string(solver));
+}
+BENCHMARK(solve_thesis_system)->DenseRange(0, 1)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
+/// One sample of the thesis plan (walking, running and transition phases alike).
+void sample_thesis_plan(benchmark::State& state) {
+  const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
+  double t = 0.0;
+  const double dt = plan.duration() / 997.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(plan.evaluate(t));
+    t = t + dt > plan.duration() ? 0.0 : t + dt;
+  }
+}
+BENCHMARK(sample_thesis_plan)->Repetitions(20)->ReportAggregatesOnly(true);
 
 }  // namespace
 

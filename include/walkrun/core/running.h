@@ -117,7 +117,8 @@ struct HorizontalStanceMap {
   /// of accelerations that are not free are zero.
   Eigen::Matrix<double, 6, 6> variation;
   Vector6d mean;      ///< l̄ in the basis W: mean intersection = l̄ᵀ (coordinates)
-  /// W: columns 1, 2, 5 of B_χ⁺, r_χ, and columns 3, 4 of B_χ⁺ where that acceleration is free (else zero).
+  /// W: columns 1, 2, 5 of a right inverse B_χ⁺ of (4.17), r_χ, and columns 3, 4 of B_χ⁺ where that acceleration
+  /// is free (else zero). walkrun uses the square right inverse (p₅ = 0); the focused map does not depend on it.
   Eigen::Matrix<double, 6, 6> basis;
 };
 
