@@ -1,14 +1,15 @@
 # Fig. 6.8 of the thesis: walking and running over stepping stones of different heights and lateral offsets.
 # Walk three stones up to +6 cm, run over four stones between −2 and +5 cm with lateral offsets up to
 # ±6 cm, walk two stones, run three more, and walk down to the floor.
-# - apex_height 0.95 m above the next stone: at least 0.06 m above the walking CoM height (Δz_vrp = 0.85 m
-#   above the current stone) even when the next stone is 5 cm lower, so every apex stays reachable from the
-#   walk-to-run stance and no flight is shorter than ≈ 0.1 s.
-# - touchdown_height 0.87 m: a 8 cm ballistic drop; the landing speed ≈ 1.25 m/s is braked in T_s = 0.14 s.
+# - apex_height 0.93 m above the next stone: above the walking CoM height (Δz_vrp = 0.85 m above the current
+#   stone) by at least 0.04 m even where the next stone is 4 cm lower, so every apex stays reachable from the
+#   walk-to-run stance; flights last 0.12–0.20 s.
+# - touchdown_height 0.89 m and a longer stance T_s = 0.16 s: the peak leg force stays at 3.35 body weights
+#   (measured: max force_z / (m g) of `walkrun plan scenarios/stepping-stones.yaml`).
 # - heel-to-toe walking eCMP (Fig. 6.2 style) and a focus 0.1 m below each stone.
 robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}
 walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: heel_to_toe, heel_to_toe: 0.03, transfer: 0.40}
-running: {stance: 0.14, apex_height: 0.95, touchdown_height: 0.87, min_apex_drop: 0.01, focus_depth: 0.1}
+running: {stance: 0.16, apex_height: 0.93, touchdown_height: 0.89, min_apex_drop: 0.01, focus_depth: 0.1}
 swing:   {height: 0.10}
 start:   {left: [0.0, 0.1, 0.0], right: [0.0, -0.1, 0.0]}
 sequences:

@@ -6,9 +6,10 @@
 # Chosen here (the thesis leaves them open):
 # - vrp_height 0.85 m: Toro's CoM stands ≈ 0.85–0.9 m above the soles with slightly bent 0.8 m legs; on level
 #   ground the walking CoM height equals Δz_vrp, so b = √(0.85/9.81) = 0.294 s.
-# - touchdown_height 0.86 m and apex_height 0.90 m: a 4 cm ballistic drop (≈ 0.18 s flights) keeps the legs
-#   near the walking height and the landing speed ≈ 0.9 m/s, so the run-to-walk stance can brake it in T_s
-#   with a peak leg force below 2.5 body weights; min_apex_drop 0.01 m as in ch. 4.
+# - touchdown_height 0.86 m and apex_height 0.90 m: a 4 cm ballistic drop (0.18 s flights) keeps the legs
+#   near the walking height and the landing speed at 0.9 m/s; with T_s = 0.12 s the stance carries the
+#   body weight of a whole 0.30 s cycle, so the mean stance force is 2.5 and its peak 3.76 body weights
+#   (measured: `walkrun plan scenarios/thesis.yaml`, max force_z / (m g)); min_apex_drop 0.01 m as in ch. 4.
 # - step width 0.20 m (feet at y = ±0.10 m), the standing width; foot 0.22 m × 0.10 m (Toro's sole).
 # - the run-to-walk stance lands 0.4 m after the last running footstep, like every running step.
 robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}

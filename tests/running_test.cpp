@@ -291,3 +291,36 @@ BOOST_AUTO_TEST_CASE(bad_input_names_the_parameter_and_stance) {
   in.first_touchdown_vz = std::numeric_limits<double>::infinity();
   BOOST_TEST(!message(in).empty());
 }
+
+BOOST_AUTO_TEST_CASE(transition_stance_maps_converge_and_keep_their_free_accelerations) {
+  // Walk-to-run: touchdown from walking (z̈_TD ≈ 0, no pole at t = 0); run-to-walk: takeoff into walking.
+  const double T = 0.12, b = 0.294;
+  const VerticalStance w2r = vertical_stance(0.85, 0.0, 0.1, T, 0.90, g, 1);
+  const VerticalStance r2w = vertical_stance_to_walk(0.86, -0.88, T, 0.85, 0.851, b, g, 5);
+  for (const auto& [v, opt] : {std::pair{w2r, StanceMapOptions{.free_touchdown_acceleration = true}},
+                               std::pair{r2w, StanceMapOptions{.free_takeoff_acceleration = true}}}) {
+    StanceMapOptions o16 = opt, o32 = opt;  // the planner's 32 nodes against 64
+    o16.quadrature_order = 32;
+    o32.quadrature_order = 64;
+    const double Tf = opt.free_takeoff_acceleration ? 0.0 : 0.15;
+    const HorizontalStanceMap m16 = horizontal_stance_map(v.coefficients, T, Tf, 0.0, g, o16);
+    const HorizontalStanceMap m32 = horizontal_stance_map(v.coefficients, T, Tf, 0.0, g, o32);
+    // The integrand is a smooth rational function here (z̈ + g ≠ 0 at the walking end), but z̈ + g, a quadratic,
+    // has its second root just outside the stance (≈ 0.02 s before the walk-to-run touchdown), so Gauss–Legendre
+    // converges geometrically but slowly: measured 6e-4 relative at 8 nodes, 1e-7 at 16; 32 nodes (the planner's
+    // choice) agree with 64 to 1e-10.
+    BOOST_TEST((m16.variation - m32.variation).norm() <= 1e-10 * m32.variation.norm());
+    BOOST_TEST((m16.mean - m32.mean).norm() <= 1e-10 * m32.mean.norm());
+    // The free acceleration is met by its own column and not by the others (B a = e_k, (5.24)).
+    const int row = opt.free_touchdown_acceleration ? 0 : 1;  // χ̈ at t = 0 or t = T
+    const double t_end = row == 0 ? 0.0 : T;
+    const Vector6d& a_free = opt.free_touchdown_acceleration ? m16.a_atd : m16.a_ato;
+    BOOST_TEST(std::abs(poly<6>(a_free, t_end, 2) - 1.0) <= 1e-9);
+    BOOST_TEST(std::abs(poly<6>(m16.a_p, t_end, 2)) <= 1e-9);
+    BOOST_TEST(std::abs(poly<6>(m16.a_v, t_end, 2)) <= 1e-9);
+    BOOST_TEST(std::abs(poly<6>(m16.e_foot, t_end, 2)) <= 1e-9);
+    // The other end stays ballistic: zero acceleration for every column.
+    const double t_other = row == 0 ? T : 0.0;
+    for (const Vector6d* c : {&m16.a_p, &m16.a_v, &m16.e_foot, &a_free}) BOOST_TEST(std::abs(poly<6>(*c, t_other, 2)) <= 1e-9);
+  }
+}

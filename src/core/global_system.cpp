@@ -115,7 +115,7 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
       StanceMapOptions o;
       o.free_touchdown_acceleration = i == 0;
       o.free_takeoff_acceleration = i + 1 == n;
-      o.quadrature_order = (o.free_touchdown_acceleration || o.free_takeoff_acceleration) ? 16 : 8;
+      o.quadrature_order = (o.free_touchdown_acceleration || o.free_takeoff_acceleration) ? 32 : 8;  // StanceMapOptions
       const double Tf = i + 1 < n ? rv.flights[static_cast<std::size_t>(i)] : 0.0;  // T_f,N = 0 (docs/math.md)
       maps.push_back(horizontal_stance_map(rv.stances[static_cast<std::size_t>(i)].coefficients, Ts, Tf,
                                            rs.focus[static_cast<std::size_t>(i)].z(), c.gravity, o));

@@ -210,7 +210,8 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // so κ ~ 1/t there. Every admissible P lies in span W, whose members have χ̈ = 0 at each such end (B W has zero
   // rows 3/4 there), which cancels the pole: the integrand is bounded. With both ends ballistic it is a polynomial
   // of degree ≤ 10 (exact with ≥ 6 Gauss–Legendre nodes, which avoid the 0/0 ends); at a walking end z̈ + g ≠ 0
-  // and it is a smooth rational function (16 nodes, checked against 32 in tests/running_test.cpp).
+  // and it is a smooth rational function with a pole near the stance (32 nodes, checked against 64 in
+  // tests/running_test.cpp).
   const GaussLegendre q = gauss_legendre(order, 0.0, T);
   Eigen::Matrix<double, 6, Eigen::Dynamic> L(6, order);
   for (int k = 0; k < order; ++k) {

@@ -127,8 +127,9 @@ struct StanceMapOptions {
   bool free_touchdown_acceleration = false;  ///< walk-to-run stance: χ̈_TD is a variable (5.21)
   bool free_takeoff_acceleration = false;    ///< run-to-walk stance: χ̈_TO is a variable (5.22)
   /// Gauss–Legendre nodes for M. With both end accelerations zero the integrand is a polynomial of degree ≤ 10
-  /// (6 nodes are exact, 8 the default); at a free end z̈ + g ≠ 0 and the integrand is a smooth rational function,
-  /// for which the planner uses 16 (tests check 16 against 32).
+  /// (6 nodes are exact, 8 the default); at a free end z̈ + g ≠ 0 and the integrand is a smooth rational function
+  /// whose pole (the other root of z̈ + g) may lie just outside the stance: the planner uses 32 there (tests check
+  /// 32 against 64 to 1e-10 relative; 16 nodes reach only 1e-7).
   int quadrature_order = 8;
 };
 
