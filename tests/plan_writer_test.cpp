@@ -84,3 +84,21 @@ BOOST_AUTO_TEST_CASE(atomic_write_leaves_nothing_on_failure) {
   BOOST_TEST(std::filesystem::exists(dir / "a.txt"));
   std::filesystem::remove_all(dir);
 }
+
+BOOST_AUTO_TEST_CASE(global_system_json_reports_the_solved_system) {
+  const PlanStages st = plan_stages(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml"));
+  const nlohmann::json j = global_system_json(st.system, st.solution);
+  BOOST_TEST(j.at("waypoints").get<long>() == st.system.layout.waypoints);
+  BOOST_TEST(j.at("targets").get<long>() == st.system.layout.targets);
+  BOOST_TEST(j.at("unknowns").get<long>() == st.system.layout.waypoints + 2);
+  BOOST_TEST(j.at("nonzeros").get<long>() == bordered_system(st.system).matrix.nonZeros());
+  BOOST_TEST(j.at("factor_nonzeros").get<long>() >= j.at("unknowns").get<long>());
+  BOOST_TEST(j.at("solver").get<std::string>() == "klu");
+  BOOST_TEST(j.at("rcond").get<double>() > 0.0);
+  BOOST_TEST(j.at("condest").get<double>() >= 1.0);
+  // Phases of the run appear with their gait and kind.
+  const nlohmann::json p = plan_json(build_plan(st));
+  int flights = 0;
+  for (const auto& ph : p.at("phases")) flights += ph.at("phase") == "flight";
+  BOOST_TEST(flights == 8);  // two runs of 5 stances, 4 flights each
+}
