@@ -29,6 +29,7 @@ if(NOT _git_rc EQUAL 0 OR NOT WALKRUN_GIT_REVISION)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(verify)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -15,9 +15,10 @@ walkrun_add_library(io
   PRIVATE_DEPS yaml-cpp)
 
 # The command-line tool build/bin/walkrun.
-add_executable(walkrun cli/main.cpp)
+add_executable(walkrun cli/main.cpp cli/plan_command.cpp cli/verify_command.cpp cli/scale_command.cpp)
+target_include_directories(walkrun PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
 target_compile_definitions(walkrun PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
                                            WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")
-target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io CLI11::CLI11 fmt::fmt)
+target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify CLI11::CLI11 fmt::fmt)
 install(TARGETS walkrun EXPORT walkrunTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,36 @@
+#pragma once
+// The subcommands of build/bin/walkrun. Each adds itself to the CLI11 app and returns the function that runs it
+// once parsed. Exit status: 0 success, 2 bad input (nothing written), 1 other failure (or, for verify, a check
+// that does not hold).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "walkrun/core/planner.h"
+#include "walkrun/core/scenario.h"
+
+namespace walkrun::cli {
+
+constexpr int kBadInput = 2;
+
+/// A bad-input error already formatted as `FILE: FIELD: what is wrong (got X)`; main prints it and exits 2.
+struct BadInput {
+  std::string message;
+};
+
+/// A registered subcommand: its CLI11 app and what to run when it was given.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// Loads and validates a scenario file; any problem becomes BadInput naming the file.
+[[nodiscard]] Scenario load(const std::string& file);
+/// Plans a loaded scenario; an unplannable one (std::invalid_argument from the planner) becomes BadInput.
+[[nodiscard]] PlanStages plan_or_bad_input(const Scenario& scenario, const std::string& file);
+
+Command add_plan_command(CLI::App& app);
+Command add_verify_command(CLI::App& app);
+Command add_scale_command(CLI::App& app);
+
+}  // namespace walkrun::cli

@@ -1,0 +1,1 @@
+#include "walkrun/verify/scaling.h"
