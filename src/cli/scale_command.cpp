@@ -1,16 +1,155 @@
-// walkrun scale: placeholder until the scaling study lands.
+// walkrun scale [--sequences 1,10,100,1000,10000] --out DIR: the sparse-solve scaling study (issue 7) —
+// DIR/scaling.csv and DIR/scaling.json (include/walkrun/verify/scaling.h, docs/performance.md).
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/core.h>
 #include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "commands.h"
+#include "walkrun/io/plan_writer.h"
+#include "walkrun/verify/scaling.h"
 
 namespace walkrun::cli {
 
+namespace {
+
+constexpr int kMaxSequences = 100000;  // ≈ 1.3·10⁶ waypoints
+
+struct ScaleArgs {
+  std::string sequences = "1,10,100,1000,10000";
+  std::string methods;  // empty: all
+  std::string out;
+  int max_repeats = 21;
+  double dense_time_limit = 20.0;
+  double dense_memory_limit_gb = 4.0;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', from);
+    parts.push_back(s.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) return parts;
+    from = comma + 1;
+  }
+}
+
+std::vector<int> parse_sequences(const std::string& text) {
+  const BadInput bad{fmt::format(
+      "--sequences: expected a comma-separated list of distinct integers in [1, {}] (got '{}')", kMaxSequences, text)};
+  std::vector<int> out;
+  std::set<int> seen;
+  for (const std::string& token : split(text)) {
+    if (token.empty() || token.size() > 6 || token.find_first_not_of("0123456789") != std::string::npos) throw bad;
+    const int v = std::stoi(token);
+    if (v < 1 || v > kMaxSequences || !seen.insert(v).second) throw bad;
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<ScalingMethod> parse_methods(const std::string& text) {
+  if (text.empty()) return all_scaling_methods();
+  std::string names;
+  for (ScalingMethod m : all_scaling_methods()) names += std::string(names.empty() ? "" : ", ") + to_string(m);
+  std::vector<ScalingMethod> out;
+  std::set<ScalingMethod> seen;
+  for (const std::string& token : split(text)) {
+    const std::optional<ScalingMethod> m = parse_scaling_method(token);
+    if (!m || !seen.insert(*m).second)
+      throw BadInput{fmt::format("--methods: expected a comma-separated list of distinct methods from {} (got '{}')",
+                                 names, text)};
+    out.push_back(*m);
+  }
+  return out;
+}
+
+int run_scale(const ScaleArgs& a) {
+  // Every input check comes before the first write, so bad input leaves no output behind.
+  ScalingOptions o;
+  o.sequences = parse_sequences(a.sequences);
+  o.methods = parse_methods(a.methods);
+  if (a.max_repeats < 1 || a.max_repeats > 1001)
+    throw BadInput{fmt::format("--max-repeats: expected an integer in [1, 1001] (got {})", a.max_repeats)};
+  o.max_repeats = a.max_repeats;
+  o.min_repeats = std::min(o.min_repeats, o.max_repeats);
+  if (!(std::isfinite(a.dense_time_limit) && a.dense_time_limit > 0.0))
+    throw BadInput{fmt::format("--dense-time-limit: expected a positive time in s (got {})", a.dense_time_limit)};
+  o.dense_time_limit = a.dense_time_limit;
+  if (!(std::isfinite(a.dense_memory_limit_gb) && a.dense_memory_limit_gb > 0.0))
+    throw BadInput{fmt::format("--dense-memory-limit: expected a positive size in GB (got {})", a.dense_memory_limit_gb)};
+  o.dense_memory_limit = a.dense_memory_limit_gb * 1e9;
+  const bool tty = isatty(STDERR_FILENO) == 1;
+  if (tty) o.progress = [](const std::string& m) { std::cerr << "\r\033[K" << m << std::flush; };
+
+  const ScalingStudy study = run_scaling_study(o);
+  if (tty) std::cerr << "\r\033[K" << std::flush;
+
+  nlohmann::json json = scaling_json(study);
+  json["walkrun"] = {{"version", WALKRUN_VERSION}, {"git_revision", WALKRUN_GIT_REVISION}};
+  const std::filesystem::path out_dir = a.out;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(out_dir.string() + ": cannot create directory (" + ec.message() + ")");
+  write_files_atomically({
+      {out_dir / "scaling.csv", [&](std::ostream& os) { write_scaling_csv(study, os); }},
+      {out_dir / "scaling.json", [&](std::ostream& os) { os << json.dump(2) << '\n'; }},
+  });
+
+  // Summary: the largest size of every method and the fitted exponents.
+  const ScalingSize& last = study.sizes.back();
+  std::cout << fmt::format("walkrun scale: {} sizes up to {} sequences ({} waypoints) in {:.1f} s -> {}, {}\n",
+                           study.sizes.size(), last.sequences, last.waypoints, study.wall_seconds,
+                           (out_dir / "scaling.csv").string(), (out_dir / "scaling.json").string());
+  for (ScalingMethod m : o.methods) {
+    const std::string name = to_string(m);
+    std::string line = fmt::format("  {:<15}", name);
+    const MethodResult* largest = nullptr;
+    const ScalingSize* at = nullptr;
+    for (const ScalingSize& s : study.sizes)
+      for (const MethodResult& r : s.methods)
+        if (r.method == m && !r.skipped) {
+          largest = &r;
+          at = &s;
+        }
+    if (largest != nullptr)
+      line += fmt::format("{:>9.3g} s at {:>8} waypoints ({:.3g} us/waypoint, residual {:.1e})", largest->total_seconds,
+                          at->waypoints, largest->us_per_waypoint, largest->residual);
+    for (const ScalingFit& f : study.fits)
+      if (f.quantity == name + ".total_s") line += fmt::format(", exponent {:.2f}", f.exponent);
+    std::cout << line << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
 Command add_scale_command(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("scale", "Sparse-solve scaling study (being written)");
-  return {sub, [] {
-            std::cerr << "error: walkrun scale is not implemented yet\n";
-            return 1;
-          }};
+  auto args = std::make_shared<ScaleArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "scale", "Sparse-solve scaling study of the global system; write DIR/scaling.csv and DIR/scaling.json");
+  sub->add_option("--sequences", args->sequences,
+                  "Plan sizes: comma-separated numbers of gait sequences (walk, run, walk, … of 3 footsteps)")
+      ->capture_default_str();
+  sub->add_option("--out", args->out, "Output directory")->required();
+  sub->add_option("--methods", args->methods,
+                  "Comma-separated subset of dense_explicit, dense_lu, sparse_lu, klu, umfpack, banded (default all)");
+  sub->add_option("--max-repeats", args->max_repeats, "Most repeats of one measurement (median reported)")
+      ->capture_default_str();
+  sub->add_option("--dense-time-limit", args->dense_time_limit,
+                  "Skip a dense method at sizes where one run is predicted to take longer (s)")
+      ->capture_default_str();
+  sub->add_option("--dense-memory-limit", args->dense_memory_limit_gb,
+                  "Skip a dense method at sizes whose dense matrices exceed this (GB)")
+      ->capture_default_str();
+  return {sub, [args] { return run_scale(*args); }};
 }
 
 }  // namespace walkrun::cli

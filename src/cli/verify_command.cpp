@@ -1,16 +1,101 @@
-// walkrun verify: placeholder until the verification suite lands.
+// walkrun verify SCENARIO --out DIR | walkrun verify --sweep N [--seed S] --out DIR
+// Exit status: 0 when every check holds, 1 when any fails, 2 on bad input (nothing written).
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
+#include "walkrun/io/plan_writer.h"
+#include "walkrun/verify/verify.h"
 
 namespace walkrun::cli {
 
+namespace {
+
+struct VerifyArgs {
+  std::string scenario;
+  std::string out;
+  int sweep = 0;
+  unsigned seed = 1;
+  int ode_every = 10;
+  int symbolic_samples = 100;
+};
+
+void make_dir(const std::filesystem::path& d) {
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) throw std::runtime_error(d.string() + ": cannot create directory (" + ec.message() + ")");
+}
+
+int run_sweep_command(const VerifyArgs& a) {
+  if (a.sweep < 1) throw BadInput{fmt::format("--sweep: expected a positive number of scenarios (got {})", a.sweep)};
+  if (a.ode_every < 0) throw BadInput{fmt::format("--ode-every: expected 0 (never) or a positive stride (got {})", a.ode_every)};
+  SweepOptions o;
+  o.count = a.sweep;
+  o.seed = a.seed;
+  o.ode_every = a.ode_every;
+  const SweepReport r = run_sweep(o);
+  const std::filesystem::path out = a.out;
+  make_dir(out);
+  std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> files;
+  const nlohmann::json j = sweep_json(r);
+  files.push_back({out / "sweep.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }});
+  if (!r.failures.empty()) make_dir(out / "failures");
+  for (const SweepFailure& f : r.failures)
+    files.push_back({out / "failures" / fmt::format("seed-{}.yaml", f.seed),
+                     [&f](std::ostream& s) { s << "# walkrun verify --sweep failure: " << f.reason << '\n' << f.yaml; }});
+  write_files_atomically(files);
+  std::cout << fmt::format("walkrun verify --sweep {} --seed {}: {} ({}/{} passed, {:.1f} scenarios/s, CVODE on {})\n",
+                           a.sweep, a.seed, r.failures.empty() ? "PASS" : "FAIL", r.passed, a.sweep,
+                           r.seconds > 0 ? a.sweep / r.seconds : 0.0, r.ode_checked);
+  std::cout << fmt::format("  worst: jump {:.2e}, condition {:.2e}, CVODE {:.2e} m, solver difference {:.2e}, "
+                           "quadrature {:.2e}\n",
+                           r.worst_jump, r.worst_condition, r.worst_ode, r.worst_solver, r.worst_quadrature);
+  for (const SweepFailure& f : r.failures)
+    std::cout << fmt::format("  FAILED seed {}: {} -> {}\n", f.seed, f.reason,
+                             (out / "failures" / fmt::format("seed-{}.yaml", f.seed)).string());
+  return r.failures.empty() ? 0 : 1;
+}
+
+int run_verify(const VerifyArgs& a) {
+  if (a.sweep != 0 || !a.scenario.empty()) {
+    if (a.sweep != 0 && !a.scenario.empty())
+      throw BadInput{"verify: expected either SCENARIO or --sweep N (got both)"};
+  } else {
+    throw BadInput{"verify: expected SCENARIO or --sweep N (got neither)"};
+  }
+  if (a.symbolic_samples < 1)
+    throw BadInput{fmt::format("--symbolic-samples: expected a positive number (got {})", a.symbolic_samples)};
+  if (a.sweep != 0) return run_sweep_command(a);
+  const Scenario scenario = load(a.scenario);
+  (void)plan_or_bad_input(scenario, a.scenario);  // bad input before any output
+  VerifyOptions o;
+  o.symbolic_samples = a.symbolic_samples;
+  const VerifyReport r = verify_scenario(scenario, o);
+  const std::string name = std::filesystem::path(a.scenario).filename().string();
+  const std::filesystem::path out = a.out;
+  make_dir(out);
+  const nlohmann::json j = verify_json(r, name);
+  write_files_atomically({{out / "verify.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }}});
+  std::cout << verify_summary(r, name) << "  -> " << (out / "verify.json").string() << '\n';
+  return r.passed() ? 0 : 1;
+}
+
+}  // namespace
+
 Command add_verify_command(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("verify", "Verify a plan (being written)");
-  return {sub, [] {
-            std::cerr << "error: walkrun verify is not implemented yet\n";
-            return 1;
-          }};
+  auto args = std::make_shared<VerifyArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "verify", "Certify a plan and cross-check it (CVODE, SuiteSparse, GiNaC); write DIR/verify.json");
+  sub->add_option("SCENARIO", args->scenario, "Scenario YAML file (docs/formats.md)");
+  sub->add_option("--out", args->out, "Output directory")->required();
+  sub->add_option("--sweep", args->sweep, "Verify N seeded random scenarios instead (writes DIR/sweep.json)");
+  sub->add_option("--seed", args->seed, "Seed of the sweep: scenario k uses std::mt19937(seed + k)")->capture_default_str();
+  sub->add_option("--ode-every", args->ode_every, "Sweep: run CVODE on every k-th scenario (0: never)")->capture_default_str();
+  sub->add_option("--symbolic-samples", args->symbolic_samples, "Parameter sets per GiNaC check")->capture_default_str();
+  return {sub, [args] { return run_verify(*args); }};
 }
 
 }  // namespace walkrun::cli

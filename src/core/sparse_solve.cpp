@@ -13,83 +13,160 @@ namespace walkrun {
 
 const char* to_string(SparseSolver s) { return s == SparseSolver::klu ? "klu" : "umfpack"; }
 
-namespace {
-
 using Csc = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
-SparseSolution solve_klu(const Csc& a, const Eigen::MatrixXd& b) {
-  const int n = static_cast<int>(a.rows());
-  klu_common common;
-  klu_defaults(&common);
-  // The const_casts: KLU's C interface takes non-const pointers but does not modify Ap, Ai, Ax.
-  int* ap = const_cast<int*>(a.outerIndexPtr());
-  int* ai = const_cast<int*>(a.innerIndexPtr());
-  double* ax = const_cast<double*>(a.valuePtr());
-  klu_symbolic* symbolic = klu_analyze(n, ap, ai, &common);
-  if (symbolic == nullptr) throw std::runtime_error("klu_analyze failed with status " + std::to_string(common.status));
-  klu_numeric* numeric = klu_factor(ap, ai, ax, symbolic, &common);
-  if (numeric == nullptr || common.status != KLU_OK) {
+struct SparseFactorization::Impl {
+  SparseSolver solver = SparseSolver::klu;
+  Csc a;
+  // KLU. The C interface takes non-const pointers but does not modify Ap, Ai, Ax; klu_solve, klu_rcond and
+  // klu_condest write status fields of klu_common, hence `mutable`.
+  mutable klu_common common{};
+  klu_symbolic* symbolic = nullptr;
+  klu_numeric* numeric = nullptr;
+  // UMFPACK.
+  double control[UMFPACK_CONTROL]{};
+  double info[UMFPACK_INFO]{};
+  void* umf_symbolic = nullptr;
+  void* umf_numeric = nullptr;
+
+  int n() const { return static_cast<int>(a.rows()); }
+  int* ap() { return const_cast<int*>(a.outerIndexPtr()); }
+  int* ai() { return const_cast<int*>(a.innerIndexPtr()); }
+  double* ax() { return const_cast<double*>(a.valuePtr()); }
+  bool factored() const { return numeric != nullptr || umf_numeric != nullptr; }
+
+  void free_numeric() {
     if (numeric != nullptr) klu_free_numeric(&numeric, &common);
-    klu_free_symbolic(&symbolic, &common);
-    throw std::runtime_error("klu_factor: singular global system (status " + std::to_string(common.status) + ")");
+    if (umf_numeric != nullptr) umfpack_di_free_numeric(&umf_numeric);
   }
-  SparseSolution out;
-  out.solver = SparseSolver::klu;
-  out.matrix_nonzeros = a.nonZeros();
-  out.factor_nonzeros = numeric->lnz + numeric->unz + numeric->nzoff;
-  klu_rcond(symbolic, numeric, &common);
-  out.rcond = common.rcond;
-  klu_condest(ap, ax, symbolic, numeric, &common);
-  out.condest = common.condest;
-  out.x = b;
-  int ok = klu_solve(symbolic, numeric, n, static_cast<int>(b.cols()), out.x.data(), &common);
-  // One step of iterative refinement, x ← x + A⁻¹(b − Ax), with the same factors (UMFPACK does this
-  // itself, UMFPACK_IRSTEP): it brings the componentwise backward error to O(ε) (Skeel 1980), so the plan's
-  // waypoints satisfy their closed-form relations to rounding rather than to cond(A)·ε.
-  if (ok == 1) {
-    Eigen::MatrixXd r = b - a * out.x;
-    ok = klu_solve(symbolic, numeric, n, static_cast<int>(b.cols()), r.data(), &common);
-    out.x += r;
+  ~Impl() {
+    free_numeric();
+    if (symbolic != nullptr) klu_free_symbolic(&symbolic, &common);
+    if (umf_symbolic != nullptr) umfpack_di_free_symbolic(&umf_symbolic);
   }
-  klu_free_numeric(&numeric, &common);
-  klu_free_symbolic(&symbolic, &common);
-  if (ok != 1) throw std::runtime_error("klu_solve failed with status " + std::to_string(common.status));
-  return out;
+};
+
+SparseFactorization::SparseFactorization(const Eigen::SparseMatrix<double>& a, SparseSolver solver)
+    : impl_(std::make_unique<Impl>()) {
+  if (a.rows() != a.cols() || a.rows() == 0)
+    throw std::invalid_argument("solve_sparse: expected a non-empty square matrix, got " + std::to_string(a.rows()) +
+                                "×" + std::to_string(a.cols()));
+  impl_->solver = solver;
+  impl_->a = a;
+  impl_->a.makeCompressed();
+  klu_defaults(&impl_->common);
+  umfpack_di_defaults(impl_->control);
 }
 
-SparseSolution solve_umfpack(const Csc& a, const Eigen::MatrixXd& b) {
-  const int n = static_cast<int>(a.rows());
-  double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
-  umfpack_di_defaults(control);
-  void* symbolic = nullptr;
-  void* numeric = nullptr;
-  int status = umfpack_di_symbolic(n, n, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), &symbolic, control, info);
-  if (status != UMFPACK_OK) throw std::runtime_error("umfpack_di_symbolic failed with status " + std::to_string(status));
-  status = umfpack_di_numeric(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), symbolic, &numeric, control, info);
-  umfpack_di_free_symbolic(&symbolic);
-  if (status != UMFPACK_OK) {
-    if (numeric != nullptr) umfpack_di_free_numeric(&numeric);
-    throw std::runtime_error("umfpack_di_numeric: singular global system (status " + std::to_string(status) + ")");
-  }
-  SparseSolution out;
-  out.solver = SparseSolver::umfpack;
-  out.matrix_nonzeros = a.nonZeros();
-  out.factor_nonzeros = static_cast<Eigen::Index>(info[UMFPACK_LNZ] + info[UMFPACK_UNZ]);
-  out.rcond = info[UMFPACK_RCOND];
-  out.x.resize(b.rows(), b.cols());
-  for (Eigen::Index c = 0; c < b.cols(); ++c) {
-    status = umfpack_di_solve(UMFPACK_A, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), out.x.col(c).data(),
-                              b.col(c).data(), numeric, control, info);
+SparseFactorization::~SparseFactorization() = default;
+SparseFactorization::SparseFactorization(SparseFactorization&&) noexcept = default;
+SparseFactorization& SparseFactorization::operator=(SparseFactorization&&) noexcept = default;
+
+void SparseFactorization::analyze() {
+  Impl& m = *impl_;
+  if (m.symbolic != nullptr || m.umf_symbolic != nullptr) return;
+  if (m.solver == SparseSolver::klu) {
+    m.symbolic = klu_analyze(m.n(), m.ap(), m.ai(), &m.common);
+    if (m.symbolic == nullptr)
+      throw std::runtime_error("klu_analyze failed with status " + std::to_string(m.common.status));
+  } else {
+    const int status =
+        umfpack_di_symbolic(m.n(), m.n(), m.ap(), m.ai(), m.ax(), &m.umf_symbolic, m.control, m.info);
     if (status != UMFPACK_OK) {
-      umfpack_di_free_numeric(&numeric);
-      throw std::runtime_error("umfpack_di_solve failed with status " + std::to_string(status));
+      if (m.umf_symbolic != nullptr) umfpack_di_free_symbolic(&m.umf_symbolic);
+      throw std::runtime_error("umfpack_di_symbolic failed with status " + std::to_string(status));
     }
   }
-  umfpack_di_free_numeric(&numeric);
-  return out;
 }
 
-}  // namespace
+void SparseFactorization::factor() {
+  analyze();
+  Impl& m = *impl_;
+  m.free_numeric();
+  if (m.solver == SparseSolver::klu) {
+    m.numeric = klu_factor(m.ap(), m.ai(), m.ax(), m.symbolic, &m.common);
+    if (m.numeric == nullptr || m.common.status != KLU_OK) {
+      const int status = m.common.status;
+      m.free_numeric();
+      throw std::runtime_error("klu_factor: singular global system (status " + std::to_string(status) + ")");
+    }
+  } else {
+    const int status = umfpack_di_numeric(m.ap(), m.ai(), m.ax(), m.umf_symbolic, &m.umf_numeric, m.control, m.info);
+    if (status != UMFPACK_OK) {
+      m.free_numeric();
+      throw std::runtime_error("umfpack_di_numeric: singular global system (status " + std::to_string(status) + ")");
+    }
+  }
+}
+
+Eigen::MatrixXd SparseFactorization::solve(const Eigen::MatrixXd& b) const {
+  Impl& m = *impl_;
+  if (!m.factored()) throw std::logic_error("SparseFactorization::solve: factor() first");
+  if (b.rows() != m.a.rows())
+    throw std::invalid_argument("solve_sparse: expected " + std::to_string(m.a.rows()) + " right-hand-side rows, got " +
+                                std::to_string(b.rows()));
+  const int n = m.n();
+  if (m.solver == SparseSolver::klu) {
+    Eigen::MatrixXd x = b;
+    const int k = static_cast<int>(b.cols());
+    int ok = klu_solve(m.symbolic, m.numeric, n, k, x.data(), &m.common);
+    // One step of iterative refinement, x ← x + A⁻¹(b − Ax), with the same factors (UMFPACK does this
+    // itself, UMFPACK_IRSTEP): it brings the componentwise backward error to O(ε) (Skeel 1980), so the plan's
+    // waypoints satisfy their closed-form relations to rounding rather than to cond(A)·ε.
+    if (ok == 1) {
+      Eigen::MatrixXd r = b - m.a * x;
+      ok = klu_solve(m.symbolic, m.numeric, n, k, r.data(), &m.common);
+      x += r;
+    }
+    if (ok != 1) throw std::runtime_error("klu_solve failed with status " + std::to_string(m.common.status));
+    return x;
+  }
+  Eigen::MatrixXd x(b.rows(), b.cols());
+  double info[UMFPACK_INFO];
+  for (Eigen::Index c = 0; c < b.cols(); ++c) {
+    const int status = umfpack_di_solve(UMFPACK_A, m.a.outerIndexPtr(), m.a.innerIndexPtr(), m.a.valuePtr(),
+                                        x.col(c).data(), b.col(c).data(), m.umf_numeric, m.control, info);
+    if (status != UMFPACK_OK) throw std::runtime_error("umfpack_di_solve failed with status " + std::to_string(status));
+  }
+  return x;
+}
+
+SparseSolver SparseFactorization::solver() const { return impl_->solver; }
+Eigen::Index SparseFactorization::rows() const { return impl_->a.rows(); }
+Eigen::Index SparseFactorization::matrix_nonzeros() const { return impl_->a.nonZeros(); }
+
+Eigen::Index SparseFactorization::factor_nonzeros() const {
+  const Impl& m = *impl_;
+  if (m.numeric != nullptr) return m.numeric->lnz + m.numeric->unz + m.numeric->nzoff;
+  if (m.umf_numeric != nullptr) return static_cast<Eigen::Index>(m.info[UMFPACK_LNZ] + m.info[UMFPACK_UNZ]);
+  return 0;
+}
+
+double SparseFactorization::rcond() const {
+  Impl& m = *impl_;
+  if (m.numeric != nullptr) {
+    klu_rcond(m.symbolic, m.numeric, &m.common);
+    return m.common.rcond;
+  }
+  if (m.umf_numeric != nullptr) return m.info[UMFPACK_RCOND];
+  return 0.0;
+}
+
+double SparseFactorization::condest() const {
+  Impl& m = *impl_;
+  if (m.numeric == nullptr) return -1.0;
+  klu_condest(m.ap(), m.ax(), m.symbolic, m.numeric, &m.common);
+  return m.common.condest;
+}
+
+std::size_t SparseFactorization::peak_memory_bytes() const {
+  const Impl& m = *impl_;
+  if (m.solver == SparseSolver::klu) return m.common.mempeak;
+  if (m.umf_symbolic == nullptr) return 0;
+  const double unit = m.info[UMFPACK_SIZE_OF_UNIT];
+  const double units = m.umf_numeric != nullptr ? m.info[UMFPACK_PEAK_MEMORY] : m.info[UMFPACK_SYMBOLIC_PEAK_MEMORY];
+  return static_cast<std::size_t>(units * unit);
+}
 
 SparseSolution solve_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& b, SparseSolver solver) {
   if (a.rows() != a.cols() || a.rows() == 0)
@@ -98,9 +175,15 @@ SparseSolution solve_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::M
   if (b.rows() != a.rows())
     throw std::invalid_argument("solve_sparse: expected " + std::to_string(a.rows()) + " right-hand-side rows, got " +
                                 std::to_string(b.rows()));
-  Csc csc = a;
-  csc.makeCompressed();
-  SparseSolution out = solver == SparseSolver::klu ? solve_klu(csc, b) : solve_umfpack(csc, b);
+  SparseFactorization f(a, solver);
+  f.factor();
+  SparseSolution out;
+  out.solver = solver;
+  out.matrix_nonzeros = f.matrix_nonzeros();
+  out.factor_nonzeros = f.factor_nonzeros();
+  out.rcond = f.rcond();
+  out.condest = f.condest();
+  out.x = f.solve(b);
   WALKRUN_CHECK(out.x.allFinite(), "the sparse solution must be finite");
   return out;
 }

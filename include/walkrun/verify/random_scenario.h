@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Seeded random valid scenarios for property tests and sweeps (docs/formats.md, "Test ranges").
+
+#include <random>
+
+#include "walkrun/core/scenario.h"
+
+namespace walkrun {
+
+/// Ranges of the random valid walking scenarios (documented in docs/formats.md, "Test ranges"):
+/// one walk sequence of 1–8 footsteps, step length 0–0.35 m, width 0.16–0.26 m, heights ±0.1 m,
+/// T_DS 0.08–0.3 s, T_SS 0.3–1.0 s, transfer 0.2–1.0 s, Δz_vrp 0.7–1.0 m, either eCMP placement.
+[[nodiscard]] Scenario random_walk(std::mt19937& rng);
+
+/// Ranges of the random valid walk–run–walk scenarios (docs/formats.md, "Test ranges"): 3, 5 or 7 sequences
+/// alternating walk and run; walks of 1–4 footsteps (the final one 2–4), steps 0–0.3 m; runs of 1–5 footsteps,
+/// steps 0.3–0.5 m; stone heights ±0.01 m (so that every apex target, ≥ 0.03 m above the walking height,
+/// stays reachable from the walk-to-run stance) and lateral offsets ±0.03 m; width 0.16–0.24 m; T_DS 0.08–0.2 s,
+/// T_SS 0.45–0.9 s, transfer 0.3–0.8 s, Δz_vrp 0.8–0.9 m; T_s 0.1–0.16 s, touchdown Δz_vrp + 0–0.02 m,
+/// apex touchdown + 0.03–0.06 m, focus depth 0–0.3 m; either eCMP placement.
+[[nodiscard]] Scenario random_walk_run(std::mt19937& rng);
+
+}  // namespace walkrun

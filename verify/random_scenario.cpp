@@ -1,0 +1,77 @@
+#include "walkrun/verify/random_scenario.h"
+
+namespace walkrun {
+
+Scenario random_walk(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
+  Scenario s;
+  s.robot.mass = in(30.0, 120.0);
+  s.walking.vrp_height = in(0.7, 1.0);
+  s.walking.double_support = in(0.08, 0.3);
+  s.walking.single_support = in(0.3, 1.0);
+  s.walking.transfer = in(0.2, 1.0);
+  s.walking.ecmp = u(rng) < 0.5 ? EcmpPlacement::foot_center : EcmpPlacement::heel_to_toe;
+  s.walking.heel_to_toe = in(0.0, 0.06);
+  s.swing.height = in(0.03, 0.12);
+  const double width = in(0.16, 0.26);
+  s.start_left = {in(-0.1, 0.1), width / 2, in(-0.05, 0.05)};
+  s.start_right = {s.start_left.x() + in(-0.05, 0.05), -width / 2, in(-0.05, 0.05)};
+  const int steps = 1 + static_cast<int>(u(rng) * 8.0);
+  Foot foot = u(rng) < 0.5 ? Foot::left : Foot::right;
+  double x = s.start_left.x();
+  Sequence walk;
+  for (int k = 0; k < steps; ++k) {
+    x += in(0.0, 0.35);
+    const double y = (foot == Foot::left ? 1.0 : -1.0) * width / 2 + in(-0.02, 0.02);
+    walk.footsteps.push_back(Footstep{foot, Eigen::Vector3d(x, y, in(-0.1, 0.1))});
+    foot = foot == Foot::left ? Foot::right : Foot::left;
+  }
+  s.sequences = {walk};
+  return s;
+}
+
+Scenario random_walk_run(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
+  Scenario s;
+  s.robot.mass = in(30.0, 120.0);
+  s.walking.vrp_height = in(0.8, 0.9);
+  s.walking.double_support = in(0.08, 0.2);
+  s.walking.single_support = in(0.45, 0.9);
+  s.walking.transfer = in(0.3, 0.8);
+  s.walking.ecmp = u(rng) < 0.5 ? EcmpPlacement::foot_center : EcmpPlacement::heel_to_toe;
+  s.walking.heel_to_toe = in(0.0, 0.06);
+  s.swing.height = in(0.03, 0.12);
+  RunningParams r;
+  r.stance = in(0.1, 0.16);
+  r.touchdown_height = s.walking.vrp_height + in(0.0, 0.02);
+  r.apex_height = r.touchdown_height + in(0.03, 0.06);
+  r.min_apex_drop = 0.01;
+  r.focus_depth = u(rng) < 0.5 ? 0.0 : in(0.0, 0.3);
+  s.running = r;
+  const double width = in(0.16, 0.24);
+  s.start_left = {0.0, width / 2, 0.0};
+  s.start_right = {0.0, -width / 2, 0.0};
+  const int sequences = 3 + 2 * static_cast<int>(u(rng) * 3.0);
+  Foot foot = u(rng) < 0.5 ? Foot::left : Foot::right;
+  double x = 0.0;
+  for (int q = 0; q < sequences; ++q) {
+    Sequence seq;
+    seq.gait = q % 2 == 0 ? Gait::walk : Gait::run;
+    const bool last = q + 1 == sequences;
+    const int steps = seq.gait == Gait::run ? 1 + static_cast<int>(u(rng) * 5.0)
+                                            : (last ? 2 : 1) + static_cast<int>(u(rng) * (last ? 3.0 : 4.0));
+    for (int k = 0; k < steps; ++k) {
+      const bool final_step = last && k + 1 == steps;
+      x += final_step ? 0.0 : (seq.gait == Gait::run ? in(0.3, 0.5) : in(0.0, 0.3));
+      const double y = (foot == Foot::left ? 1.0 : -1.0) * width / 2 + in(-0.03, 0.03);
+      seq.footsteps.push_back(Footstep{foot, Eigen::Vector3d(x, y, in(-0.01, 0.01))});
+      foot = foot == Foot::left ? Foot::right : Foot::left;
+    }
+    s.sequences.push_back(seq);
+  }
+  return s;
+}
+
+}  // namespace walkrun

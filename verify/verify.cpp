@@ -1,0 +1,244 @@
+#include "walkrun/verify/verify.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/core.h>
+#include <random>
+#include <sstream>
+
+#include "walkrun/io/scenario_yaml.h"
+#include "walkrun/verify/random_scenario.h"
+
+namespace walkrun {
+
+namespace {
+
+nlohmann::json figure_json(const Figure& f) {
+  return {{"name", f.name}, {"where", f.where}, {"value", f.value}, {"bound", f.bound}, {"unit", f.unit},
+          {"passed", f.passed()}};
+}
+
+double worst_condition(const Certificates& c) {
+  double m = 0.0;
+  for (const Figure& f : c.conditions) m = std::max(m, f.value);
+  return m;
+}
+double worst_jump(const Certificates& c) {
+  double m = 0.0;
+  for (const Figure& f : c.jumps) m = std::max(m, f.value / f.bound * 1e-9);  // normalised to the 1e-9 scale
+  return m;
+}
+
+}  // namespace
+
+std::vector<std::string> VerifyReport::failures() const {
+  std::vector<std::string> out;
+  for (const Figure& f : certificates.jumps)
+    if (!f.passed()) out.push_back("jump " + f.name + " at " + f.where);
+  for (const Figure& f : certificates.conditions)
+    if (!f.passed()) out.push_back(f.name + " at " + f.where);
+  for (const Figure& f : certificates.feasibility.min_vertical_force)
+    if (!f.passed()) out.push_back("pulling leg force at " + f.where);
+  if (ode) {
+    for (const OdePhaseDeviation& p : ode->phases)
+      if (!(p.com <= options.ode_phase_bound && p.dcm <= options.ode_phase_bound))
+        out.push_back(fmt::format("CVODE deviation in phase {} ({})", p.phase, to_string(p.kind)));
+    if (options.ode_options.whole_plan && !(ode->whole_plan_com <= options.ode_whole_bound))
+      out.push_back("CVODE whole-plan deviation");
+  }
+  if (solvers)
+    for (const SolverResult& r : solvers->results)
+      if (!r.passed()) out.push_back("solver " + r.method);
+  for (const QuadratureCheck& q : quadrature)
+    if (!q.passed()) out.push_back(fmt::format("quadrature of run {} stance {}", q.run, q.stance + 1));
+  if (options.symbolic) {
+    if (symbolic.empty()) out.push_back("symbolic checks: none ran");
+    for (const SymbolicCheck& s : symbolic)
+      if (!s.passed()) out.push_back("symbolic " + s.name);
+  }
+  return out;
+}
+
+bool VerifyReport::passed() const { return failures().empty(); }
+
+VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& options) {
+  VerifyReport rep;
+  rep.options = options;
+  const PlanStages st = plan_stages(scenario);
+  const Plan plan = build_plan(st);
+  rep.solution = st.solution;
+  rep.certificates = certify(scenario, st, plan);
+  if (options.ode) rep.ode = ode_check(plan, options.ode_options);
+  if (options.solvers) rep.solvers = solver_check(st.system);
+  if (options.quadrature) rep.quadrature = quadrature_check(st);
+  if (options.symbolic) rep.symbolic = symbolic_checks(options.symbolic_samples, options.symbolic_seed);
+  return rep;
+}
+
+nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
+  nlohmann::json j;
+  j["scenario"] = name;
+  j["passed"] = r.passed();
+  j["failures"] = r.failures();
+  nlohmann::json jumps = nlohmann::json::array(), conds = nlohmann::json::array();
+  for (const Figure& f : r.certificates.jumps) jumps.push_back(figure_json(f));
+  for (const Figure& f : r.certificates.conditions) conds.push_back(figure_json(f));
+  j["continuity"] = std::move(jumps);
+  j["conditions"] = std::move(conds);
+  const Feasibility& fe = r.certificates.feasibility;
+  nlohmann::json fz = nlohmann::json::array(), cw = nlohmann::json::array();
+  for (const Figure& f : fe.min_vertical_force)
+    fz.push_back({{"where", f.where}, {"min_vertical_force_N", -f.value}, {"bound_N", -f.bound}, {"passed", f.passed()}});
+  for (const Figure& f : fe.computed_waypoints)
+    cw.push_back({{"where", f.where}, {"margin_m", f.value}, {"inside", f.value >= 0.0}});
+  j["feasibility"] = {{"min_vertical_force", fz},
+                      {"max_friction_ratio", fe.max_friction_ratio},
+                      {"max_friction_where", fe.max_friction_where},
+                      {"friction_note", "max |F_horizontal|/F_z over contact phases where F_z >= 5 % of the weight"},
+                      {"min_ecmp_margin_m", fe.min_ecmp_margin},
+                      {"min_ecmp_where", fe.min_ecmp_where},
+                      {"computed_waypoints", cw}};
+  if (r.ode) {
+    nlohmann::json phases = nlohmann::json::array();
+    for (const OdePhaseDeviation& p : r.ode->phases)
+      phases.push_back({{"phase", p.phase}, {"gait", to_string(p.gait)}, {"kind", to_string(p.kind)}, {"com_m", p.com},
+                        {"dcm_m", p.dcm}, {"bound_m", r.options.ode_phase_bound},
+                        {"passed", p.com <= r.options.ode_phase_bound && p.dcm <= r.options.ode_phase_bound}});
+    nlohmann::json kinds;
+    for (PhaseKind k : {PhaseKind::double_support, PhaseKind::single_support, PhaseKind::stance, PhaseKind::flight})
+      kinds[to_string(k)] = {{"com_m", r.ode->max_com(k)}, {"dcm_m", r.ode->max_dcm(k)}};
+    j["ode"] = {{"integrator", "CVODE Adams-Moulton, Newton with the dense linear solver"},
+                {"rtol", r.options.ode_options.rtol},
+                {"atol", r.options.ode_options.atol},
+                {"restarts", "from the plan's state at each phase start; walking DCM integrated forward within a phase"},
+                {"per_kind", kinds},
+                {"phases", phases},
+                {"whole_plan_com_m", r.ode->whole_plan_com},
+                {"whole_plan_bound_m", r.options.ode_whole_bound},
+                {"steps", r.ode->steps},
+                {"rhs_evaluations", r.ode->rhs_evaluations}};
+  }
+  if (r.solvers) {
+    nlohmann::json res = nlohmann::json::array();
+    for (const SolverResult& s : r.solvers->results)
+      res.push_back({{"method", s.method}, {"residual", s.residual}, {"difference", s.difference}, {"bound", s.bound},
+                     {"rcond", s.rcond}, {"note", s.note}, {"passed", s.passed()}});
+    j["solvers"] = {{"unknowns", r.solvers->unknowns}, {"nonzeros", r.solvers->nonzeros},
+                    {"condest", r.solvers->condest}, {"results", res}};
+  }
+  nlohmann::json quad = nlohmann::json::array();
+  for (const QuadratureCheck& q : r.quadrature)
+    quad.push_back({{"run", q.run}, {"stance", q.stance + 1}, {"transition", q.transition},
+                    {"variation_error", q.variation_error}, {"mean_error", q.mean_error}, {"bound", q.bound},
+                    {"passed", q.passed()}});
+  j["quadrature"] = quad;
+  nlohmann::json sym = nlohmann::json::array();
+  for (const SymbolicCheck& s : r.symbolic)
+    sym.push_back({{"name", s.name}, {"equations", s.equations}, {"samples", s.samples},
+                   {"max_relative_error", s.max_relative_error}, {"bound", s.bound}, {"passed", s.passed()}});
+  j["symbolic"] = sym;
+  j["global_system"] = {{"unknowns", r.solution.unknowns}, {"nonzeros", r.solution.nonzeros},
+                        {"solver", to_string(r.solution.solver)}, {"rcond", r.solution.rcond},
+                        {"condest", r.solution.condest}};
+  return j;
+}
+
+std::string verify_summary(const VerifyReport& r, const std::string& name) {
+  std::ostringstream o;
+  const std::vector<std::string> fails = r.failures();
+  o << "walkrun verify " << name << ": " << (fails.empty() ? "PASS" : "FAIL") << '\n';
+  const Certificates& c = r.certificates;
+  o << fmt::format("  continuity   {} jumps; worst: com {:.2e} m, velocity {:.2e} m/s, acceleration {:.2e} m/s², "
+                   "dcm {:.2e} m, vrp {:.2e} m, leg force {:.2e} N (bound 1e-9 SI, force 1e-9·m N)\n",
+                   c.jumps.size(), c.worst_jump("com"), c.worst_jump("com_velocity"), c.worst_jump("com_acceleration"),
+                   c.worst_jump("dcm"), c.worst_jump("vrp"), c.worst_jump("leg_force"));
+  o << fmt::format("  conditions   {} (①–⑧, apex, focus, rest); worst {:.2e} (bound 1e-9)\n", c.conditions.size(),
+                   worst_condition(c));
+  double fz = 1e300;
+  for (const Figure& f : c.feasibility.min_vertical_force) fz = std::min(fz, -f.value);
+  o << fmt::format("  feasibility  min vertical force {:.1f} N, friction needed {:.3f}, eCMP margin {:.4f} m\n",
+                   c.feasibility.min_vertical_force.empty() ? 0.0 : fz, c.feasibility.max_friction_ratio,
+                   c.feasibility.min_ecmp_margin);
+  if (r.ode) {
+    double com = 0, dcm = 0;
+    for (const OdePhaseDeviation& p : r.ode->phases) com = std::max(com, p.com), dcm = std::max(dcm, p.dcm);
+    o << fmt::format("  CVODE        per phase: com {:.2e} m, dcm {:.2e} m (bound {:.0e}); whole plan {:.2e} m (bound {:.0e})\n",
+                     com, dcm, r.options.ode_phase_bound, r.ode->whole_plan_com, r.options.ode_whole_bound);
+  }
+  if (r.solvers) {
+    double d = 0;
+    for (const SolverResult& s : r.solvers->results) d = std::max(d, s.difference);
+    o << fmt::format("  solvers      {} routes, worst difference {:.2e}, condest {:.1f}\n", r.solvers->results.size(), d,
+                     r.solvers->condest);
+  }
+  double q = 0;
+  for (const QuadratureCheck& x : r.quadrature) q = std::max({q, x.variation_error, x.mean_error});
+  o << fmt::format("  quadrature   {} stances, worst {:.2e} (bound 1e-12)\n", r.quadrature.size(), q);
+  double s = 0;
+  for (const SymbolicCheck& x : r.symbolic) s = std::max(s, x.max_relative_error);
+  o << fmt::format("  symbolic     {} checks, worst {:.2e} (bound 1e-12)\n", r.symbolic.size(), s);
+  for (const std::string& f : fails) o << "  FAILED: " << f << '\n';
+  return o.str();
+}
+
+SweepReport run_sweep(const SweepOptions& o) {
+  SweepReport rep;
+  rep.options = o;
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < o.count; ++k) {
+    const unsigned seed = o.seed + static_cast<unsigned>(k);
+    std::mt19937 rng(seed);
+    const Scenario s = random_walk_run(rng);
+    VerifyOptions vo;
+    vo.symbolic = false;
+    vo.ode = o.ode_every > 0 && k % o.ode_every == 0;
+    vo.solvers = o.solvers_every > 0 && k % o.solvers_every == 0;
+    try {
+      const VerifyReport r = verify_scenario(s, vo);
+      ++rep.planned;
+      rep.ode_checked += vo.ode;
+      rep.solvers_checked += vo.solvers;
+      rep.worst_jump = std::max(rep.worst_jump, worst_jump(r.certificates));
+      rep.worst_condition = std::max(rep.worst_condition, worst_condition(r.certificates));
+      if (r.ode)
+        for (const OdePhaseDeviation& p : r.ode->phases) rep.worst_ode = std::max({rep.worst_ode, p.com, p.dcm});
+      if (r.solvers)
+        for (const SolverResult& x : r.solvers->results) rep.worst_solver = std::max(rep.worst_solver, x.difference);
+      for (const QuadratureCheck& q : r.quadrature)
+        rep.worst_quadrature = std::max({rep.worst_quadrature, q.variation_error, q.mean_error});
+      const std::vector<std::string> fails = r.failures();
+      if (fails.empty()) {
+        ++rep.passed;
+      } else {
+        rep.failures.push_back({seed, k, fails.front() + (fails.size() > 1 ? fmt::format(" (+{} more)", fails.size() - 1) : ""),
+                                scenario_yaml(s)});
+      }
+    } catch (const std::exception& e) {
+      rep.failures.push_back({seed, k, std::string("not plannable: ") + e.what(), scenario_yaml(s)});
+    }
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+nlohmann::json sweep_json(const SweepReport& r) {
+  nlohmann::json fails = nlohmann::json::array();
+  for (const SweepFailure& f : r.failures)
+    fails.push_back({{"seed", f.seed}, {"index", f.index}, {"reason", f.reason},
+                     {"replay", fmt::format("std::mt19937 rng({}); random_walk_run(rng)", f.seed)}});
+  return {{"count", r.options.count},
+          {"seed", r.options.seed},
+          {"planned", r.planned},
+          {"passed", r.passed},
+          {"all_passed", r.passed == r.options.count},
+          {"ode_checked", r.ode_checked},
+          {"ode_sampling", fmt::format("every {}th scenario", r.options.ode_every)},
+          {"solvers_checked", r.solvers_checked},
+          {"seconds", r.seconds},
+          {"scenarios_per_second", r.seconds > 0 ? r.options.count / r.seconds : 0.0},
+          {"worst", {{"jump", r.worst_jump}, {"condition", r.worst_condition}, {"ode_m", r.worst_ode},
+                     {"solver_difference", r.worst_solver}, {"quadrature", r.worst_quadrature}}},
+          {"failures", fails}};
+}
+
+}  // namespace walkrun
