@@ -23,6 +23,11 @@ walkrun_add_test(vertical_plan LIBS walkrun::core walkrun::io)
 walkrun_add_test(global_system LIBS walkrun::verify)
 walkrun_add_test(symbolic LIBS walkrun::verify)
 walkrun_add_test(scaling LIBS walkrun::verify)
+walkrun_add_test(ode_check LIBS walkrun::verify)
+walkrun_add_test(certificates LIBS walkrun::verify)
+walkrun_add_test(solver_check LIBS walkrun::verify)
+walkrun_add_test(quadrature_check LIBS walkrun::verify)
+walkrun_add_test(verify LIBS walkrun::verify)
 walkrun_add_test(dcm_tracking LIBS walkrun::core walkrun::io)
 walkrun_add_test(scenario_yaml LIBS walkrun::io)
 walkrun_add_test(plan_writer LIBS walkrun::io)
@@ -34,7 +39,10 @@ file(GLOB _scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 foreach(_s ${_scenarios})
   get_filename_component(_name ${_s} NAME_WE)
   add_test(NAME scenario_${_name} COMMAND walkrun plan ${_s} --out ${PROJECT_BINARY_DIR}/scenario-out/${_name})
+  add_test(NAME verify_${_name} COMMAND walkrun verify ${_s} --out ${PROJECT_BINARY_DIR}/verify-out/${_name})
 endforeach()
+# A 200-scenario property sweep (CVODE and the dense solver routes on every 10th).
+add_test(NAME verify_sweep COMMAND walkrun verify --sweep 200 --seed 1 --out ${PROJECT_BINARY_DIR}/verify-out/sweep)
 
 # An installed walkrun is found with find_package(walkrun) and links.
 add_test(NAME install_consumer

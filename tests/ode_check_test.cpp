@@ -1,0 +1,54 @@
+// CVODE against the closed forms: the shipped scenarios meet the issue's bounds, and a plan whose closed form
+// disagrees with its dynamics is caught.
+#include <boost/test/unit_test.hpp>
+
+#include "test_support.h"
+#include "walkrun/core/planner.h"
+#include "walkrun/io/scenario_yaml.h"
+#include "walkrun/verify/ode_check.h"
+
+using namespace walkrun;
+
+BOOST_AUTO_TEST_CASE(shipped_scenarios_integrate_onto_their_closed_forms) {
+  for (const auto& file : test::shipped_scenarios()) {
+    BOOST_TEST_CONTEXT(file.filename().string()) {
+      const Plan plan = make_plan(load_scenario(file));
+      const OdeCheckReport r = ode_check(plan);
+      BOOST_TEST(r.phases.size() == plan.phases().size());
+      // Issue bounds: 1e-8 m per phase (restarted), 1e-7 m without restarts. With rtol 1e-12 on O(1) m states
+      // and ≤ e^{T/b} ≈ 8 growth of the forward DCM within a phase, 1e-11 m is what CVODE should deliver.
+      for (const OdePhaseDeviation& p : r.phases) {
+        BOOST_TEST(p.com <= 1e-8);
+        BOOST_TEST(p.dcm <= 1e-8);
+      }
+      BOOST_TEST(r.whole_plan_com >= 0.0);
+      BOOST_TEST(r.whole_plan_com <= 1e-7);
+      BOOST_TEST(r.steps > 0);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_closed_form_that_is_not_a_solution_is_caught) {
+  // A walking segment whose phase uses a 1 % different b than the plan: its closed form solves another ODE.
+  const Plan good = make_plan(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml"));
+  std::vector<Segment> segs = good.segments();
+  WalkingSegment& w = std::get<WalkingSegment>(segs[3]);
+  w.phase = WalkingPhase::linear(w.phase.duration(), 1.01 * good.constants().b);
+  const Plan bad(good.constants(), good.phases(), segs, good.left_foot(), good.right_foot());
+  OdeCheckOptions o;
+  o.whole_plan = false;
+  const OdeCheckReport r = ode_check(bad, o);
+  BOOST_TEST(r.phases[3].dcm > 1e-6);
+  BOOST_TEST(r.phases[2].dcm <= 1e-8);
+  BOOST_TEST(r.whole_plan_com == -1.0);
+}
+
+BOOST_AUTO_TEST_CASE(bad_options_are_rejected) {
+  const Plan plan = make_plan(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml"));
+  OdeCheckOptions o;
+  o.rtol = 0.0;
+  BOOST_CHECK_THROW((void)ode_check(plan, o), std::invalid_argument);
+  o = {};
+  o.samples_per_phase = 0;
+  BOOST_CHECK_THROW((void)ode_check(plan, o), std::invalid_argument);
+}
