@@ -1,5 +1,5 @@
 // The global horizontal system (5.46)/(5.47): the sparse bordered solve against the thesis' dense route
-// U = (I − G)⁻¹T with K_tcm⁻¹K_wpc (5.50)–(5.53); the layout and waypoint counts (Fig. 5.3); the walk-only
+// U = (I − G)⁻¹T with K_tcm⁻¹K_wpc (5.50)–(5.53) (explicit_inverse_solution()); the layout and waypoint counts (Fig. 5.3); the walk-only
 // case against the ch. 3 recursions; linear sparsity.
 #include <boost/test/unit_test.hpp>
 #include <Eigen/Dense>
@@ -8,35 +8,16 @@
 #include "test_support.h"
 #include "walkrun/core/planner.h"
 #include "walkrun/io/scenario_yaml.h"
+#include "walkrun/verify/solver_check.h"
 
 using namespace walkrun;
 
 namespace {
 
-/// Σ_wp by the printed formulas: U = (I − G)⁻¹T (5.47) with an explicit inverse, then (5.50)–(5.53):
-/// X_target = K_tcm⁻¹ K_wpc with rows e_1ᵀ, u_1, I_rem, u_Nwp, e_Ntᵀ.
-Eigen::MatrixXd dense_waypoints(const GlobalSystem& sys) {
-  const GlobalLayout& L = sys.layout;
-  const Eigen::Index n = L.waypoints, m = L.targets;
-  const Eigen::MatrixXd U = (Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd(sys.G)).inverse() * Eigen::MatrixXd(sys.T);
-  // The free targets are the second and the second to last, as in (5.50).
-  BOOST_TEST(L.free_targets[0] == 1);
-  BOOST_TEST(L.free_targets[1] == m - 2);
-  BOOST_TEST(L.rest_waypoints[0] == 0);
-  BOOST_TEST(L.rest_waypoints[1] == n - 1);
-  Eigen::MatrixXd K = Eigen::MatrixXd::Identity(m, m);
-  K.row(1) = U.row(0);
-  K.row(m - 2) = U.row(n - 1);
-  Eigen::MatrixXd wpc = sys.targets;
-  wpc.row(1) = sys.targets.row(0);
-  wpc.row(m - 2) = sys.targets.row(m - 1);
-  const Eigen::MatrixXd X = K.inverse() * wpc;  // (5.53)
-  return U * X;                                  // (5.47)
-}
-
 void check_dense_agrees(const Scenario& s) {
   const PlanStages st = plan_stages(s);
-  const Eigen::MatrixXd dense = dense_waypoints(st.system);
+  // The printed route: (5.47) with an explicit inverse, then (5.50)–(5.53) (verify/solver_check.cpp).
+  const Eigen::MatrixXd dense = explicit_inverse_solution(st.system).topRows(st.system.layout.waypoints);
   const double scale = dense.cwiseAbs().maxCoeff();
   // Relative agreement 1e-10: both are backward stable; the explicit inverses add κ(I − G)·ε with
   // κ ≲ 1e4 on these systems (condest is reported and checked below).

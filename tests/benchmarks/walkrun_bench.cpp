@@ -8,6 +8,7 @@
 #include "walkrun/core/planner.h"
 #include "walkrun/core/running.h"
 #include "walkrun/io/scenario_yaml.h"
+#include "walkrun/verify/verify.h"
 
 namespace {
 
@@ -104,6 +105,25 @@ void sample_thesis_plan(benchmark::State& state) {
   }
 }
 BENCHMARK(sample_thesis_plan)->Repetitions(20)->ReportAggregatesOnly(true);
+
+/// `walkrun verify thesis.yaml` without the file output: plan, certificates, CVODE, every solver route,
+/// adaptive quadrature and the GiNaC checks (100 samples each). Target ≤ 5 s.
+void verify_thesis(benchmark::State& state) {
+  const walkrun::Scenario& s = thesis_scenario();
+  for (auto _ : state) benchmark::DoNotOptimize(walkrun::verify_scenario(s));
+}
+BENCHMARK(verify_thesis)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
+/// A 100-scenario sweep as `walkrun verify --sweep` runs it (CVODE and solver routes on every 10th); the
+/// counter is scenarios per second. Target ≥ 50/s.
+void sweep_100(benchmark::State& state) {
+  walkrun::SweepOptions o;
+  o.count = 100;
+  o.seed = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(walkrun::run_sweep(o));
+  state.counters["scenarios/s"] = benchmark::Counter(100.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(sweep_100)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
