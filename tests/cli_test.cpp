@@ -208,6 +208,31 @@ BOOST_AUTO_TEST_CASE(missing_file_and_bad_options) {
   BOOST_TEST(r.status == 2);
 }
 
+BOOST_AUTO_TEST_CASE(verify_writes_verify_json_and_rejects_bad_input) {
+  const std::string walk = std::string(WALKRUN_SCENARIO_DIR) + "/walk.yaml";
+  const fs::path out = work_dir() / "out-verify";
+  Result r = run("verify " + walk + " --out " + out.string() + " --symbolic-samples 5");
+  BOOST_TEST(r.status == 0, r.err);
+  BOOST_TEST(fs::exists(out / "verify.json"));
+  fs::remove_all(out);
+  for (const std::string& args : {std::string("verify --out ") + out.string(),  // neither SCENARIO nor --sweep
+                                  "verify " + walk + " --sweep 3 --out " + out.string(),  // both
+                                  "verify --sweep 0 --out " + out.string(),
+                                  "verify " + walk + " --symbolic-samples 0 --out " + out.string(),
+                                  "verify /nonexistent.yaml --out " + out.string()}) {
+    BOOST_TEST_CONTEXT(args) {
+      r = run(args);
+      BOOST_TEST(r.status == 2);
+      BOOST_TEST(r.err.rfind("error: ", 0) == 0, r.err);
+      BOOST_TEST(!fs::exists(out));
+    }
+  }
+  r = run("verify --sweep 3 --seed 5 --out " + out.string());
+  BOOST_TEST(r.status == 0, r.err);
+  BOOST_TEST(fs::exists(out / "sweep.json"));
+  fs::remove_all(out);
+}
+
 BOOST_AUTO_TEST_CASE(version_and_help) {
   Result r = run("--version");
   BOOST_TEST(r.status == 0);
