@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev
   # verification: ODEs, sparse solvers, symbolic algebra, tests, benchmarks
   libsundials-dev libsuitesparse-dev libginac-dev libboost-test-dev libbenchmark-dev
+  # sharded property sweeps (mpirun -np P walkrun verify --sweep N); libsundials-dev pulls them in anyway
+  libopenmpi-dev openmpi-bin
   # simulation and off-screen rendering
   libsimbody-dev libosmesa6-dev
 )

@@ -21,4 +21,12 @@ target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
 target_compile_definitions(walkrun PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
                                            WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")
 target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify CLI11::CLI11 fmt::fmt)
+# Optional: `mpirun -np P walkrun verify --sweep N` shards a sweep over MPI ranks (Open MPI comes with
+# libsundials-dev's dependencies; scripts/install-deps.sh names it too).
+find_package(MPI COMPONENTS CXX QUIET)
+option(WALKRUN_WITH_MPI "Build walkrun verify --sweep with MPI sharding" ${MPI_CXX_FOUND})
+if(WALKRUN_WITH_MPI)
+  target_link_libraries(walkrun PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(walkrun PRIVATE WALKRUN_WITH_MPI)
+endif()
 install(TARGETS walkrun EXPORT walkrunTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -43,6 +43,13 @@ foreach(_s ${_scenarios})
 endforeach()
 # A 200-scenario property sweep (CVODE and the dense solver routes on every 10th).
 add_test(NAME verify_sweep COMMAND walkrun verify --sweep 200 --seed 1 --out ${PROJECT_BINARY_DIR}/verify-out/sweep)
+# The same kind of sweep sharded over two MPI ranks (root in CI containers needs --allow-run-as-root).
+if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME verify_sweep_mpi
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root
+            $<TARGET_FILE:walkrun> verify --sweep 40 --seed 1000 --out ${PROJECT_BINARY_DIR}/verify-out/sweep-mpi)
+  set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(40/40 passed.*2 processes\\)")
+endif()
 
 # An installed walkrun is found with find_package(walkrun) and links.
 add_test(NAME install_consumer

@@ -182,10 +182,13 @@ std::string verify_summary(const VerifyReport& r, const std::string& name) {
 }
 
 SweepReport run_sweep(const SweepOptions& o) {
+  if (o.count < 1) throw std::invalid_argument("sweep: expected a positive number of scenarios, got " + std::to_string(o.count));
+  if (!(o.shards >= 1 && o.shard >= 0 && o.shard < o.shards))
+    throw std::invalid_argument(fmt::format("sweep: expected a shard in [0, {}), got {}", o.shards, o.shard));
   SweepReport rep;
   rep.options = o;
   const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < o.count; ++k) {
+  for (int k = o.shard; k < o.count; k += o.shards) {
     const unsigned seed = o.seed + static_cast<unsigned>(k);
     std::mt19937 rng(seed);
     const Scenario s = random_walk_run(rng);
@@ -221,12 +224,37 @@ SweepReport run_sweep(const SweepOptions& o) {
   return rep;
 }
 
+SweepReport merge_sweeps(const std::vector<SweepReport>& shards) {
+  SweepReport out;
+  if (shards.empty()) return out;
+  out.options = shards.front().options;
+  out.options.shard = 0;
+  out.options.shards = static_cast<int>(shards.size());
+  for (const SweepReport& r : shards) {
+    out.planned += r.planned;
+    out.passed += r.passed;
+    out.ode_checked += r.ode_checked;
+    out.solvers_checked += r.solvers_checked;
+    out.seconds = std::max(out.seconds, r.seconds);  // wall time of the parallel sweep
+    out.worst_jump = std::max(out.worst_jump, r.worst_jump);
+    out.worst_condition = std::max(out.worst_condition, r.worst_condition);
+    out.worst_ode = std::max(out.worst_ode, r.worst_ode);
+    out.worst_solver = std::max(out.worst_solver, r.worst_solver);
+    out.worst_quadrature = std::max(out.worst_quadrature, r.worst_quadrature);
+    out.failures.insert(out.failures.end(), r.failures.begin(), r.failures.end());
+  }
+  std::sort(out.failures.begin(), out.failures.end(),
+            [](const SweepFailure& a, const SweepFailure& b) { return a.index < b.index; });
+  return out;
+}
+
 nlohmann::json sweep_json(const SweepReport& r) {
   nlohmann::json fails = nlohmann::json::array();
   for (const SweepFailure& f : r.failures)
     fails.push_back({{"seed", f.seed}, {"index", f.index}, {"reason", f.reason},
                      {"replay", fmt::format("std::mt19937 rng({}); random_walk_run(rng)", f.seed)}});
   return {{"count", r.options.count},
+          {"processes", r.options.shards},
           {"seed", r.options.seed},
           {"planned", r.planned},
           {"passed", r.passed},

@@ -5,10 +5,17 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "walkrun/io/plan_writer.h"
 #include "walkrun/verify/verify.h"
+
+#ifdef WALKRUN_WITH_MPI
+#include <mpi.h>
+
+#include <cstdlib>
+#endif
 
 namespace walkrun::cli {
 
@@ -29,6 +36,72 @@ void make_dir(const std::filesystem::path& d) {
   if (ec) throw std::runtime_error(d.string() + ": cannot create directory (" + ec.message() + ")");
 }
 
+#ifdef WALKRUN_WITH_MPI
+/// True when started by mpirun/mpiexec (Open MPI or a PMI launcher): only then is MPI initialised, so a plain
+/// `walkrun verify --sweep` never pays for (or depends on) an MPI runtime.
+bool launched_by_mpi() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
+}
+
+nlohmann::json to_transport(const SweepReport& r) {
+  nlohmann::json f = nlohmann::json::array();
+  for (const SweepFailure& x : r.failures) f.push_back({x.seed, x.index, x.reason, x.yaml});
+  return {r.planned, r.passed, r.ode_checked, r.solvers_checked, r.seconds, r.worst_jump, r.worst_condition,
+          r.worst_ode, r.worst_solver, r.worst_quadrature, f};
+}
+
+SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
+  SweepReport r;
+  r.options = o;
+  r.planned = j[0];
+  r.passed = j[1];
+  r.ode_checked = j[2];
+  r.solvers_checked = j[3];
+  r.seconds = j[4];
+  r.worst_jump = j[5];
+  r.worst_condition = j[6];
+  r.worst_ode = j[7];
+  r.worst_solver = j[8];
+  r.worst_quadrature = j[9];
+  for (const auto& x : j[10]) r.failures.push_back({x[0].get<unsigned>(), x[1].get<int>(), x[2].get<std::string>(), x[3].get<std::string>()});
+  return r;
+}
+
+/// Runs this rank's shard (scenarios k ≡ rank mod size) and gathers every shard's report on rank 0.
+/// Returns the merged report on rank 0 and nothing elsewhere.
+std::optional<SweepReport> mpi_sweep(SweepOptions o) {
+  int rank = 0, size = 1;
+  MPI_Init(nullptr, nullptr);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  o.shard = rank;
+  o.shards = size;
+  const std::string mine = to_transport(run_sweep(o)).dump();
+  int len = static_cast<int>(mine.size());
+  std::vector<int> lens(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
+  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string all;
+  if (rank == 0) {
+    int total = 0;
+    for (int i = 0; i < size; ++i) offsets[static_cast<std::size_t>(i)] = total, total += lens[static_cast<std::size_t>(i)];
+    all.resize(static_cast<std::size_t>(total));
+  }
+  MPI_Gatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::optional<SweepReport> merged;
+  if (rank == 0) {
+    std::vector<SweepReport> parts;
+    for (int i = 0; i < size; ++i)
+      parts.push_back(from_transport(
+          nlohmann::json::parse(all.substr(static_cast<std::size_t>(offsets[static_cast<std::size_t>(i)]),
+                                           static_cast<std::size_t>(lens[static_cast<std::size_t>(i)]))),
+          o));
+    merged = merge_sweeps(parts);
+  }
+  MPI_Finalize();
+  return merged;
+}
+#endif
+
 int run_sweep_command(const VerifyArgs& a) {
   if (a.sweep < 1) throw BadInput{fmt::format("--sweep: expected a positive number of scenarios (got {})", a.sweep)};
   if (a.ode_every < 0) throw BadInput{fmt::format("--ode-every: expected 0 (never) or a positive stride (got {})", a.ode_every)};
@@ -36,7 +109,16 @@ int run_sweep_command(const VerifyArgs& a) {
   o.count = a.sweep;
   o.seed = a.seed;
   o.ode_every = a.ode_every;
+#ifdef WALKRUN_WITH_MPI
+  std::optional<SweepReport> gathered;
+  if (launched_by_mpi()) {
+    gathered = mpi_sweep(o);
+    if (!gathered) return 0;  // ranks other than 0: rank 0 reports and writes
+  }
+  const SweepReport r = gathered ? *gathered : run_sweep(o);
+#else
   const SweepReport r = run_sweep(o);
+#endif
   const std::filesystem::path out = a.out;
   make_dir(out);
   std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> files;
@@ -47,9 +129,11 @@ int run_sweep_command(const VerifyArgs& a) {
     files.push_back({out / "failures" / fmt::format("seed-{}.yaml", f.seed),
                      [&f](std::ostream& s) { s << "# walkrun verify --sweep failure: " << f.reason << '\n' << f.yaml; }});
   write_files_atomically(files);
-  std::cout << fmt::format("walkrun verify --sweep {} --seed {}: {} ({}/{} passed, {:.1f} scenarios/s, CVODE on {})\n",
+  std::cout << fmt::format("walkrun verify --sweep {} --seed {}: {} ({}/{} passed, {:.1f} scenarios/s, CVODE on {}, {} "
+                           "process{})\n",
                            a.sweep, a.seed, r.failures.empty() ? "PASS" : "FAIL", r.passed, a.sweep,
-                           r.seconds > 0 ? a.sweep / r.seconds : 0.0, r.ode_checked);
+                           r.seconds > 0 ? a.sweep / r.seconds : 0.0, r.ode_checked, r.options.shards,
+                           r.options.shards == 1 ? "" : "es");
   std::cout << fmt::format("  worst: jump {:.2e}, condition {:.2e}, CVODE {:.2e} m, solver difference {:.2e}, "
                            "quadrature {:.2e}\n",
                            r.worst_jump, r.worst_condition, r.worst_ode, r.worst_solver, r.worst_quadrature);

@@ -63,6 +63,8 @@ struct SweepOptions {
   int ode_every = 10;       ///< run the CVODE check on every ode_every-th scenario (0: never); the others are
                             ///< planned, certified and their stance maps' quadrature checked
   int solvers_every = 10;   ///< likewise for the solver cross-check (its dense routes are O(n³))
+  int shard = 0;            ///< this process handles the scenarios k with k mod shards = shard (MPI ranks)
+  int shards = 1;
 };
 
 /// One failed sweep scenario: how to replay it and why it failed.
@@ -82,8 +84,11 @@ struct SweepReport {
   std::vector<SweepFailure> failures;
 };
 
-/// Runs a sweep in this process.
+/// Runs a sweep (or this process's shard of it).
+/// @throws std::invalid_argument if count < 1 or the shard is not in [0, shards)
 [[nodiscard]] SweepReport run_sweep(const SweepOptions& options);
+/// Combines the reports of the shards of one sweep (sums and maxima; failures in scenario order).
+[[nodiscard]] SweepReport merge_sweeps(const std::vector<SweepReport>& shards);
 [[nodiscard]] nlohmann::json sweep_json(const SweepReport& report);
 
 }  // namespace walkrun
