@@ -12,7 +12,12 @@
 //
 // Error measures (all ≤ 1e-12 is the requirement):
 //  - dimensionless weights α, β, γ, δ, σ, ρ (O(1)): |a − r| / max(1, |r|);
-//  - the scalar multiplier p̃ (4.15)/(5.13): |a − r| / |r| (p̃ ≠ 0 at every sample: it pushes);
+//  - the scalar multiplier p̃ (4.15)/(5.13), the smaller root (−a₁ − √D)/(2a₂) of the apex quadratic:
+//    |a − r| / max(|r|, (|a₁| + √D)/(2a₂)). This is |a − r|/|r| except when the two terms nearly cancel
+//    (p̃ ≈ 0: the target is the apex p_z,0 reaches by itself), where any evaluation of the root formula — the
+//    library's (4.15)/(5.13) included — loses relative, not absolute, accuracy (the coefficient vector p_z
+//    judges p̃ on the polynomial's scale as well);
+//  - a position (the lowest reachable apex): |a − r| / max(1 m, |r|);
 //  - a coefficient vector p of a polynomial on [0, T] (stance splines, null spaces, map columns, swings):
 //    max_k |a_k − r_k| T^k / max_j |r_j| T^j, i.e. the error of each monomial's contribution on [0, T] relative to
 //    the largest contribution. It is invariant under a change of time unit and a common scaling of p, and it
@@ -28,6 +33,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -146,7 +152,11 @@ std::string num(double v) {
 
 double weight_error(double a, double ref) { return std::abs(a - ref) / std::max(1.0, std::abs(ref)); }
 
-double scalar_error(double a, double ref) { return std::abs(a - ref) / std::abs(ref); }
+/// |a − r| / max(|r|, scale): relative, except where r is the difference of two terms of size `scale` that
+/// nearly cancel and only the error relative to those terms is meaningful.
+double scalar_error(double a, double ref, double scale) {
+  return std::abs(a - ref) / std::max(std::abs(ref), scale);
+}
 
 /// max_k |a_k − r_k| T^k / max_j |r_j| T^j; an all-zero reference must be matched exactly.
 template <class A>
@@ -181,6 +191,7 @@ class Recorder {
     }
   }
   void sample() { ++check_.samples; }
+  void skip() { ++check_.skipped; }
   [[nodiscard]] const SymbolicCheck& result() const { return check_; }
 
  private:
@@ -321,7 +332,8 @@ SymbolicCheck check_com_weights(int samples, Sampler& s, const SymbolicTargets& 
 struct VerticalDerivation {
   symbol T{"T"}, g{"g"}, z{"z"}, vz{"vz"}, az{"az"}, za{"za"}, q{"q"};
   std::vector<ex> particular, nullspace;  ///< p_z,0 and r_z (r_z,5 = 1)
-  ex root_low, root_high;                 ///< the two roots of the apex quadratic in p̃
+  ex root_low;    ///< the smaller root of the apex quadratic a₂p̃² + a₁p̃ + a₀ = 0: (−a₁ − √(a₁² − 4a₂a₀))/(2a₂)
+  ex root_scale;  ///< (|a₁| + √(a₁² − 4a₂a₀))/(2a₂): the size of the two terms of that root
   ex lowest_apex;                         ///< the target where the two roots meet (zero discriminant)
 
   VerticalDerivation() {
@@ -355,8 +367,8 @@ struct VerticalDerivation {
     if (quadratic.degree(q) != 2) throw std::logic_error("symbolic: expected the apex condition quadratic in p~");
     const ex a2 = quadratic.coeff(q, 2).normal(), a1 = quadratic.coeff(q, 1).normal(), a0 = quadratic.coeff(q, 0);
     const ex disc = (a1 * a1 - 4 * a2 * a0).normal();
-    root_low = (-a1 - gi::sqrt(disc)) / (2 * a2);  // a2 = ż_r²(T) > 0: the smaller root
-    root_high = (-a1 + gi::sqrt(disc)) / (2 * a2);
+    root_low = (-a1 - gi::sqrt(disc)) / (2 * a2);  // a₂ = ż_r²(T) = 4T⁶ > 0: the smaller root
+    root_scale = (gi::abs(a1) + gi::sqrt(disc)) / (2 * a2);
     lowest_apex = za.subs(solve(lst{disc == 0}, lst{za})).normal();
   }
 };
@@ -376,7 +388,10 @@ void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTa
     coeff[k] = value((d.particular[k] + d.nullspace[k] * d.root_low), at);
   }
   // Pushing throughout (the 1e-12 m/s² margin covers the rounding of the exact zeros at the ballistic ends).
-  if (min_force_per_mass(coeff, T, g) < -1e-12) return;
+  if (min_force_per_mass(coeff, T, g) < -1e-12) {
+    r.skip();
+    return;
+  }
   const std::string where = " at z=" + num(z) + ", vz=" + num(vz) + ", az=" + num(az) + ", T=" + num(T) +
                             ", z_apex=" + num(za) + ", g=" + num(g);
   VerticalStance lib;
@@ -387,9 +402,23 @@ void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTa
     r.sample();
     return;
   }
+  // Just below the lowest reachable apex (zero discriminant) the library must refuse, naming that apex.
+  const double lowest = value(d.lowest_apex, at);
+  try {
+    (void)tg.vertical_stance(z, vz, az, T, lowest - 1e-6, g);
+    r.record(std::numeric_limits<double>::infinity(), "accepted a target 1e-6 m below the lowest apex" + where);
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what(), key = "at least ";
+    const std::size_t pos = message.find(key);
+    if (pos == std::string::npos)
+      r.record(std::numeric_limits<double>::infinity(), "no lowest apex in \"" + message + "\"" + where);
+    else
+      r.record(weight_error(std::strtod(message.c_str() + pos + key.size(), nullptr), lowest),
+               "lowest apex (message)" + where);
+  }
   r.record(coefficient_error(lib.particular, p0, T), "particular p_z,0" + where);
   r.record(coefficient_error(lib.nullspace, rz, T), "nullspace r_z" + where);
-  r.record(scalar_error(lib.multiplier, root), "multiplier p~" + where);
+  r.record(scalar_error(lib.multiplier, root, value(d.root_scale, at)), "multiplier p~" + where);
   r.record(coefficient_error(lib.coefficients, coeff, T), "coefficients p_z" + where);
   r.sample();
 }
@@ -443,7 +472,8 @@ SymbolicCheck check_vertical_run_to_walk(int samples, Sampler& s, const Symbolic
                  vzs = s.in(-1.0, 0.2);
     // Draw a pushing stance first — z̈ + g = t(k₀ + k₁t) with k₀ ≥ 0 and k₀ + k₁T ≥ 0 — and take the walking
     // VRP and DCM it reaches at takeoff as the inputs (every input of (5.14) is then a plausible one).
-    const double k0 = s.in(0.0, 20.0 / Ts), kT = s.in(0.0, 20.0 / Ts);
+    // k₀ ≤ 4g/T, kT ≤ 2g/T: −g ≤ z̈(T) ≤ g into the walk, and the stance may brake or relaunch.
+    const double k0 = s.in(0.0, 4.0 * gs / Ts), kT = s.in(0.0, 2.0 * gs / Ts);
     const double p3 = k0 / 6.0, p4 = (kT - k0) / (12.0 * Ts);
     const double zTs = zs + vzs * Ts - 0.5 * gs * Ts * Ts + p3 * Ts * Ts * Ts + p4 * Ts * Ts * Ts * Ts;
     const double vzTs = vzs - gs * Ts + 3.0 * p3 * Ts * Ts + 4.0 * p4 * Ts * Ts * Ts;
@@ -453,7 +483,10 @@ SymbolicCheck check_vertical_run_to_walk(int samples, Sampler& s, const Symbolic
                       {vz, exact(vzs)}, {v, exact(vs)}, {xi, exact(xis)}};
     std::vector<double> ref(5);
     for (int k = 0; k < 5; ++k) ref[k] = value(coeff[k], at);
-    if (min_force_per_mass(ref, Ts, gs) < -1e-12) continue;  // rounding of vs, xis at a zero-force end
+    if (min_force_per_mass(ref, Ts, gs) < -1e-12) {  // rounding of vs, xis at a zero-force end
+      r.skip();
+      continue;
+    }
     const std::string where = " at z=" + num(zs) + ", vz=" + num(vzs) + ", T=" + num(Ts) + ", v=" + num(vs) +
                               ", xi=" + num(xis) + ", b=" + num(bs) + ", g=" + num(gs);
     const Eigen::Matrix<double, 5, 5> rows = tg.run_to_walk_rows(Ts, bs);
@@ -510,21 +543,30 @@ struct HorizontalRows {
   }
 };
 
+/// d rounded to `bits` significant bits (so that short products of such numbers are exact in double).
+double dyadic(double d, int bits) {
+  int e = 0;
+  (void)std::frexp(d, &e);
+  return std::ldexp(std::round(std::ldexp(d, bits - e)), e - bits);
+}
+
 /// The kinds of stance of Table 5.4.
 enum class StanceKind { middle, walk_to_run, run_to_walk };
 
-/// A pushing vertical quartic for a horizontal sample: after a flight z̈(0) = −g, before one z̈(T) = −g, at a
-/// walking end free. With `dyadic`, T and p₄ are rounded so that p₃ = −2Tp₄ is exact in double (the exact
-/// reference then sees z̈ + g = 12p₄t(t − T) vanish exactly at both ends, as the derivation requires).
+/// One stance of a horizontal sample: durations, focus plane, gravity and a pushing vertical quartic.
 struct StanceSample {
   double T, Tf, zf, g;
   Vector5d vertical;
 };
 
-StanceSample draw_stance(Sampler& s, StanceKind kind, bool dyadic) {
+/// A pushing vertical quartic for a horizontal sample: after a flight z̈(0) = −g, before one z̈(T) = −g, at a
+/// walking end free. With `exact_ends` (middle stances), T and p₄ are rounded so that p₃ = −2Tp₄ is exact in
+/// double (the exact reference then sees z̈ + g = 12p₄t(t − T) vanish exactly at both ends, as
+/// derive_focus() requires).
+StanceSample draw_stance(Sampler& s, StanceKind kind, bool exact_ends) {
   StanceSample st{};
   st.T = s.in(0.05, 0.4);
-  if (dyadic) st.T = std::ldexp(std::round(std::ldexp(st.T, 16)), -16);
+  if (exact_ends) st.T = dyadic(st.T, 16);
   st.Tf = kind == StanceKind::run_to_walk ? 0.0 : s.in(0.02, 0.4);
   st.g = s.in(9.7, 9.9);
   st.zf = -s.in(0.0, 0.3);  // floor 0, focus depth 0–0.3 m
@@ -534,12 +576,8 @@ StanceSample draw_stance(Sampler& s, StanceKind kind, bool dyadic) {
   switch (kind) {
     case StanceKind::middle: {
       p4 = -peak / (3.0 * T * T);  // z̈ + g = 12p₄t(t − T)
-      if (dyadic) {
-        int e = 0;
-        (void)std::frexp(p4, &e);
-        p4 = std::ldexp(std::round(std::ldexp(p4, 24 - e)), e - 24);
-      }
-      p3 = -2.0 * T * p4;
+      if (exact_ends) p4 = dyadic(p4, 24);
+      p3 = -2.0 * T * p4;  // exact: ≤ 16 + 24 significant bits
       break;
     }
     case StanceKind::walk_to_run: {
@@ -630,69 +668,160 @@ SymbolicCheck check_horizontal_rows(int samples, Sampler& s, const SymbolicTarge
   return r.result();
 }
 
-/// The focused map of one middle stance (4.21)–(4.24), derived in exact rational arithmetic from: the
-/// conditions (4.17) with the next touchdown χ_TD,i+1 unknown, the intersection χ_int = χ − κχ̈ of the leg-force
-/// line with the focus plane (κ = (z − z_f)/(z̈ + g)), its variance over the stance stationary along the remaining
-/// free coefficient (the null-space direction), and its mean equal to the foot.
+/// The focused map of one stance (4.21)–(4.24)/(5.24), derived from: the conditions (4.17)/Table 5.4 with the
+/// next touchdown χ_TD,i+1 unknown (and the free end acceleration of a transition stance a variable), the
+/// intersection χ_int = χ − κχ̈ of the leg-force line with the focus plane (κ = (z − z_f)/(z̈ + g)), its variance
+/// over the stance stationary along the remaining free coefficient (the null-space direction), and its mean
+/// equal to the foot.
+///
+/// At a ballistic end z̈ + g and χ̈ of every admissible P vanish, so that factor cancels from κχ̈ exactly (the
+/// sample is built so that it vanishes exactly in rationals). A middle stance is then a polynomial problem,
+/// solved in exact rational arithmetic. A transition stance keeps one linear factor α + βt of z̈ + g (its other
+/// root lies outside the stance): χ_int = A(t) + R/(α + βt) with a polynomial A, and the integrals need only
+/// L₁ = ∫dt/(α + βt) = ln((α + βT)/α)/β and L₂ = ∫dt/(α + βt)² = T/(α(α + βT)); L₁, evaluated to kDigits
+/// digits, is the only inexact number.
 struct FocusReference {
-  std::vector<double> a_p, a_v, e_foot;
+  std::vector<double> a_p, a_v, e_foot, a_acc;  ///< a_acc: a_atd or a_ato of a transition stance
 };
 
-FocusReference derive_focus(const StanceSample& st) {
-  const symbol t("t"), td("chi_td"), vto("chi_dot_to"), next("chi_td_next"), p6("p6"), foot("chi_foot");
+FocusReference derive_focus(const StanceSample& st, StanceKind kind) {
+  const symbol t("t"), td("chi_td"), vto("chi_dot_to"), next("chi_td_next"), p6("p6"), foot("chi_foot"),
+      acc("chi_ddot_free"), L("L1");
   const numeric T = exact(st.T), Tf = exact(st.Tf), zf = exact(st.zf), g = exact(st.g);
   const std::vector<symbol> P = symbols("P", 5);
   const ex chi = polynomial(P, t) + p6 * gi::pow(t, 5);
   const ex chi_T = chi.subs(t == T), dchi_T = chi.diff(t).subs(t == T);
-  const lst eq = {chi.subs(t == 0) == td, dchi_T == vto, chi.diff(t, 2).subs(t == 0) == 0,
-                  chi.diff(t, 2).subs(t == T) == 0, chi_T + Tf * dchi_T == next};
+  const ex acc_td = kind == StanceKind::walk_to_run ? ex(acc) : ex(0);  // (5.21): free χ̈_TD,1
+  const ex acc_to = kind == StanceKind::run_to_walk ? ex(acc) : ex(0);  // (5.22): free χ̈_TO,N
+  const lst eq = {chi.subs(t == 0) == td, dchi_T == vto, chi.diff(t, 2).subs(t == 0) == acc_td,
+                  chi.diff(t, 2).subs(t == T) == acc_to, chi_T + Tf * dchi_T == next};
   const ex chi_adm = chi.subs(solve(eq, lst{P[0], P[1], P[2], P[3], P[4]})).expand();
   ex z = 0;
   for (int k = 0; k < 5; ++k) z += exact(st.vertical(k)) * gi::pow(t, k);
-  const ex numerator = ((z - zf) * chi_adm.diff(t, 2)).expand(), den = (z.diff(t, 2) + g).expand();
-  // After a flight and before one z̈ + g vanishes at both ends, and so does χ̈ of every admissible P: the
-  // pole of κ cancels and κχ̈ is a polynomial.
-  if (!gi::rem(numerator, den, t).is_zero()) throw std::logic_error("symbolic: the leg-force pole does not cancel");
-  const ex chi_int = (chi_adm - gi::quo(numerator, den, t)).expand();
-  auto mean_of = [&](const ex& p) {
+  ex numerator = ((z - zf) * chi_adm.diff(t, 2)).expand(), den = (z.diff(t, 2) + g).expand();
+  auto cancel = [&](const ex& root) {
+    const ex factor = t - root;
+    if (!gi::rem(den, factor, t).is_zero() || !gi::rem(numerator, factor, t).is_zero())
+      throw std::logic_error("symbolic: the leg-force pole at a ballistic end does not cancel");
+    numerator = gi::quo(numerator, factor, t);
+    den = gi::quo(den, factor, t);
+  };
+  if (kind != StanceKind::walk_to_run) cancel(0);  // touchdown after a flight
+  if (kind != StanceKind::run_to_walk) cancel(T);  // takeoff into a flight
+  ex A, R = 0, L1 = 0, L2 = 0, L1_value = 0;
+  if (den.degree(t) == 0) {
+    A = (chi_adm - numerator / den).expand();
+  } else {
+    if (den.degree(t) != 1) throw std::logic_error("symbolic: expected one remaining linear factor of z'' + g");
+    const ex alpha = den.coeff(t, 0), beta = den.coeff(t, 1);
+    A = (chi_adm - gi::quo(numerator, den, t)).expand();
+    R = -gi::rem(numerator, den, t);
+    L1 = L;
+    L1_value = (gi::log((alpha + beta * T) / alpha) / beta).evalf();  // kDigits digits
+    L2 = T / (alpha * (alpha + beta * T));
+  }
+  auto integral = [&](const ex& p) {  // ∫₀ᵀ p dt of a polynomial in t
     const ex e = p.expand();
     ex sum = 0;
     for (int k = e.ldegree(t); k <= e.degree(t); ++k) sum += e.coeff(t, k) * T.power(k + 1) / (k + 1);
-    return (sum / T).expand();
+    return sum.expand();
   };
-  const ex mean = mean_of(chi_int);
-  // d/dp₆ of (1/T)∫(χ_int − mean)² = (2/T)∫(χ_int − mean)(∂χ_int/∂p₆ − ∂mean/∂p₆).
-  const ex deviation = chi_int - mean;
-  const ex stationary = mean_of(deviation * deviation.diff(p6));
-  const exmap sol = solve(lst{stationary == 0, mean == foot}, lst{p6, next});
+  auto integral_over_den = [&](const ex& p) {  // ∫₀ᵀ p/(α + βt) dt
+    if (R.is_zero()) return ex(0);
+    const ex e = p.expand();
+    return (integral(gi::quo(e, den, t)) + gi::rem(e, den, t) * L1).expand();
+  };
+  const ex mean = ((integral(A) + R * L1) / T).expand();
+  // d/dp₆ of (1/T)∫(χ_int − mean)²: ∫(χ_int − mean)(∂χ_int/∂p₆ − ∂mean/∂p₆) = 0, with χ_int − mean = D + R/(α + βt).
+  const ex D = A - mean, dD = D.diff(p6), dR = R.diff(p6);
+  const ex stationary = integral(D * dD) + integral_over_den(D * dR + dD * R) + R * dR * L2;
+  // L₁ enters as a number only now (the polynomial divisions above need rational coefficients).
+  const exmap sol = solve(lst{stationary.subs(L == L1_value) == 0, mean.subs(L == L1_value) == foot}, lst{p6, next});
   const ex P_focused = chi_adm.subs(sol).expand();
+  const exmap at;
   FocusReference out;
   for (int k = 0; k < 6; ++k) {
     const ex c = P_focused.coeff(t, k);
-    auto d = [&](const symbol& s) {
-      const ex v = c.diff(s).evalf();
-      return gi::ex_to<numeric>(v).to_double();
-    };
-    out.a_p.push_back(d(td));
-    out.a_v.push_back(d(vto));
-    out.e_foot.push_back(d(foot));
+    out.a_p.push_back(value(c.diff(td), at));
+    out.a_v.push_back(value(c.diff(vto), at));
+    out.e_foot.push_back(value(c.diff(foot), at));
+    out.a_acc.push_back(value(c.diff(acc), at));
   }
   return out;
 }
 
+/// A transition stance for the focus check: one ballistic end (z̈ + g = 0 there, exactly in rationals) and a
+/// walking end with a pushing force; the other root t* of z̈ + g lies outside the stance, d ≥ 0.15 T from it
+/// (the planner's walk-to-run test stance has 0.17 T). Returns false if the rounding left the ballistic end
+/// inexact (the caller draws again).
+///
+/// Why d ≥ 0.15 T: t* is a pole of the integrand of M, so the library's n-node Gauss–Legendre rule has the error
+/// ~C ρ^{−2n} with ρ = x₀ + √(x₀² − 1), x₀ = 1 + 2d/T (Bernstein ellipse through the pole). At d = 0.15 T,
+/// ρ = 2.13, and the measured errors of 8 and 16 nodes (3e-4, 4e-9 at 300 samples) give C ≈ 140, so the
+/// planner's 32 nodes are off by ~1e-19 — the comparison sees rounding only (measured: 24 to 128 nodes all give
+/// 4e-13 to 1e-12, growing slowly with the node count). The 32-node error reaches 1e-13 at d ≈ 0.08 T; closer
+/// poles are outside what this check can hold to 1e-12 without the exact L₁ form of derive_focus().
+bool draw_transition(Sampler& s, StanceKind kind, StanceSample& st) {
+  st.T = dyadic(s.in(0.05, 0.4), 10);
+  st.g = dyadic(s.in(9.7, 9.9), 12);
+  st.Tf = kind == StanceKind::run_to_walk ? 0.0 : s.in(0.02, 0.4);
+  st.zf = -s.in(0.0, 0.3);
+  const double T = st.T, g = st.g, z = s.in(0.75, 1.05), vz = s.in(-1.0, 0.3);
+  const double d = s.in(0.15, 2.0) * T;
+  const bool before = s.in(0.0, 1.0) < 0.5;
+  const double root = before ? -d : T + d;  // t*
+  const double end = kind == StanceKind::walk_to_run ? T : 0.0;  // the ballistic end
+  // z̈ + g = c (t − end)(t − t*), scaled to `peak` at mid-stance; its sign makes it positive inside.
+  const double peak = s.in(5.0, 30.0), mid = (T / 2 - end) * (T / 2 - root);
+  const double c = peak / mid;
+  const double p4 = dyadic(c / 12.0, 12), p3 = dyadic(-c * (end + root) / 6.0, 12);
+  const double p2 = kind == StanceKind::walk_to_run ? -(g + 6.0 * p3 * T + 12.0 * p4 * T * T) / 2.0 : -g / 2.0;
+  st.vertical << z, vz, p2, p3, p4;
+  const numeric Tn = exact(T), at_end = kind == StanceKind::walk_to_run ? Tn : numeric(0);
+  const numeric force = 2 * exact(p2) + exact(g) + 6 * exact(p3) * at_end + 12 * exact(p4) * at_end * at_end;
+  if (!force.is_zero()) return false;
+  std::vector<double> p = {z, vz, p2, p3, p4};
+  return min_force_per_mass(p, T, g) >= 0.0;
+}
+
+/// Compares one horizontal_stance_map() with derive_focus().
+void compare_focus(Recorder& r, const SymbolicTargets& tg, const StanceSample& st, StanceKind kind) {
+  const FocusReference ref = derive_focus(st, kind);
+  StanceMapOptions options;
+  options.free_touchdown_acceleration = kind == StanceKind::walk_to_run;
+  options.free_takeoff_acceleration = kind == StanceKind::run_to_walk;
+  if (kind != StanceKind::middle) options.quadrature_order = 32;  // as the planner
+  const HorizontalStanceMap m = tg.horizontal_stance_map(st.vertical, st.T, st.Tf, st.zf, st.g, options);
+  const std::string where = std::string(kind == StanceKind::middle        ? " (middle stance)"
+                                        : kind == StanceKind::walk_to_run ? " (walk-to-run stance)"
+                                                                          : " (run-to-walk stance)") +
+                            " at T=" + num(st.T) + ", Tf=" + num(st.Tf) + ", z_f=" + num(st.zf) + ", g=" + num(st.g) +
+                            ", p_z=[" + num(st.vertical(0)) + ", " + num(st.vertical(1)) + ", " +
+                            num(st.vertical(2)) + ", " + num(st.vertical(3)) + ", " + num(st.vertical(4)) + "]";
+  r.record(coefficient_error(m.a_p, ref.a_p, st.T), "a_p" + where);
+  r.record(coefficient_error(m.a_v, ref.a_v, st.T), "a_v" + where);
+  r.record(coefficient_error(m.e_foot, ref.e_foot, st.T), "e_foot" + where);
+  if (kind == StanceKind::walk_to_run) r.record(coefficient_error(m.a_atd, ref.a_acc, st.T), "a_atd" + where);
+  if (kind == StanceKind::run_to_walk) r.record(coefficient_error(m.a_ato, ref.a_acc, st.T), "a_ato" + where);
+  r.sample();
+}
+
 SymbolicCheck check_horizontal_focus(int samples, Sampler& s, const SymbolicTargets& tg) {
   Recorder r("horizontal_stance_focus", "(4.17), (4.21)-(4.24)");
-  for (int i = 0; i < samples; ++i) {
-    const StanceSample st = draw_stance(s, StanceKind::middle, true);
-    const FocusReference ref = derive_focus(st);
-    const HorizontalStanceMap m = tg.horizontal_stance_map(st.vertical, st.T, st.Tf, st.zf, st.g, {});
-    const std::string where = " at T=" + num(st.T) + ", Tf=" + num(st.Tf) + ", z_f=" + num(st.zf) +
-                              ", p_z=[" + num(st.vertical(0)) + ", " + num(st.vertical(1)) + ", " +
-                              num(st.vertical(2)) + ", " + num(st.vertical(3)) + ", " + num(st.vertical(4)) + "]";
-    r.record(coefficient_error(m.a_p, ref.a_p, st.T), "a_p" + where);
-    r.record(coefficient_error(m.a_v, ref.a_v, st.T), "a_v" + where);
-    r.record(coefficient_error(m.e_foot, ref.e_foot, st.T), "e_foot" + where);
-    r.sample();
+  for (int i = 0; i < samples; ++i) compare_focus(r, tg, draw_stance(s, StanceKind::middle, true), StanceKind::middle);
+  return r.result();
+}
+
+SymbolicCheck check_horizontal_focus_transition(int samples, Sampler& s, const SymbolicTargets& tg) {
+  Recorder r("horizontal_stance_focus_transition", "(5.21), (5.22), (5.24), (5.25), Table 5.4");
+  for (int attempt = 0; r.result().samples < samples && attempt < 20 * samples; ++attempt) {
+    const StanceKind kind = r.result().samples % 2 == 0 ? StanceKind::walk_to_run : StanceKind::run_to_walk;
+    StanceSample st{};
+    if (!draw_transition(s, kind, st)) {
+      r.skip();
+      continue;
+    }
+    compare_focus(r, tg, st, kind);
   }
   return r.result();
 }
@@ -744,8 +873,8 @@ struct Entry {
   SymbolicCheck (*run)(int, Sampler&, const SymbolicTargets&);
 };
 
-const std::array<Entry, 10>& registry() {
-  static const std::array<Entry, 10> entries = {{
+const std::array<Entry, 11>& registry() {
+  static const std::array<Entry, 11> entries = {{
       {"dcm_weights", check_dcm_weights},
       {"vrp_sigma_rho", check_sigma_rho},
       {"com_weights", check_com_weights},
@@ -754,6 +883,7 @@ const std::array<Entry, 10>& registry() {
       {"vertical_stance_run_to_walk", check_vertical_run_to_walk},
       {"horizontal_stance_rows", check_horizontal_rows},
       {"horizontal_stance_focus", check_horizontal_focus},
+      {"horizontal_stance_focus_transition", check_horizontal_focus_transition},
       {"swing_horizontal", [](int n, Sampler& s, const SymbolicTargets& tg) { return check_swing(n, s, tg, false); }},
       {"swing_vertical", [](int n, Sampler& s, const SymbolicTargets& tg) { return check_swing(n, s, tg, true); }},
   }};

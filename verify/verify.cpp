@@ -135,7 +135,8 @@ nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
   nlohmann::json sym = nlohmann::json::array();
   for (const SymbolicCheck& s : r.symbolic)
     sym.push_back({{"name", s.name}, {"equations", s.equations}, {"samples", s.samples},
-                   {"max_relative_error", s.max_relative_error}, {"bound", s.bound}, {"passed", s.passed()}});
+                   {"max_relative_error", s.max_relative_error}, {"bound", s.bound}, {"worst", s.worst},
+                   {"skipped", s.skipped}, {"passed", s.passed()}});
   j["symbolic"] = sym;
   j["global_system"] = {{"unknowns", r.solution.unknowns}, {"nonzeros", r.solution.nonzeros},
                         {"solver", to_string(r.solution.solver)}, {"rcond", r.solution.rcond},

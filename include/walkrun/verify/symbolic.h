@@ -14,12 +14,15 @@
 /// | `vertical_stance_run_to_walk`  | Table 5.2 stance N: (3.1), (3.6) at takeoff     | B_z,N and p_z,N (5.14)            |
 /// | `horizontal_stance_rows`       | (4.17), Table 5.4                               | r_χ (4.20), W, boundary rows      |
 /// | `horizontal_stance_focus`      | (4.17) + minimum variance + mean = foot (4.21)  | a_p, a_v, e⊕ of (4.24)            |
+/// | `horizontal_stance_focus_transition` | the same with a free end acceleration       | a_p, a_v, e⊕, a_atd/a_ato (5.24)  |
 /// | `swing_horizontal`             | Table 6.1 order 5 boundary conditions           | swing_horizontal_coefficients     |
 /// | `swing_vertical`               | Table 6.1 order 6 boundary conditions           | swing_vertical_coefficients       |
 ///
 /// GiNaC is an implementation detail of verify/symbolic.cpp. The numeric side of each check is a
 /// SymbolicTargets member, by default the library function, so that a test can substitute a deliberately wrong
-/// implementation and see the check fail.
+/// implementation and see the check fail. The error measures (relative, on each quantity's own scale) are
+/// defined at the top of verify/symbolic.cpp. Not thread-safe: GiNaC's evaluation precision is global state
+/// (set for the duration of a check and restored).
 #include <functional>
 #include <string>
 #include <string_view>
@@ -40,6 +43,7 @@ struct SymbolicCheck {
   double max_relative_error = 0.0;
   double bound = 1e-12;    ///< the bound it is held to
   std::string worst;       ///< the quantity and parameters of the largest error (empty if none)
+  int skipped = 0;         ///< parameter sets drawn outside the library's domain (e.g. pulling stances), not counted
   [[nodiscard]] bool passed() const { return samples > 0 && max_relative_error <= bound; }
 };
 
@@ -100,6 +104,7 @@ struct SymbolicTargets {
 ///        draws the same parameters alone as inside symbolic_checks())
 /// @param targets the numeric implementations to compare (default: the library)
 /// @throws std::invalid_argument for an unknown name or samples < 1
+/// @throws std::logic_error if a derivation itself fails (an internal error, never a mismatch with the library)
 [[nodiscard]] SymbolicCheck symbolic_check(std::string_view name, int samples = 100, unsigned seed = 1,
                                            const SymbolicTargets& targets = {});
 
