@@ -6,3 +6,5 @@ cd "$(dirname "$0")/.."
 ./scripts/build.sh
 ./build/bin/walkrun plan scenarios/thesis.yaml --out out/thesis
 echo "demo: results in $(pwd)/out/thesis (trajectory.csv, plan.json)"
+./build/bin/walkrun verify scenarios/thesis.yaml --out out/thesis --report
+echo "report: $(pwd)/out/thesis/report.html ($(pwd)/out/thesis/report.pdf)"

@@ -2,6 +2,8 @@
 # Installs the Debian packages walkrun builds, tests and runs with, and nothing else.
 # Idempotent: asks dpkg first, runs `apt-get update` only when something must be installed,
 # and prints nothing when everything is present.
+#   ./scripts/install-deps.sh          what the library and the tool need
+#   ./scripts/install-deps.sh --test   also what only the tests use (a headless browser and PDF tools)
 set -euo pipefail
 
 packages=(
@@ -15,7 +17,13 @@ packages=(
   libopenmpi-dev openmpi-bin
   # simulation and off-screen rendering
   libsimbody-dev libosmesa6-dev
+  # reports: PLplot with its cairo drivers (pdfcairo, svgcairo, pngcairo)
+  libplplot-dev plplot-driver-cairo
 )
+if [[ "${1:-}" == "--test" ]]; then
+  # only for the report tests: headless Chromium loads report.html, pdfinfo/pdftoppm read report.pdf
+  packages+=(chromium poppler-utils)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

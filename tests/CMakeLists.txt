@@ -28,11 +28,13 @@ walkrun_add_test(certificates LIBS walkrun::verify)
 walkrun_add_test(solver_check LIBS walkrun::verify)
 walkrun_add_test(quadrature_check LIBS walkrun::verify)
 walkrun_add_test(verify LIBS walkrun::verify)
+walkrun_add_test(report LIBS walkrun::reports PNG::PNG)
 walkrun_add_test(dcm_tracking LIBS walkrun::core walkrun::io)
 walkrun_add_test(scenario_yaml LIBS walkrun::io)
 walkrun_add_test(plan_writer LIBS walkrun::io)
 walkrun_add_test(cli LIBS walkrun::io)
 add_dependencies(cli_test walkrun)
+add_dependencies(scaling_test walkrun)
 
 # Shipped scenarios are tests: each must plan through the CLI.
 file(GLOB _scenarios CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
@@ -43,6 +45,8 @@ foreach(_s ${_scenarios})
 endforeach()
 # A 200-scenario property sweep (CVODE and the dense solver routes on every 10th).
 add_test(NAME verify_sweep COMMAND walkrun verify --sweep 200 --seed 1 --out ${PROJECT_BINARY_DIR}/verify-out/sweep)
+# walkrun scale at small sizes writes DIR/scaling.csv and DIR/scaling.json (docs/performance.md, "Scaling").
+add_test(NAME scale_smoke COMMAND walkrun scale --sequences 1,2 --max-repeats 3 --out ${PROJECT_BINARY_DIR}/scale-out/smoke)
 # The same kind of sweep sharded over two MPI ranks (root in CI containers needs --allow-run-as-root).
 if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME verify_sweep_mpi

@@ -126,6 +126,12 @@ BOOST_AUTO_TEST_CASE(flights_shift_later_phases_and_feet_swing_through_them) {
   for (std::size_t i = 1; i < tl.phases.size(); ++i) BOOST_TEST(tl.phases[i].t0 == tl.phases[i - 1].t1);
   BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1}), std::invalid_argument);
   BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1, -0.2, 0.3}), std::invalid_argument);
+  BOOST_CHECK_THROW(set_flight_durations(tl, 1, {0.1, 0.2, 0.3}), std::invalid_argument);
+  // The all-runs form gives the same times (one pass instead of one per run).
+  Timeline all = build_timeline(s);
+  set_flight_durations(all, std::vector<std::vector<double>>{{0.1, 0.2, 0.3}});
+  for (std::size_t i = 0; i < tl.phases.size(); ++i) BOOST_TEST(all.phases[i].t1 == tl.phases[i].t1);
+  BOOST_CHECK_THROW(set_flight_durations(all, std::vector<std::vector<double>>{}), std::invalid_argument);
   // The right foot lifts at the start of walk 1's last single support and lands at stance 2 (after a flight).
   const FootTrack right = build_foot_track(tl.phases, Foot::right, s.start_right, s.swing.height);
   const RunningStances& rs = tl.runs[0];

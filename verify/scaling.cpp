@@ -1,7 +1,9 @@
 // The sparse-solve scaling study (issue 7): scenarios, the six methods, repeats and medians, fits, CSV/JSON.
 #include "walkrun/verify/scaling.h"
 
+#include <sys/mman.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseLU>
@@ -10,11 +12,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ostream>
+#include <cstdlib>
 #include <map>
+#include <ostream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "walkrun/core/global_system.h"
 #include "walkrun/core/planner.h"
@@ -90,6 +93,50 @@ std::optional<ScalingMethod> parse_scaling_method(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', from);
+    parts.push_back(s.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) return parts;
+    from = comma + 1;
+  }
+}
+
+}  // namespace
+
+std::vector<int> parse_sequence_list(const std::string& text) {
+  const std::invalid_argument bad("expected a comma-separated list of distinct integers in [1, " +
+                                  std::to_string(kMaxScalingSequences) + "] (got '" + text + "')");
+  std::vector<int> out;
+  std::set<int> seen;
+  for (const std::string& token : split_commas(text)) {
+    if (token.empty() || token.size() > 6 || token.find_first_not_of("0123456789") != std::string::npos) throw bad;
+    const int v = std::stoi(token);
+    if (v < 1 || v > kMaxScalingSequences || !seen.insert(v).second) throw bad;
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<ScalingMethod> parse_method_list(const std::string& text) {
+  std::string names;
+  for (ScalingMethod m : all_scaling_methods()) names += std::string(names.empty() ? "" : ", ") + to_string(m);
+  const std::invalid_argument bad("expected a comma-separated list of distinct methods from " + names + " (got '" +
+                                  text + "')");
+  std::vector<ScalingMethod> out;
+  std::set<ScalingMethod> seen;
+  for (const std::string& token : split_commas(text)) {
+    const std::optional<ScalingMethod> m = parse_scaling_method(token);
+    if (!m || !seen.insert(*m).second) throw bad;
+    out.push_back(*m);
+  }
+  return out;
+}
+
 bool is_dense(ScalingMethod m) { return m == ScalingMethod::dense_explicit || m == ScalingMethod::dense_lu; }
 
 namespace {
@@ -106,15 +153,23 @@ double median(std::vector<double> v) {
   return v.size() % 2 == 1 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
-/// Runs `once` (which returns its phase times) until the repeat policy of the options is met; the medians of each
-/// phase and of the per-repeat totals.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Runs `once` (which returns its phase times) until the repeat policy of the options is met: the medians of each
+/// phase, of the per-repeat totals and of the per-repeat thread CPU times, and the number of repeats.
 template <std::size_t Phases, class F>
-std::pair<std::array<double, Phases + 1>, int> repeat(const ScalingOptions& o, F&& once) {
-  std::array<std::vector<double>, Phases + 1> samples;
+std::pair<std::array<double, Phases + 2>, int> repeat(const ScalingOptions& o, F&& once) {
+  std::array<std::vector<double>, Phases + 2> samples;
   double spent = 0.0;
   int count = 0;
   while (count < o.max_repeats) {
+    const double cpu0 = thread_cpu_seconds();
     const std::array<double, Phases> t = once();
+    samples[Phases + 1].push_back(thread_cpu_seconds() - cpu0);
     double total = 0.0;
     for (std::size_t p = 0; p < Phases; ++p) {
       samples[p].push_back(t[p]);
@@ -126,8 +181,8 @@ std::pair<std::array<double, Phases + 1>, int> repeat(const ScalingOptions& o, F
     if (spent >= o.max_seconds) break;
     if (count >= o.min_repeats && spent >= o.min_seconds) break;
   }
-  std::array<double, Phases + 1> med{};
-  for (std::size_t p = 0; p <= Phases; ++p) med[p] = median(samples[p]);
+  std::array<double, Phases + 2> med{};
+  for (std::size_t p = 0; p < Phases + 2; ++p) med[p] = median(samples[p]);
   return {med, count};
 }
 
@@ -190,6 +245,7 @@ Outcome run_dense_explicit(const ScalingOptions& o, const GlobalSystem& sys) {
   r.factor_seconds = med[1];
   r.solve_seconds = med[2];
   r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
   r.repeats = count;
   r.factor_nonzeros = n * n + n * nt;
   r.memory_bytes = dense_bytes(ScalingMethod::dense_explicit, static_cast<double>(n), static_cast<double>(nt));
@@ -217,6 +273,7 @@ Outcome run_dense_lu(const ScalingOptions& o, const Eigen::SparseMatrix<double>&
   r.factor_seconds = med[1];
   r.solve_seconds = med[2];
   r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
   r.repeats = count;
   r.factor_nonzeros = m * m;
   r.memory_bytes = 8.0 * static_cast<double>(m) * static_cast<double>(m);
@@ -247,6 +304,7 @@ Outcome run_sparse_lu(const ScalingOptions& o, const Eigen::SparseMatrix<double>
   r.factor_seconds = med[1];
   r.solve_seconds = med[2];
   r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
   r.repeats = count;
   r.factor_nonzeros = nnz;
   r.memory_bytes = 12.0 * static_cast<double>(nnz);
@@ -280,6 +338,7 @@ Outcome run_suitesparse(const ScalingOptions& o, SparseSolver solver, const Eige
   r.factor_seconds = med[1];
   r.solve_seconds = med[2];
   r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
   r.repeats = count;
   r.factor_nonzeros = nnz;
   r.memory_bytes = static_cast<double>(peak);
@@ -316,11 +375,25 @@ Outcome run_banded(const ScalingOptions& o, const Eigen::SparseMatrix<double>& k
   r.factor_seconds = med[1];
   r.solve_seconds = med[2];
   r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
   r.repeats = count;
   r.factor_nonzeros = stored;
   r.memory_bytes = static_cast<double>(bytes);
   r.memory_source = "band_storage";
   return out;
+}
+
+/// GB/s of first writes to a fresh 16 MB anonymous mapping (one byte per page faults it in).
+double first_touch_rate() {
+  const std::size_t bytes = std::size_t{16} << 20;
+  void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) return 0.0;
+  const Clock::time_point t0 = Clock::now();
+  volatile char* c = static_cast<volatile char*>(p);
+  for (std::size_t i = 0; i < bytes; i += 4096) c[i] = 1;
+  const double s = seconds_since(t0);
+  munmap(p, bytes);
+  return s > 0.0 ? static_cast<double>(bytes) / s / 1e9 : 0.0;
 }
 
 /// ‖(I − G)Σ − T X‖_F / ‖T X‖_F and ‖K x − rhs‖_F / ‖rhs‖_F.
@@ -377,6 +450,9 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
   const Clock::time_point start = Clock::now();
   ScalingStudy study;
   study.options = o;
+  study.hardware_threads = std::thread::hardware_concurrency();
+  if (getloadavg(study.load_before.data(), 3) != 3) study.load_before.fill(-1.0);
+  study.first_touch_gb_per_s = first_touch_rate();
   std::set<int> sizes(o.sequences.begin(), o.sequences.end());
   std::set<ScalingMethod> methods(o.methods.begin(), o.methods.end());
   // Per dense method: the largest size measured (unknowns, targets, seconds of one run) for the prediction.
@@ -396,23 +472,37 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
     c.b = std::sqrt(c.vrp_height / c.gravity);
     const RunningParams* running = scenario.running ? &*scenario.running : nullptr;
     progress("scale: " + std::to_string(sequences) + " sequences: planner stages");
-    // The planner's stages as plan_stages() runs them, each timed; the last repeat's values are kept.
+    // The planner's stages as plan_stages() runs them, each timed, in two groups with their own repeats (the
+    // first holds the quadratic set_flight_durations, which at 10⁵ sequences takes minutes once); the last
+    // repeat's values are kept. Each repeat releases the previous one's values first, so that it reuses their
+    // memory (as a replanning process would) instead of faulting in fresh pages (first_touch_gb_per_s).
     Timeline timeline;
-    GlobalSystem sys;
-    BorderedSystem k;
-    GlobalSolution planner_solution;
-    auto [stages, stage_repeats] = repeat<6>(o, [&] {
+    VerticalPlan vertical;
+    auto [pre, pre_repeats] = repeat<3>(o, [&] {
+      timeline = Timeline{};
+      vertical = VerticalPlan{};
       Clock::time_point t0 = Clock::now();
       Timeline tl = build_timeline(scenario);
       const double t_timeline = seconds_since(t0);
       t0 = Clock::now();
-      const VerticalPlan vp = plan_vertical(tl, c, running);
+      VerticalPlan vp = plan_vertical(tl, c, running);
       const double t_vertical = seconds_since(t0);
       t0 = Clock::now();
       for (std::size_t r = 0; r < tl.runs.size(); ++r) set_flight_durations(tl, r, vp.runs[r].flights);
       const double t_flights = seconds_since(t0);
-      t0 = Clock::now();
-      GlobalSystem s = assemble_global_system(tl, vp, c);
+      timeline = std::move(tl);
+      vertical = std::move(vp);
+      return std::array<double, 3>{t_timeline, t_vertical, t_flights};
+    });
+    GlobalSystem sys;
+    BorderedSystem k;
+    GlobalSolution planner_solution;
+    auto [post, post_repeats] = repeat<3>(o, [&] {
+      sys = GlobalSystem{};
+      k = BorderedSystem{};
+      planner_solution = GlobalSolution{};
+      Clock::time_point t0 = Clock::now();
+      GlobalSystem s = assemble_global_system(timeline, vertical, c);
       const double t_assemble = seconds_since(t0);
       t0 = Clock::now();
       BorderedSystem b = bordered_system(s);
@@ -420,18 +510,18 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
       t0 = Clock::now();
       planner_solution = solve_global_system(s);
       const double t_solve = seconds_since(t0);
-      timeline = std::move(tl);
       sys = std::move(s);
       k = std::move(b);
-      return std::array<double, 6>{t_timeline, t_vertical, t_flights, t_assemble, t_bordered, t_solve};
+      return std::array<double, 3>{t_assemble, t_bordered, t_solve};
     });
-    size.timeline_seconds = stages[0];
-    size.vertical_seconds = stages[1];
-    size.flights_seconds = stages[2];
-    size.assemble_seconds = stages[3];
-    size.bordered_seconds = stages[4];
-    size.solve_global_system_seconds = stages[5];
-    size.stage_repeats = stage_repeats;
+    vertical = VerticalPlan{};
+    size.timeline_seconds = pre[0];
+    size.vertical_seconds = pre[1];
+    size.flights_seconds = pre[2];
+    size.assemble_seconds = post[0];
+    size.bordered_seconds = post[1];
+    size.solve_global_system_seconds = post[2];
+    size.stage_repeats = std::min(pre_repeats, post_repeats);
     const GlobalLayout& L = sys.layout;
     size.walks = static_cast<int>(timeline.walks.size());
     size.runs = static_cast<int>(timeline.runs.size());
@@ -547,6 +637,7 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
     fit(name + ".factor_s", x, factor);
     fit(name + ".memory_bytes", x, memory);
   }
+  if (getloadavg(study.load_after.data(), 3) != 3) study.load_after.fill(-1.0);
   study.wall_seconds = seconds_since(start);
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) == 0) study.peak_rss_bytes = static_cast<std::size_t>(usage.ru_maxrss) * 1024;
@@ -558,7 +649,7 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
 const char* scaling_csv_header() {
   return "sequences,walks,runs,footsteps,phases,waypoints,targets,unknowns,nonzeros,lower_bandwidth,upper_bandwidth,"
          "timeline_s,vertical_s,flights_s,assembly_s,solve_global_system_s,method,status,repeats,setup_s,factor_s,"
-         "solve_s,total_s,us_per_waypoint,factor_nonzeros,fill_in,memory_bytes,memory_source,residual,"
+         "solve_s,total_s,cpu_s,us_per_waypoint,factor_nonzeros,fill_in,memory_bytes,memory_source,residual,"
          "bordered_residual,max_difference,skip_reason";
 }
 
@@ -592,10 +683,11 @@ void write_scaling_csv(const ScalingStudy& study, std::ostream& out) {
           << num(s.flights_seconds) << ',' << num(s.assembly_seconds()) << ',' << num(s.solve_global_system_seconds)
           << ',' << to_string(r.method) << ',' << (r.skipped ? "skipped" : "ok") << ',';
       if (r.skipped) {
-        out << ",,,,,,,," << num(r.memory_bytes) << ',' << r.memory_source << ",,,," << csv_text(r.skip_reason);
+        out << ",,,,,,,,," << num(r.memory_bytes) << ',' << r.memory_source << ",,,," << csv_text(r.skip_reason);
       } else {
         out << r.repeats << ',' << num(r.setup_seconds) << ',' << num(r.factor_seconds) << ','
-            << num(r.solve_seconds) << ',' << num(r.total_seconds) << ',' << num(r.us_per_waypoint) << ','
+            << num(r.solve_seconds) << ',' << num(r.total_seconds) << ',' << num(r.cpu_seconds) << ','
+            << num(r.us_per_waypoint) << ','
             << r.factor_nonzeros << ',' << num(r.fill_in) << ',' << num(r.memory_bytes) << ',' << r.memory_source
             << ',' << num(r.residual) << ',' << num(r.bordered_residual) << ',' << num(r.max_difference) << ',';
       }
@@ -653,6 +745,7 @@ nlohmann::json scaling_json(const ScalingStudy& study) {
                    {"factor_s", r.factor_seconds},
                    {"solve_s", r.solve_seconds},
                    {"total_s", r.total_seconds},
+                   {"cpu_s", r.cpu_seconds},
                    {"us_per_waypoint", r.us_per_waypoint},
                    {"factor_nonzeros", r.factor_nonzeros},
                    {"fill_in", r.fill_in},
@@ -678,6 +771,10 @@ nlohmann::json scaling_json(const ScalingStudy& study) {
   j["fits"] = std::move(fits);
   j["wall_s"] = study.wall_seconds;
   j["peak_rss_bytes"] = study.peak_rss_bytes;
+  j["machine"] = {{"hardware_threads", study.hardware_threads},
+                  {"load_average_before", study.load_before},
+                  {"load_average_after", study.load_after},
+                  {"first_touch_gb_per_s", study.first_touch_gb_per_s}};
   return j;
 }
 

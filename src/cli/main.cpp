@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
   CLI::App app{"walkrun: plans, verifies and simulates humanoid walking, running and the transitions between them"};
   app.set_version_flag("--version", std::string("walkrun ") + WALKRUN_VERSION + " (" + WALKRUN_GIT_REVISION + ")");
   app.require_subcommand(1);
-  const std::vector<Command> commands = {add_plan_command(app), add_verify_command(app), add_scale_command(app)};
+  const std::vector<Command> commands = {add_plan_command(app), add_verify_command(app), add_scale_command(app),
+                                         add_report_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -16,6 +16,7 @@ struct PlanArgs {
   std::string scenario;
   std::string out;
   double dt = 0.001;
+  bool report = false;
 };
 
 int run_plan(const PlanArgs& a) {
@@ -27,6 +28,7 @@ int run_plan(const PlanArgs& a) {
   const Plan plan = build_plan(stages);
   nlohmann::json json = plan_json(plan);
   json["global_system"] = global_system_json(stages.system, stages.solution);
+  json["scenario"] = std::filesystem::absolute(a.scenario).string();  // for walkrun report
   const std::filesystem::path out_dir = a.out;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -37,6 +39,7 @@ int run_plan(const PlanArgs& a) {
   });
   std::cout << "walkrun plan: " << plan.phases().size() << " phases, " << plan.duration() << " s -> "
             << (out_dir / "trajectory.csv").string() << ", " << (out_dir / "plan.json").string() << '\n';
+  if (a.report) return run_report(a.out, a.scenario);
   return 0;
 }
 
@@ -48,6 +51,7 @@ Command add_plan_command(CLI::App& app) {
   sub->add_option("SCENARIO", args->scenario, "Scenario YAML file (docs/formats.md)")->required();
   sub->add_option("--out", args->out, "Output directory")->required();
   sub->add_option("--dt", args->dt, "Sample period of trajectory.csv (s)")->capture_default_str();
+  sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
   return {sub, [args] { return run_plan(*args); }};
 }
 

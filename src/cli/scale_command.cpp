@@ -1,13 +1,14 @@
 // walkrun scale [--sequences 1,10,100,1000,10000] --out DIR: the sparse-solve scaling study (issue 7) —
 // DIR/scaling.csv and DIR/scaling.json (include/walkrun/verify/scaling.h, docs/performance.md).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fmt/core.h>
 #include <iostream>
+#include <limits>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,6 @@ namespace walkrun::cli {
 
 namespace {
 
-constexpr int kMaxSequences = 100000;  // ≈ 1.3·10⁶ waypoints
-
 struct ScaleArgs {
   std::string sequences = "1,10,100,1000,10000";
   std::string methods;  // empty: all
@@ -30,52 +29,19 @@ struct ScaleArgs {
   double dense_memory_limit_gb = 4.0;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> parts;
-  std::size_t from = 0;
-  while (true) {
-    const std::size_t comma = s.find(',', from);
-    parts.push_back(s.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
-    if (comma == std::string::npos) return parts;
-    from = comma + 1;
-  }
-}
-
-std::vector<int> parse_sequences(const std::string& text) {
-  const BadInput bad{fmt::format(
-      "--sequences: expected a comma-separated list of distinct integers in [1, {}] (got '{}')", kMaxSequences, text)};
-  std::vector<int> out;
-  std::set<int> seen;
-  for (const std::string& token : split(text)) {
-    if (token.empty() || token.size() > 6 || token.find_first_not_of("0123456789") != std::string::npos) throw bad;
-    const int v = std::stoi(token);
-    if (v < 1 || v > kMaxSequences || !seen.insert(v).second) throw bad;
-    out.push_back(v);
-  }
-  return out;
-}
-
-std::vector<ScalingMethod> parse_methods(const std::string& text) {
-  if (text.empty()) return all_scaling_methods();
-  std::string names;
-  for (ScalingMethod m : all_scaling_methods()) names += std::string(names.empty() ? "" : ", ") + to_string(m);
-  std::vector<ScalingMethod> out;
-  std::set<ScalingMethod> seen;
-  for (const std::string& token : split(text)) {
-    const std::optional<ScalingMethod> m = parse_scaling_method(token);
-    if (!m || !seen.insert(*m).second)
-      throw BadInput{fmt::format("--methods: expected a comma-separated list of distinct methods from {} (got '{}')",
-                                 names, text)};
-    out.push_back(*m);
-  }
-  return out;
-}
-
 int run_scale(const ScaleArgs& a) {
   // Every input check comes before the first write, so bad input leaves no output behind.
   ScalingOptions o;
-  o.sequences = parse_sequences(a.sequences);
-  o.methods = parse_methods(a.methods);
+  try {
+    o.sequences = parse_sequence_list(a.sequences);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{std::string("--sequences: ") + e.what()};
+  }
+  try {
+    o.methods = a.methods.empty() ? all_scaling_methods() : parse_method_list(a.methods);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{std::string("--methods: ") + e.what()};
+  }
   if (a.max_repeats < 1 || a.max_repeats > 1001)
     throw BadInput{fmt::format("--max-repeats: expected an integer in [1, 1001] (got {})", a.max_repeats)};
   o.max_repeats = a.max_repeats;
@@ -86,6 +52,12 @@ int run_scale(const ScaleArgs& a) {
   if (!(std::isfinite(a.dense_memory_limit_gb) && a.dense_memory_limit_gb > 0.0))
     throw BadInput{fmt::format("--dense-memory-limit: expected a positive size in GB (got {})", a.dense_memory_limit_gb)};
   o.dense_memory_limit = a.dense_memory_limit_gb * 1e9;
+  // Keep freed memory in the process (no mmap'd chunks, no trimming): each repeat then reuses pages the first
+  // one faulted in, so the medians time the solvers, not the kernel's first touches — which on the project's
+  // microVM cost ≈ 17 µs per 4 kB page (scaling.json, machine.first_touch_gb_per_s) and dominated the large
+  // sizes otherwise. The first repeat still pays them; it is in the samples, not in the medians of ≥ 3.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   const bool tty = isatty(STDERR_FILENO) == 1;
   if (tty) o.progress = [](const std::string& m) { std::cerr << "\r\033[K" << m << std::flush; };
 
@@ -94,6 +66,7 @@ int run_scale(const ScaleArgs& a) {
 
   nlohmann::json json = scaling_json(study);
   json["walkrun"] = {{"version", WALKRUN_VERSION}, {"git_revision", WALKRUN_GIT_REVISION}};
+  json["machine"]["allocator"] = "glibc, freed memory retained (M_MMAP_MAX 0, M_TRIM_THRESHOLD INT_MAX)";
   const std::filesystem::path out_dir = a.out;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -105,8 +78,9 @@ int run_scale(const ScaleArgs& a) {
 
   // Summary: the largest size of every method and the fitted exponents.
   const ScalingSize& last = study.sizes.back();
-  std::cout << fmt::format("walkrun scale: {} sizes up to {} sequences ({} waypoints) in {:.1f} s -> {}, {}\n",
-                           study.sizes.size(), last.sequences, last.waypoints, study.wall_seconds,
+  std::cout << fmt::format("walkrun scale: {} size{} up to {} sequences ({} waypoints) in {:.1f} s -> {}, {}\n",
+                           study.sizes.size(), study.sizes.size() == 1 ? "" : "s", last.sequences, last.waypoints,
+                           study.wall_seconds,
                            (out_dir / "scaling.csv").string(), (out_dir / "scaling.json").string());
   for (ScalingMethod m : o.methods) {
     const std::string name = to_string(m);

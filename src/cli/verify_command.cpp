@@ -28,6 +28,7 @@ struct VerifyArgs {
   unsigned seed = 1;
   int ode_every = 10;
   int symbolic_samples = 100;
+  bool report = false;
 };
 
 void make_dir(const std::filesystem::path& d) {
@@ -161,9 +162,11 @@ int run_verify(const VerifyArgs& a) {
   const std::string name = std::filesystem::path(a.scenario).filename().string();
   const std::filesystem::path out = a.out;
   make_dir(out);
-  const nlohmann::json j = verify_json(r, name);
+  nlohmann::json j = verify_json(r, name);
+  j["scenario_path"] = std::filesystem::absolute(a.scenario).string();  // for walkrun report
   write_files_atomically({{out / "verify.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }}});
   std::cout << verify_summary(r, name) << "  -> " << (out / "verify.json").string() << '\n';
+  if (a.report) (void)run_report(a.out, a.scenario);
   return r.passed() ? 0 : 1;
 }
 
@@ -179,6 +182,7 @@ Command add_verify_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Seed of the sweep: scenario k uses std::mt19937(seed + k)")->capture_default_str();
   sub->add_option("--ode-every", args->ode_every, "Sweep: run CVODE on every k-th scenario (0: never)")->capture_default_str();
   sub->add_option("--symbolic-samples", args->symbolic_samples, "Parameter sets per GiNaC check")->capture_default_str();
+  sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf (scenario mode)");
   return {sub, [args] { return run_verify(*args); }};
 }
 

@@ -17,8 +17,10 @@ PlanStages plan_stages(const Scenario& scenario, const PlannerOptions& options) 
   c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
   st.timeline = build_timeline(scenario);
   st.vertical = plan_vertical(st.timeline, c, scenario.running ? &*scenario.running : nullptr);
-  for (std::size_t r = 0; r < st.timeline.runs.size(); ++r)
-    set_flight_durations(st.timeline, r, st.vertical.runs[r].flights);
+  std::vector<std::vector<double>> flights;
+  flights.reserve(st.vertical.runs.size());
+  for (const RunVertical& rv : st.vertical.runs) flights.push_back(rv.flights);
+  set_flight_durations(st.timeline, flights);  // one O(phases) pass
   st.system = assemble_global_system(st.timeline, st.vertical, c);
   st.solution = solve_global_system(st.system, options.solver);
   return st;

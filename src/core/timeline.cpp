@@ -168,8 +168,14 @@ Timeline build_timeline(const Scenario& s) {
   return tl;
 }
 
-void set_flight_durations(Timeline& tl, std::size_t run, const std::vector<double>& durations) {
-  WALKRUN_CHECK(run < tl.runs.size(), "run index");
+namespace {
+
+/// Sets the durations of run `run`'s flights (their t1 only; the times are re-accumulated afterwards).
+void set_run_flights(Timeline& tl, std::size_t run, const std::vector<double>& durations,
+                     std::vector<double>& phase_durations) {
+  if (run >= tl.runs.size())
+    throw std::invalid_argument("set_flight_durations: expected a run index < " + std::to_string(tl.runs.size()) +
+                                ", got " + std::to_string(run));
   const RunningStances& rs = tl.runs[run];
   if (durations.size() + 1 != rs.size())
     throw std::invalid_argument("set_flight_durations: expected " + std::to_string(rs.size() - 1) + " flights, got " +
@@ -181,15 +187,41 @@ void set_flight_durations(Timeline& tl, std::size_t run, const std::vector<doubl
                                   format_number(d));
     const std::size_t p = rs.first_phase + 2 * i + 1;
     WALKRUN_CHECK(tl.phases[p].kind == PhaseKind::flight, "flight phase index");
-    const double shift = d - tl.phases[p].duration();
-    tl.phases[p].t1 += shift;
-    for (std::size_t q = p + 1; q < tl.phases.size(); ++q) {
-      tl.phases[q].t0 += shift;
-      tl.phases[q].t1 += shift;
-    }
+    phase_durations[p] = d;
   }
-  // Boundaries contiguous to the bit: each start is the previous end.
-  for (std::size_t q = 1; q < tl.phases.size(); ++q) tl.phases[q].t0 = tl.phases[q - 1].t1;
+}
+
+/// t0 = 0, t_{i+1} = t_i + T_i: one O(phases) pass; boundaries contiguous to the bit.
+void accumulate_times(Timeline& tl, const std::vector<double>& phase_durations) {
+  double t = 0.0;
+  for (std::size_t q = 0; q < tl.phases.size(); ++q) {
+    tl.phases[q].t0 = t;
+    t += phase_durations[q];
+    tl.phases[q].t1 = t;
+  }
+}
+
+std::vector<double> durations_of(const Timeline& tl) {
+  std::vector<double> d(tl.phases.size());
+  for (std::size_t q = 0; q < tl.phases.size(); ++q) d[q] = tl.phases[q].duration();
+  return d;
+}
+
+}  // namespace
+
+void set_flight_durations(Timeline& tl, std::size_t run, const std::vector<double>& durations) {
+  std::vector<double> d = durations_of(tl);
+  set_run_flights(tl, run, durations, d);
+  accumulate_times(tl, d);
+}
+
+void set_flight_durations(Timeline& tl, const std::vector<std::vector<double>>& per_run) {
+  if (per_run.size() != tl.runs.size())
+    throw std::invalid_argument("set_flight_durations: expected flights of " + std::to_string(tl.runs.size()) +
+                                " runs, got " + std::to_string(per_run.size()));
+  std::vector<double> d = durations_of(tl);
+  for (std::size_t r = 0; r < per_run.size(); ++r) set_run_flights(tl, r, per_run[r], d);
+  accumulate_times(tl, d);
 }
 
 FootTrack build_foot_track(const std::vector<TimelinePhase>& phases, Foot foot, const Eigen::Vector3d& start,

@@ -81,9 +81,13 @@ struct Timeline {
 ///         (T_SS ≤ 2T_s with one footstep) or once (T_SS ≤ T_s), and a final walk after a run with one footstep
 [[nodiscard]] Timeline build_timeline(const Scenario& scenario);
 
-/// Sets the flight durations T_f,i (s) of run `run` (N − 1 of them) and shifts every later phase.
-/// @throws std::invalid_argument if the count is wrong or a duration is negative or not finite
+/// Sets the flight durations T_f,i (s) of run `run` (N − 1 of them) and shifts every later phase. O(phases).
+/// @throws std::invalid_argument if the run index or the count is wrong or a duration is negative or not finite
 void set_flight_durations(Timeline& timeline, std::size_t run, const std::vector<double>& durations);
+/// Sets the flight durations of every run at once (`per_run[r]` for run r): one O(phases) pass however many runs
+/// there are (the per-run form called for each run would be quadratic in the plan's length).
+/// @throws std::invalid_argument as the per-run form, or if per_run.size() differs from the number of runs
+void set_flight_durations(Timeline& timeline, const std::vector<std::vector<double>>& per_run);
 
 /// The reference track of one foot (6.5) over the given phases: the foot stands where it is in contact and
 /// swings (Table 6.1) from the end of one contact phase to the start of the next, with its apex

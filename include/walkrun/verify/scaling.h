@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
@@ -45,6 +46,14 @@ enum class ScalingMethod {
 [[nodiscard]] std::optional<ScalingMethod> parse_scaling_method(const std::string& name);
 /// Every method, in the order above.
 [[nodiscard]] std::vector<ScalingMethod> all_scaling_methods();
+/// The largest size `walkrun scale` accepts (≈ 1.3·10⁶ waypoints).
+constexpr int kMaxScalingSequences = 100000;
+/// Parses `walkrun scale --sequences`: a comma-separated list of distinct integers in [1, kMaxScalingSequences].
+/// @throws std::invalid_argument "expected a comma-separated list … (got 'TEXT')"
+[[nodiscard]] std::vector<int> parse_sequence_list(const std::string& text);
+/// Parses `walkrun scale --methods`: a comma-separated list of distinct method names (to_string()).
+/// @throws std::invalid_argument "expected a comma-separated list … (got 'TEXT')"
+[[nodiscard]] std::vector<ScalingMethod> parse_method_list(const std::string& text);
 /// Whether the method stores dense n×n matrices (and is subject to the dense limits of ScalingOptions).
 [[nodiscard]] bool is_dense(ScalingMethod m);
 
@@ -120,8 +129,13 @@ struct MethodResult {
   /// U = (I − G)⁻¹T), solve (dense_explicit: (5.53) and Σ = U X; KLU: with the refinement step), and the median
   /// of the per-repeat totals.
   double setup_seconds = 0.0, factor_seconds = 0.0, solve_seconds = 0.0, total_seconds = 0.0;
+  /// Median thread CPU time of a repeat (s): ≈ total_seconds on an idle machine (every method is single-threaded);
+  /// a wall time well above it means the machine was busy.
+  double cpu_seconds = 0.0;
   double us_per_waypoint = 0.0;  ///< total_seconds / waypoints, in µs
-  Eigen::Index factor_nonzeros = 0;  ///< stored entries of the factors (dense: all; banded: the band)
+  /// Stored entries of the factors: L + U (KLU: with its off-diagonal blocks); dense_lu all m² entries of its LU,
+  /// dense_explicit the n² of the LU of I − G and the n·N_t of U; banded the band n·(2kl + ku + 1).
+  Eigen::Index factor_nonzeros = 0;
   double fill_in = 0.0;              ///< factor_nonzeros / non-zeros of the bordered matrix
   double memory_bytes = 0.0;         ///< see memory_source
   /// How memory_bytes is measured: "solver_peak" (KLU klu_common.mempeak, UMFPACK UMFPACK_PEAK_MEMORY —
@@ -148,7 +162,7 @@ struct ScalingSize {
   /// solve_sparse with rcond and condest).
   double timeline_seconds = 0.0, vertical_seconds = 0.0, flights_seconds = 0.0;
   double assemble_seconds = 0.0, bordered_seconds = 0.0, solve_global_system_seconds = 0.0;
-  int stage_repeats = 0;
+  int stage_repeats = 0;  ///< repeats of the stages (the fewer of the two groups: timeline–flights, assembly–solve)
   [[nodiscard]] double assembly_seconds() const { return assemble_seconds + bordered_seconds; }
   std::vector<MethodResult> methods;
 };
@@ -168,9 +182,20 @@ struct ScalingStudy {
   std::vector<ScalingFit> fits;
   double wall_seconds = 0.0;
   std::size_t peak_rss_bytes = 0;  ///< the process's peak resident set (getrusage ru_maxrss) at the end
+  /// The machine's 1-, 5- and 15-minute load averages (getloadavg) before and after: the times are only as
+  /// good as the machine was idle (on the shared 2-core machine a load above ~1 inflates them).
+  std::array<double, 3> load_before{}, load_after{};
+  unsigned hardware_threads = 0;  ///< std::thread::hardware_concurrency()
+  /// Rate of first touches of fresh anonymous memory (GB/s; a 16 MB mmap written once, page by page), measured
+  /// at the start: the cost of every allocation the allocator takes from the kernel anew. On the project's
+  /// microVM it is ≈ 0.24 GB/s (17 µs per 4 kB page), which is why `walkrun scale` keeps freed memory in the
+  /// process (docs/performance.md).
+  double first_touch_gb_per_s = 0.0;
 };
 
-/// Runs the study.
+/// Runs the study. Every repeat allocates anew; to time the methods rather than the kernel's first touches of fresh
+/// pages, run it in a process whose allocator keeps freed memory (`walkrun scale` sets glibc's M_MMAP_MAX to 0
+/// and M_TRIM_THRESHOLD to INT_MAX; see first_touch_gb_per_s).
 /// @throws std::invalid_argument for no sizes or methods, a size < 1, or bad repeat/limit options
 [[nodiscard]] ScalingStudy run_scaling_study(const ScalingOptions& options = {});
 

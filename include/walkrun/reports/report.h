@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// Reports (issue 6): `walkrun report DIR` reads what `walkrun plan`, `verify` and `scale` wrote into DIR
+/// (plan.json, trajectory.csv, verify.json, scaling.csv/scaling.json) and writes DIR/report.html (one file,
+/// SVG figures inline, tables as HTML tables, no external assets) and DIR/report.pdf (the same figures and
+/// tables, one document), drawn with PLplot (cairo drivers). The scenario recorded in plan.json (`scenario`)
+/// or verify.json (`scenario_path`), or given explicitly, is re-planned for its parameters, the sole outlines
+/// and the global-system heatmaps (thesis Figs. 5.3–5.5); the time series come from trajectory.csv when it is
+/// there (decimated for drawing only).
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace walkrun {
+
+/// DIR holds nothing a report can be made of, or a file in it cannot be read: what() names the file.
+class ReportInputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Options of write_report().
+struct ReportOptions {
+  /// The scenario to re-plan; when empty, the path recorded in DIR/plan.json (`scenario`) or DIR/verify.json
+  /// (`scenario_path`) is used (relative paths: as given, else relative to DIR). Without a scenario the report
+  /// is made from the files alone, without parameters, sole outlines and heatmaps.
+  std::optional<std::filesystem::path> scenario;
+  bool html = true;
+  bool pdf = true;
+  /// Most points per drawn curve (the data files are never decimated).
+  std::size_t max_points = 1500;
+  /// Largest global system (waypoints) drawn as heatmaps; larger ones are summarised only.
+  long max_heatmap_size = 400;
+};
+
+/// What write_report() wrote.
+struct ReportResult {
+  std::filesystem::path html, pdf;  ///< empty when not written
+  std::size_t html_bytes = 0;
+  int pdf_pages = 0;
+  std::vector<std::string> figures;  ///< figure ids, in order
+  std::vector<std::string> tables;   ///< table ids, in order
+  bool has_verification = false;
+  bool passed = true;                ///< verify.json's `passed` (true without verification)
+  double seconds = 0.0;
+};
+
+/// The walkrun version and git revision the reports library was built from: "0.1.0 (abc1234)".
+[[nodiscard]] std::string report_version();
+
+/// Writes DIR/report.html and DIR/report.pdf (both or neither: temporary names, renamed when complete).
+/// @throws ReportInputError if DIR has no plan.json, trajectory.csv, verify.json or scaling.csv, or one is malformed
+/// @throws std::runtime_error if PLplot or the file system fails
+ReportResult write_report(const std::filesystem::path& dir, const ReportOptions& options = {});
+
+}  // namespace walkrun

@@ -1,0 +1,249 @@
+// The report's tables: scenario parameters, plan and global-system summary, phases, and the verification
+// certificates (continuity per boundary, conditions ①–⑧, apex, focus, rest, feasibility, CVODE, solver routes,
+// quadrature, symbolic) and the scaling fits.
+#include <fmt/core.h>
+
+#include <map>
+
+#include "figures.h"
+
+namespace walkrun::report {
+
+namespace {
+
+std::string e(double v) { return fmt::format("{:.2e}", v); }
+std::string g(double v) { return fmt::format("{:.4g}", v); }
+std::string num(const nlohmann::json& j, const char* key, bool sci = true) {
+  if (!j.contains(key) || !j[key].is_number()) return "–";
+  return sci ? e(j[key].get<double>()) : g(j[key].get<double>());
+}
+std::string str(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key)) return "–";
+  return j[key].is_string() ? j[key].get<std::string>() : j[key].dump();
+}
+int status(const nlohmann::json& j) {
+  if (!j.contains("passed") || !j["passed"].is_boolean()) return 0;
+  return j["passed"].get<bool>() ? 1 : -1;
+}
+std::string pass_text(int s) { return s > 0 ? "pass" : s < 0 ? "FAIL" : ""; }
+std::string vec(const Eigen::Vector3d& v) { return fmt::format("({:.3f}, {:.3f}, {:.3f})", v.x(), v.y(), v.z()); }
+
+}  // namespace
+
+std::vector<Table> make_tables(const ReportData& d) {
+  std::vector<Table> tables;
+  if (d.scenario) {
+    const Scenario& s = *d.scenario;
+    Table t{"parameters", "Scenario", "Scenario parameters", "", {"parameter", "value", "unit"}, {}, {}};
+    auto row = [&](std::string k, std::string v, std::string u) { t.rows.push_back({std::move(k), std::move(v), std::move(u)}); };
+    row("robot.mass m", g(s.robot.mass), "kg");
+    row("robot.gravity g", g(s.robot.gravity), "m/s²");
+    row("robot.foot length × width", fmt::format("{} × {}", g(s.robot.foot_length), g(s.robot.foot_width)), "m");
+    row("walking.vrp_height Δz_vrp", g(s.walking.vrp_height), "m");
+    row("b = √(Δz_vrp/g)", g(d.b), "s");
+    row("walking.double_support T_DS", g(s.walking.double_support), "s");
+    row("walking.single_support T_SS", g(s.walking.single_support), "s");
+    row("walking.ecmp", to_string(s.walking.ecmp), "");
+    if (s.walking.ecmp == EcmpPlacement::heel_to_toe) row("walking.heel_to_toe", g(s.walking.heel_to_toe), "m");
+    row("walking.transfer", g(s.walking.transfer), "s");
+    if (s.running) {
+      row("running.stance T_s", g(s.running->stance), "s");
+      row("running.apex_height Δz_apex,des", g(s.running->apex_height), "m");
+      row("running.touchdown_height", g(s.running->touchdown_height), "m");
+      row("running.min_apex_drop", g(s.running->min_apex_drop), "m");
+      row("running.focus_depth", g(s.running->focus_depth), "m");
+    }
+    row("swing.height", g(s.swing.height), "m");
+    row("start.left / start.right", vec(s.start_left) + " / " + vec(s.start_right), "m");
+    std::string seq;
+    std::size_t steps = 0;
+    for (const Sequence& q : s.sequences) {
+      seq += (seq.empty() ? "" : ", ") + fmt::format("{} ({})", to_string(q.gait), q.footsteps.size());
+      steps += q.footsteps.size();
+    }
+    row("sequences (footsteps)", seq, "");
+    row("footsteps", std::to_string(steps), "");
+    tables.push_back(std::move(t));
+  }
+  if (d.has_plan()) {
+    Table t{"plan-summary", "Plan", "Plan and global system", "", {"quantity", "value"}, {}, {}};
+    t.rows.push_back({"duration", fmt::format("{:.4f} s", d.duration)});
+    t.rows.push_back({"phases", std::to_string(d.phases.size())});
+    std::map<std::string, int> kinds;
+    for (const PhaseInfo& p : d.phases) ++kinds[to_string(p.kind)];
+    std::string k;
+    for (const auto& [name, c] : kinds) k += (k.empty() ? "" : ", ") + fmt::format("{} {}", c, name);
+    t.rows.push_back({"phases by kind", k});
+    t.rows.push_back({"samples (trajectory)", std::to_string(d.series.size())});
+    nlohmann::json gs;
+    if (d.plan_json && d.plan_json->contains("global_system")) gs = d.plan_json->at("global_system");
+    else if (d.verify_json && d.verify_json->contains("global_system")) gs = d.verify_json->at("global_system");
+    for (const char* key : {"waypoints", "targets", "unknowns", "nonzeros", "factor_nonzeros", "solver", "rcond", "condest"})
+      if (gs.contains(key)) t.rows.push_back({std::string("global system: ") + key, gs[key].is_number_float() ? g(gs[key].get<double>()) : str(gs, key)});
+    tables.push_back(std::move(t));
+    Table ph{"phases", "Plan", "Phases", "Sole centres in contact (m).", {"#", "t0 (s)", "t1 (s)", "gait", "phase", "support"}, {}, {}};
+    for (std::size_t i = 0; i < d.phases.size(); ++i) {
+      const PhaseInfo& p = d.phases[i];
+      std::string sup;
+      for (const auto& s : p.support) sup += (sup.empty() ? "" : " ") + vec(s);
+      ph.rows.push_back({std::to_string(i), fmt::format("{:.4f}", p.t0), fmt::format("{:.4f}", p.t1), to_string(p.gait),
+                         to_string(p.kind), sup.empty() ? "–" : sup});
+    }
+    tables.push_back(std::move(ph));
+  }
+  if (d.verify_json) {
+    const auto& v = *d.verify_json;
+    // Summary: worst per kind.
+    Table sum{"verify-summary", "Verification", "Verification summary", "Worst figure of each check against its bound.",
+              {"check", "worst", "bound", "where", "result"}, {}, {}};
+    auto worst_of = [&](const char* key, const std::string& label) {
+      if (!v.contains(key)) return;
+      double worst = -1, bound = 0;
+      std::string where;
+      bool ok = true;
+      for (const auto& x : v[key]) {
+        ok = ok && x.value("passed", true);
+        const double ratio = x.value("bound", 1.0) > 0 ? x.value("value", 0.0) / x.value("bound", 1.0) : 0.0;
+        if (worst < 0 || ratio > worst) worst = ratio, bound = x.value("bound", 0.0), where = x.value("name", std::string()) + ", " + x.value("where", std::string());
+      }
+      sum.rows.push_back({label, e(worst * bound), e(bound), where, ok ? "pass" : "FAIL"});
+      sum.status.push_back(ok ? 1 : -1);
+    };
+    worst_of("continuity", fmt::format("continuity ({} jumps)", v.contains("continuity") ? v["continuity"].size() : 0));
+    worst_of("conditions", fmt::format("conditions ①–⑧, apex, focus, rest ({})", v.contains("conditions") ? v["conditions"].size() : 0));
+    if (v.contains("ode")) {
+      double w = 0, b = 0;
+      bool ok = true;
+      for (const auto& p : v["ode"].value("phases", nlohmann::json::array())) {
+        w = std::max({w, p.value("com_m", 0.0), p.value("dcm_m", 0.0)}), b = p.value("bound_m", b);
+        ok = ok && p.value("passed", true);
+      }
+      sum.rows.push_back({"CVODE per phase (CoM, DCM)", e(w) + " m", e(b) + " m", "", ok ? "pass" : "FAIL"});
+      sum.status.push_back(ok ? 1 : -1);
+      if (v["ode"].contains("whole_plan_com_m")) {
+        const double wp = v["ode"].value("whole_plan_com_m", 0.0), wb = v["ode"].value("whole_plan_bound_m", 1e-7);
+        const bool wok = wp <= wb;
+        sum.rows.push_back({"CVODE whole plan, no restarts", e(wp) + " m", e(wb) + " m", "", wok ? "pass" : "FAIL"});
+        sum.status.push_back(wok ? 1 : -1);
+      }
+    }
+    for (const char* key : {"solvers", "quadrature", "symbolic"}) {
+      if (!v.contains(key)) continue;
+      const auto& arr = v[key].is_object() ? v[key].value("results", nlohmann::json::array()) : v[key];
+      bool ok = true;
+      double w = 0;
+      for (const auto& x : arr) {
+        ok = ok && x.value("passed", true);
+        w = std::max({w, x.value("difference", 0.0), x.value("variation_error", 0.0), x.value("mean_error", 0.0),
+                      x.value("max_relative_error", 0.0)});
+      }
+      sum.rows.push_back({key, e(w), "see table", fmt::format("{} entries", arr.size()), ok ? "pass" : "FAIL"});
+      sum.status.push_back(ok ? 1 : -1);
+    }
+    tables.push_back(std::move(sum));
+
+    if (v.contains("continuity")) {
+      // One row per boundary, one column per quantity.
+      std::vector<std::string> order, quantities;
+      std::map<std::string, std::map<std::string, nlohmann::json>> cells;
+      for (const auto& x : v["continuity"]) {
+        const std::string w = x.value("where", std::string()), q = x.value("name", std::string());
+        if (!cells.count(w)) order.push_back(w);
+        if (std::find(quantities.begin(), quantities.end(), q) == quantities.end()) quantities.push_back(q);
+        cells[w][q] = x;
+      }
+      Table t{"continuity", "Verification", "Continuity at every boundary",
+              "Jump between the exact left and right limits (m, m/s, m/s², N); bound 1e-9 SI, force 1e-9·m N.",
+              {"boundary"}, {}, {}};
+      for (const auto& q : quantities) t.header.push_back(q);
+      t.header.push_back("result");
+      for (const auto& w : order) {
+        std::vector<std::string> r{w};
+        bool ok = true;
+        for (const auto& q : quantities) {
+          const auto it = cells[w].find(q);
+          r.push_back(it == cells[w].end() ? "–" : e(it->second.value("value", 0.0)));
+          if (it != cells[w].end()) ok = ok && it->second.value("passed", true);
+        }
+        r.push_back(ok ? "pass" : "FAIL");
+        t.rows.push_back(std::move(r));
+        t.status.push_back(ok ? 1 : -1);
+      }
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("conditions")) {
+      Table t{"conditions", "Verification", "Transition conditions ①–⑧, apex, focus and rest",
+              "In the thesis' own form: the running side against the walking side's expression (∞-norm over the axes).",
+              {"condition", "where", "value", "bound", "unit", "result"}, {}, {}};
+      for (const auto& x : v["conditions"]) {
+        t.rows.push_back({str(x, "name"), str(x, "where"), num(x, "value"), num(x, "bound"), str(x, "unit"), pass_text(status(x))});
+        t.status.push_back(status(x));
+      }
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("feasibility")) {
+      const auto& f = v["feasibility"];
+      Table t{"feasibility", "Verification", "Feasibility", "", {"figure", "value", "where", "result"}, {}, {}};
+      for (const auto& x : f.value("min_vertical_force", nlohmann::json::array())) {
+        t.rows.push_back({"min vertical leg force (N)", fmt::format("{:.3g}", x.value("min_vertical_force_N", 0.0)), str(x, "where"), pass_text(status(x))});
+        t.status.push_back(status(x));
+      }
+      t.rows.push_back({"friction coefficient needed", num(f, "max_friction_ratio", false), str(f, "max_friction_where"), ""});
+      t.status.push_back(0);
+      t.rows.push_back({"min eCMP margin in the support polygon (m)", num(f, "min_ecmp_margin_m", false), str(f, "min_ecmp_where"), ""});
+      t.status.push_back(0);
+      for (const auto& x : f.value("computed_waypoints", nlohmann::json::array())) {
+        const bool in = x.value("inside", true);
+        t.rows.push_back({"computed waypoint margin (m)", num(x, "margin_m", false), str(x, "where"), in ? "inside" : "outside"});
+        t.status.push_back(in ? 1 : -1);
+      }
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("ode") && v["ode"].contains("per_kind")) {
+      Table t{"ode", "Verification", "CVODE per phase kind", str(v["ode"], "integrator") + fmt::format(", rtol {}, atol {}", num(v["ode"], "rtol"), num(v["ode"], "atol")),
+              {"phase kind", "CoM (m)", "DCM (m)"}, {}, {}};
+      for (const auto& [k, x] : v["ode"]["per_kind"].items()) t.rows.push_back({k, num(x, "com_m"), num(x, "dcm_m")});
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("solvers")) {
+      Table t{"solver-table", "Verification", "Solve routes of the global system",
+              fmt::format("Bordered system: {} unknowns, {} non-zeros, condest {}.", str(v["solvers"], "unknowns"),
+                          str(v["solvers"], "nonzeros"), num(v["solvers"], "condest", false)),
+              {"method", "residual", "difference from KLU", "bound", "rcond", "note", "result"}, {}, {}};
+      for (const auto& x : v["solvers"].value("results", nlohmann::json::array())) {
+        t.rows.push_back({str(x, "method"), num(x, "residual"), num(x, "difference"), num(x, "bound"), num(x, "rcond"), str(x, "note"), pass_text(status(x))});
+        t.status.push_back(status(x));
+      }
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("quadrature")) {
+      Table t{"quadrature", "Verification", "Quadrature of (4.21) per stance", "Adaptive Gauss–Kronrod against the planner's Gauss–Legendre rules.",
+              {"run", "stance", "transition", "variation error", "mean error", "bound", "result"}, {}, {}};
+      for (const auto& x : v["quadrature"]) {
+        t.rows.push_back({str(x, "run"), str(x, "stance"), str(x, "transition"), num(x, "variation_error"), num(x, "mean_error"), num(x, "bound"), pass_text(status(x))});
+        t.status.push_back(status(x));
+      }
+      tables.push_back(std::move(t));
+    }
+    if (v.contains("symbolic")) {
+      Table t{"symbolic", "Verification", "Symbolic re-derivations (GiNaC)", "",
+              {"check", "equations", "samples", "max relative error", "bound", "result"}, {}, {}};
+      for (const auto& x : v["symbolic"]) {
+        t.rows.push_back({str(x, "name"), str(x, "equations"), str(x, "samples"), num(x, "max_relative_error"), num(x, "bound"), pass_text(status(x))});
+        t.status.push_back(status(x));
+      }
+      tables.push_back(std::move(t));
+    }
+  }
+  if (d.scaling_json && d.scaling_json->contains("fits")) {
+    Table t{"scaling-fits", "Scaling", "Fitted exponents", "Least-squares slope of log(quantity) against log(N_wp).",
+            {"quantity", "exponent", "points", "from N_wp", "to N_wp"}, {}, {}};
+    for (const auto& f : d.scaling_json->at("fits"))
+      t.rows.push_back({str(f, "quantity"), num(f, "exponent", false), str(f, "points"), str(f, "from_waypoints"), str(f, "to_waypoints")});
+    tables.push_back(std::move(t));
+  }
+  for (Table& t : tables) t.status.resize(t.rows.size(), 0);
+  return tables;
+}
+
+}  // namespace walkrun::report
