@@ -472,8 +472,7 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
     c.b = std::sqrt(c.vrp_height / c.gravity);
     const RunningParams* running = scenario.running ? &*scenario.running : nullptr;
     progress("scale: " + std::to_string(sequences) + " sequences: planner stages");
-    // The planner's stages as plan_stages() runs them, each timed, in two groups with their own repeats (the
-    // first holds the quadratic set_flight_durations, which at 10⁵ sequences takes minutes once); the last
+    // The planner's stages as plan_stages() runs them, each timed, in two groups with their own repeats; the last
     // repeat's values are kept. Each repeat releases the previous one's values first, so that it reuses their
     // memory (as a replanning process would) instead of faulting in fresh pages (first_touch_gb_per_s).
     Timeline timeline;
@@ -488,7 +487,10 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
       VerticalPlan vp = plan_vertical(tl, c, running);
       const double t_vertical = seconds_since(t0);
       t0 = Clock::now();
-      for (std::size_t r = 0; r < tl.runs.size(); ++r) set_flight_durations(tl, r, vp.runs[r].flights);
+      std::vector<std::vector<double>> flights;
+      flights.reserve(vp.runs.size());
+      for (const RunVertical& rv : vp.runs) flights.push_back(rv.flights);
+      set_flight_durations(tl, flights);  // as plan_stages(): one O(phases) pass
       const double t_flights = seconds_since(t0);
       timeline = std::move(tl);
       vertical = std::move(vp);
