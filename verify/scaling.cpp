@@ -205,6 +205,16 @@ std::string format_bytes(double b) {
   return buf;
 }
 
+/// The medians of repeat<3>(): setup, factor, solve, their total and the CPU time (s).
+void set_timing(MethodResult& r, const std::array<double, 5>& med, int count) {
+  r.setup_seconds = med[0];
+  r.factor_seconds = med[1];
+  r.solve_seconds = med[2];
+  r.total_seconds = med[3];
+  r.cpu_seconds = med[4];
+  r.repeats = count;
+}
+
 /// The unknowns x = [Σ; X_F] (m × 2) of one method and its measurement.
 struct Outcome {
   MethodResult result;
@@ -241,12 +251,7 @@ Outcome run_dense_explicit(const ScalingOptions& o, const GlobalSystem& sys) {
     return std::array<double, 3>{setup, factor, solve};
   });
   MethodResult& r = out.result;
-  r.setup_seconds = med[0];
-  r.factor_seconds = med[1];
-  r.solve_seconds = med[2];
-  r.total_seconds = med[3];
-  r.cpu_seconds = med[4];
-  r.repeats = count;
+  set_timing(r, med, count);
   r.factor_nonzeros = n * n + n * nt;
   r.memory_bytes = dense_bytes(ScalingMethod::dense_explicit, static_cast<double>(n), static_cast<double>(nt));
   r.memory_source = "dense_storage";
@@ -269,12 +274,7 @@ Outcome run_dense_lu(const ScalingOptions& o, const Eigen::SparseMatrix<double>&
     return std::array<double, 3>{setup, factor, solve};
   });
   MethodResult& r = out.result;
-  r.setup_seconds = med[0];
-  r.factor_seconds = med[1];
-  r.solve_seconds = med[2];
-  r.total_seconds = med[3];
-  r.cpu_seconds = med[4];
-  r.repeats = count;
+  set_timing(r, med, count);
   r.factor_nonzeros = m * m;
   r.memory_bytes = 8.0 * static_cast<double>(m) * static_cast<double>(m);
   r.memory_source = "dense_storage";
@@ -300,12 +300,7 @@ Outcome run_sparse_lu(const ScalingOptions& o, const Eigen::SparseMatrix<double>
     return std::array<double, 3>{setup, factor, solve};
   });
   MethodResult& r = out.result;
-  r.setup_seconds = med[0];
-  r.factor_seconds = med[1];
-  r.solve_seconds = med[2];
-  r.total_seconds = med[3];
-  r.cpu_seconds = med[4];
-  r.repeats = count;
+  set_timing(r, med, count);
   r.factor_nonzeros = nnz;
   r.memory_bytes = 12.0 * static_cast<double>(nnz);
   r.memory_source = "factor_storage";
@@ -334,12 +329,7 @@ Outcome run_suitesparse(const ScalingOptions& o, SparseSolver solver, const Eige
     return std::array<double, 3>{setup, factor, solve};
   });
   MethodResult& r = out.result;
-  r.setup_seconds = med[0];
-  r.factor_seconds = med[1];
-  r.solve_seconds = med[2];
-  r.total_seconds = med[3];
-  r.cpu_seconds = med[4];
-  r.repeats = count;
+  set_timing(r, med, count);
   r.factor_nonzeros = nnz;
   r.memory_bytes = static_cast<double>(peak);
   r.memory_source = "solver_peak";
@@ -371,12 +361,7 @@ Outcome run_banded(const ScalingOptions& o, const Eigen::SparseMatrix<double>& k
     return std::array<double, 3>{setup, factor, solve};
   });
   MethodResult& r = out.result;
-  r.setup_seconds = med[0];
-  r.factor_seconds = med[1];
-  r.solve_seconds = med[2];
-  r.total_seconds = med[3];
-  r.cpu_seconds = med[4];
-  r.repeats = count;
+  set_timing(r, med, count);
   r.factor_nonzeros = stored;
   r.memory_bytes = static_cast<double>(bytes);
   r.memory_source = "band_storage";
