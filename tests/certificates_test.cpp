@@ -41,7 +41,8 @@ BOOST_AUTO_TEST_CASE(a_perturbed_waypoint_breaks_continuity_where_it_sits) {
   for (const Figure& f : c.jumps)
     if (f.name == "com" && !f.passed()) {
       failing.push_back(f.where.substr(0, f.where.find(" (")));
-      if (failing.size() == 1) BOOST_TEST(std::abs(f.value - 1e-6) <= 1e-12);  // the perturbation itself
+      // The perturbation itself; both sides are O(1) m values, so rounding is ≪ 1e-12 m.
+      if (failing.size() == 1) BOOST_TEST(std::abs(f.value - 1e-6) <= 1e-12);
     }
   BOOST_TEST((failing == std::vector<std::string>{"boundary 3", "boundary 4"}));
 }

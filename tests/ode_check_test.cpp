@@ -38,6 +38,8 @@ BOOST_AUTO_TEST_CASE(a_closed_form_that_is_not_a_solution_is_caught) {
   OdeCheckOptions o;
   o.whole_plan = false;
   const OdeCheckReport r = ode_check(bad, o);
+  // A 1 % error in b moves ξ by ≈ 1e-2·(T/b)·|ξ − v| ≈ 1e-3 m over the phase: far above 1e-6, while the
+  // untouched neighbouring phase stays at the integrator's 1e-11.
   BOOST_TEST(r.phases[3].dcm > 1e-6);
   BOOST_TEST(r.phases[2].dcm <= 1e-8);
   BOOST_TEST(r.whole_plan_com == -1.0);
