@@ -30,6 +30,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(verify)
+add_subdirectory(sim)
 add_subdirectory(reports)
 if(BUILD_TESTING)
   add_subdirectory(tests)

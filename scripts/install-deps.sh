@@ -16,7 +16,7 @@ packages=(
   # sharded property sweeps (mpirun -np P walkrun verify --sweep N); libsundials-dev pulls them in anyway
   libopenmpi-dev openmpi-bin
   # simulation and off-screen rendering
-  libsimbody-dev libosmesa6-dev
+  libsimbody-dev libosmesa6-dev liburdfdom-dev
   # reports: PLplot with its cairo drivers (pdfcairo, svgcairo, pngcairo)
   libplplot-dev plplot-driver-cairo
 )

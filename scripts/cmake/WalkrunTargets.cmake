@@ -36,5 +36,6 @@ function(walkrun_install_package)
   install(FILES ${PROJECT_BINARY_DIR}/walkrunConfig.cmake ${PROJECT_BINARY_DIR}/walkrunConfigVersion.cmake
                 ${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindSuiteSparse.cmake
                 ${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindPLplot.cmake
+                ${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindUrdfdom.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/walkrun)
 endfunction()

@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// A humanoid's kinematic tree from a URDF file (urdfdom): links with their mass properties, revolute and fixed
+/// joints with limits. The simulation (thesis ch. 7–8) builds its Simbody system from it (simbody_robot.h).
+/// walkrun ships its own Toro-like model, sim/models/toro.urdf.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace walkrun {
+
+/// A rigid link: mass, centre of mass and central inertia in the link frame (kg, m, kg m²).
+struct RobotLink {
+  std::string name;
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre of mass, link-frame axes
+};
+
+/// A joint between two links. Origins and axes in the parent link frame (m); revolute limits in rad, N m, rad/s.
+struct RobotJoint {
+  enum class Type { revolute, fixed };
+  std::string name, parent, child;
+  Type type = Type::fixed;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< child frame origin in the parent frame (no rotation)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit rotation axis (revolute)
+  double lower = 0.0, upper = 0.0, effort = 0.0, velocity = 0.0;
+};
+
+/// The whole tree, parents before children (joints in depth-first order from the root).
+struct RobotModel {
+  std::string name;
+  std::string root;               ///< the floating base link
+  std::vector<RobotLink> links;   ///< root first
+  std::vector<RobotJoint> joints; ///< joints[i] has links[i + 1] as its child
+  [[nodiscard]] double total_mass() const;
+  [[nodiscard]] int actuated_joints() const;  ///< revolute joints
+  [[nodiscard]] const RobotLink& link(const std::string& name) const;
+};
+
+/// Parses URDF text. Requires a tree with links `left_foot` and `right_foot`, revolute or fixed joints with
+/// rotation-free origins, positive masses and (for revolute joints) limits with lower < upper.
+/// @throws std::invalid_argument naming the link or joint and what is expected
+[[nodiscard]] RobotModel parse_robot_model(const std::string& urdf);
+/// Reads and parses a URDF file.
+/// @throws std::invalid_argument for an unreadable file (naming it) or as parse_robot_model()
+[[nodiscard]] RobotModel load_robot_model(const std::filesystem::path& file);
+/// Writes the model back as URDF (17 significant digits): parse_robot_model(robot_model_urdf(m)) reproduces m.
+[[nodiscard]] std::string robot_model_urdf(const RobotModel& model);
+
+/// The shipped Toro-like model, sim/models/toro.urdf (path of the source tree or the install).
+[[nodiscard]] std::filesystem::path toro_urdf_path();
+
+}  // namespace walkrun

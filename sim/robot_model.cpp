@@ -1,0 +1,138 @@
+#include "walkrun/sim/robot_model.h"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+
+namespace walkrun {
+
+double RobotModel::total_mass() const {
+  double m = 0.0;
+  for (const RobotLink& l : links) m += l.mass;
+  return m;
+}
+
+int RobotModel::actuated_joints() const {
+  int n = 0;
+  for (const RobotJoint& j : joints) n += j.type == RobotJoint::Type::revolute;
+  return n;
+}
+
+const RobotLink& RobotModel::link(const std::string& n) const {
+  for (const RobotLink& l : links)
+    if (l.name == n) return l;
+  throw std::invalid_argument("robot model: expected a link named " + n + ", got none");
+}
+
+namespace {
+
+Eigen::Vector3d vec(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
+
+bool has_rotation(const urdf::Pose& p) {
+  double r = 0, pi = 0, y = 0;
+  p.rotation.getRPY(r, pi, y);
+  return std::abs(r) > 1e-12 || std::abs(pi) > 1e-12 || std::abs(y) > 1e-12;
+}
+
+}  // namespace
+
+RobotModel parse_robot_model(const std::string& xml) {
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(xml);
+  if (!u) throw std::invalid_argument("robot model: expected valid URDF, got text urdfdom cannot parse");
+  RobotModel m;
+  m.name = u->getName();
+  const urdf::LinkConstSharedPtr root = u->getRoot();
+  if (!root) throw std::invalid_argument("robot model: expected a root link, got none");
+  m.root = root->name;
+  std::function<void(const urdf::LinkConstSharedPtr&)> visit = [&](const urdf::LinkConstSharedPtr& l) {
+    RobotLink link;
+    link.name = l->name;
+    if (!l->inertial || !(l->inertial->mass > 0.0))
+      throw std::invalid_argument("robot model: link " + l->name + ": expected a positive mass, got " +
+                                  (l->inertial ? std::to_string(l->inertial->mass) : std::string("none")));
+    const urdf::Inertial& in = *l->inertial;
+    if (has_rotation(in.origin))
+      throw std::invalid_argument("robot model: link " + l->name + ": expected an inertial origin without rotation");
+    link.mass = in.mass;
+    link.com = vec(in.origin.position);
+    link.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    m.links.push_back(link);
+    for (const urdf::JointSharedPtr& j : l->child_joints) {
+      RobotJoint joint;
+      joint.name = j->name;
+      joint.parent = j->parent_link_name;
+      joint.child = j->child_link_name;
+      if (has_rotation(j->parent_to_joint_origin_transform))
+        throw std::invalid_argument("robot model: joint " + j->name + ": expected an origin without rotation");
+      joint.origin = vec(j->parent_to_joint_origin_transform.position);
+      if (j->type == urdf::Joint::REVOLUTE) {
+        joint.type = RobotJoint::Type::revolute;
+        joint.axis = vec(j->axis);
+        if (!(std::abs(joint.axis.norm() - 1.0) < 1e-9))
+          throw std::invalid_argument("robot model: joint " + j->name + ": expected a unit axis");
+        if (!j->limits || !(j->limits->lower < j->limits->upper) || !(j->limits->effort > 0.0))
+          throw std::invalid_argument("robot model: joint " + j->name +
+                                      ": expected limits with lower < upper and a positive effort");
+        joint.lower = j->limits->lower;
+        joint.upper = j->limits->upper;
+        joint.effort = j->limits->effort;
+        joint.velocity = j->limits->velocity;
+      } else if (j->type == urdf::Joint::FIXED) {
+        joint.type = RobotJoint::Type::fixed;
+      } else {
+        throw std::invalid_argument("robot model: joint " + j->name + ": expected type revolute or fixed");
+      }
+      m.joints.push_back(joint);
+      visit(u->getLink(j->child_link_name));
+    }
+  };
+  visit(root);
+  for (const char* foot : {"left_foot", "right_foot"}) (void)m.link(foot);  // a humanoid with two feet
+  return m;
+}
+
+RobotModel load_robot_model(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot open the URDF file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_robot_model(ss.str());
+}
+
+namespace {
+std::string g17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+std::string v17(const Eigen::Vector3d& v) { return g17(v.x()) + " " + g17(v.y()) + " " + g17(v.z()); }
+}  // namespace
+
+std::string robot_model_urdf(const RobotModel& m) {
+  std::string s = "<?xml version=\"1.0\"?>\n<robot name=\"" + m.name + "\">\n";
+  for (const RobotLink& l : m.links) {
+    const Eigen::Matrix3d& I = l.inertia;
+    s += "  <link name=\"" + l.name + "\"><inertial><origin xyz=\"" + v17(l.com) + "\" rpy=\"0 0 0\"/><mass value=\"" +
+         g17(l.mass) + "\"/><inertia ixx=\"" + g17(I(0, 0)) + "\" ixy=\"" + g17(I(0, 1)) + "\" ixz=\"" + g17(I(0, 2)) +
+         "\" iyy=\"" + g17(I(1, 1)) + "\" iyz=\"" + g17(I(1, 2)) + "\" izz=\"" + g17(I(2, 2)) + "\"/></inertial></link>\n";
+  }
+  for (const RobotJoint& j : m.joints) {
+    const bool rev = j.type == RobotJoint::Type::revolute;
+    s += "  <joint name=\"" + j.name + "\" type=\"" + (rev ? "revolute" : "fixed") + "\"><parent link=\"" + j.parent +
+         "\"/><child link=\"" + j.child + "\"/><origin xyz=\"" + v17(j.origin) + "\" rpy=\"0 0 0\"/>";
+    if (rev)
+      s += "<axis xyz=\"" + v17(j.axis) + "\"/><limit lower=\"" + g17(j.lower) + "\" upper=\"" + g17(j.upper) +
+           "\" effort=\"" + g17(j.effort) + "\" velocity=\"" + g17(j.velocity) + "\"/>";
+    s += "</joint>\n";
+  }
+  return s + "</robot>\n";
+}
+
+std::filesystem::path toro_urdf_path() { return std::filesystem::path(WALKRUN_SIM_MODEL_DIR) / "toro.urdf"; }
+
+}  // namespace walkrun
