@@ -66,7 +66,7 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
   // --- walking rows (3.26), (3.32), (5.17), (5.19), (5.42), (5.43) ---------------------------------------------
   for (std::size_t j = 0; j < tl.walks.size(); ++j) {
     const GlobalLayout::Walk& w = L.walks[j];
-    const std::vector<WalkingPhase> phases = walking_phases(tl, tl.walks[j], b);
+    const std::vector<WalkingPhase>& phases = vp.walks[j].phases;
     const Eigen::Index n = w.size;
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
       const WalkingPhase& ph = phases[static_cast<std::size_t>(k)];

@@ -37,7 +37,7 @@ Plan build_plan(const PlanStages& st) {
   for (std::size_t j = 0; j < tl.walks.size(); ++j) {
     const GlobalLayout::Walk& w = L.walks[j];
     const WalkVertical& v = st.vertical.walks[j];
-    const std::vector<WalkingPhase> phases = walking_phases(tl, tl.walks[j], c.b);
+    const std::vector<WalkingPhase>& phases = v.phases;
     // (5.54)/(5.55): each transition phase from its VRP, end DCM and start CoM waypoints.
     for (Eigen::Index k = 0; k + 1 < w.size; ++k)
       segments.emplace_back(WalkingSegment{phases[static_cast<std::size_t>(k)],

@@ -46,8 +46,8 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
   VerticalPlan vp;
   vp.walks.resize(tl.walks.size());
   vp.runs.resize(tl.runs.size());
-  std::vector<std::vector<WalkingPhase>> phases;
-  for (const WalkingWaypoints& w : tl.walks) phases.push_back(walking_phases(tl, w, b));
+  for (std::size_t j = 0; j < tl.walks.size(); ++j) vp.walks[j].phases = walking_phases(tl, tl.walks[j], b);
+  auto phases = [&vp](std::size_t j) -> const std::vector<WalkingPhase>& { return vp.walks[j].phases; };
 
   // Fig. 5.2, first: the vertical DCM of every walk, from its VRP waypoints and the terminal condition (5.7).
   for (std::size_t j = 0; j < tl.walks.size(); ++j) {
@@ -57,26 +57,26 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
     wv.vrp = w.ecmp.col(2).array() + c.vrp_height;  // (3.8)
     if (w.starts_standing && w.ends_standing) {
       // One walk from standing to standing: (5.48)–(5.53) for its two computed waypoints (in z as in x, y).
-      WaypointMatrix v = solve_rest_waypoints(phases[j], z_only(wv.vrp), w.computed_rows[0], w.computed_rows[1]);
+      WaypointMatrix v = solve_rest_waypoints(phases(j), z_only(wv.vrp), w.computed_rows[0], w.computed_rows[1]);
       wv.vrp = v.col(2);
     } else if (w.starts_standing) {
       // (5.51) in z: ξ_z,1 = v_z,1. ξ is affine in the computed waypoint c: ξ = ξ⁰ + c ξ^e (the recursion is linear).
       const Eigen::Index k = w.computed_rows.front();
       wv.vrp(k) = 0.0;
-      const Eigen::VectorXd xi0 = dcm_z(phases[j], wv.vrp, wv.vrp(n - 1));
-      const Eigen::VectorXd xie = dcm_z(phases[j], Eigen::VectorXd::Unit(n, k), 0.0);
+      const Eigen::VectorXd xi0 = dcm_z(phases(j), wv.vrp, wv.vrp(n - 1));
+      const Eigen::VectorXd xie = dcm_z(phases(j), Eigen::VectorXd::Unit(n, k), 0.0);
       if (!(std::abs(xie(0)) > 1e-12))
         throw std::invalid_argument("walking: expected the computed stand-to-walk waypoint to move the first DCM");
       wv.vrp(k) = (wv.vrp(0) - xi0(0)) / xie(0);
     }
     // A last walk after a run is solved with that run's last stance below; its DCM depends on its CoM there.
-    if (!(w.ends_standing && !w.starts_standing)) wv.dcm = dcm_z(phases[j], wv.vrp, wv.vrp(n - 1));  // (5.7)/(5.8)
+    if (!(w.ends_standing && !w.starts_standing)) wv.dcm = dcm_z(phases(j), wv.vrp, wv.vrp(n - 1));  // (5.7)/(5.8)
   }
 
   // Forward recursion: walk 1 (5.11), run 1, walk 2 (5.2), … .
   {
     WalkVertical& first = vp.walks.front();
-    first.com = com_z(phases.front(), first.vrp, first.dcm, first.vrp(0));  // (5.11)/(5.9)
+    first.com = com_z(phases(0), first.vrp, first.dcm, first.vrp(0));  // (5.11)/(5.9)
   }
   for (std::size_t r = 0; r < tl.runs.size(); ++r) {
     const RunningStances& rs = tl.runs[r];
@@ -105,7 +105,7 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
         az_td = -g;
       }
       const double T = running->stance;
-      const std::vector<WalkingPhase>& ph = phases[r + 1];
+      const std::vector<WalkingPhase>& ph = phases(r + 1);
       const Eigen::Index nw = next_w.size();
       if (!next_w.ends_standing) {
         // Stance N (run-to-walk) by (5.14) with the next walk's first VRP (5.6) and DCM (5.3) waypoints.

@@ -16,8 +16,9 @@
 
 namespace walkrun {
 
-/// The vertical waypoints of one walk (world z, m), N each.
+/// The vertical waypoints of one walk (world z, m), N each, and its transition phases.
 struct WalkVertical {
+  std::vector<WalkingPhase> phases;  ///< the N − 1 phases (linear VRP interpolation), built once for every stage
   Eigen::VectorXd vrp;  ///< v_z,wp: eCMP z + Δz_vrp (3.8), computed rows solved (5.51)/(5.52)
   Eigen::VectorXd dcm;  ///< ξ_z,wp (5.8)
   Eigen::VectorXd com;  ///< z_wp (5.9)
