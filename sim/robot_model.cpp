@@ -1,9 +1,10 @@
 #include "walkrun/sim/robot_model.h"
 
+#include "walkrun/core/scenario.h"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -105,12 +106,7 @@ RobotModel load_robot_model(const std::filesystem::path& file) {
 }
 
 namespace {
-std::string g17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-std::string v17(const Eigen::Vector3d& v) { return g17(v.x()) + " " + g17(v.y()) + " " + g17(v.z()); }
+std::string v17(const Eigen::Vector3d& v) { return format_number(v.x()) + " " + format_number(v.y()) + " " + format_number(v.z()); }
 }  // namespace
 
 std::string robot_model_urdf(const RobotModel& m) {
@@ -118,16 +114,16 @@ std::string robot_model_urdf(const RobotModel& m) {
   for (const RobotLink& l : m.links) {
     const Eigen::Matrix3d& I = l.inertia;
     s += "  <link name=\"" + l.name + "\"><inertial><origin xyz=\"" + v17(l.com) + "\" rpy=\"0 0 0\"/><mass value=\"" +
-         g17(l.mass) + "\"/><inertia ixx=\"" + g17(I(0, 0)) + "\" ixy=\"" + g17(I(0, 1)) + "\" ixz=\"" + g17(I(0, 2)) +
-         "\" iyy=\"" + g17(I(1, 1)) + "\" iyz=\"" + g17(I(1, 2)) + "\" izz=\"" + g17(I(2, 2)) + "\"/></inertial></link>\n";
+         format_number(l.mass) + "\"/><inertia ixx=\"" + format_number(I(0, 0)) + "\" ixy=\"" + format_number(I(0, 1)) + "\" ixz=\"" + format_number(I(0, 2)) +
+         "\" iyy=\"" + format_number(I(1, 1)) + "\" iyz=\"" + format_number(I(1, 2)) + "\" izz=\"" + format_number(I(2, 2)) + "\"/></inertial></link>\n";
   }
   for (const RobotJoint& j : m.joints) {
     const bool rev = j.type == RobotJoint::Type::revolute;
     s += "  <joint name=\"" + j.name + "\" type=\"" + (rev ? "revolute" : "fixed") + "\"><parent link=\"" + j.parent +
          "\"/><child link=\"" + j.child + "\"/><origin xyz=\"" + v17(j.origin) + "\" rpy=\"0 0 0\"/>";
     if (rev)
-      s += "<axis xyz=\"" + v17(j.axis) + "\"/><limit lower=\"" + g17(j.lower) + "\" upper=\"" + g17(j.upper) +
-           "\" effort=\"" + g17(j.effort) + "\" velocity=\"" + g17(j.velocity) + "\"/>";
+      s += "<axis xyz=\"" + v17(j.axis) + "\"/><limit lower=\"" + format_number(j.lower) + "\" upper=\"" + format_number(j.upper) +
+           "\" effort=\"" + format_number(j.effort) + "\" velocity=\"" + format_number(j.velocity) + "\"/>";
     s += "</joint>\n";
   }
   return s + "</robot>\n";

@@ -169,6 +169,9 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
   const double weight = c.mass * g;
   for (std::size_t i = 0; i < ph.size(); ++i) {
     if (ph[i].kind == PhaseKind::flight) continue;
+    // The support polygon is fixed within a phase: build it once, not per sample.
+    const std::vector<Eigen::Vector2d> polygon =
+        support_polygon(ph[i].support, scenario.robot.foot_length, scenario.robot.foot_width);
     for (int k = 0; k <= 200; ++k) {
       const PlanSample s = plan.evaluate_in_phase(i, ph[i].duration() * k / 200.0);
       if (s.leg_force.z() >= 0.05 * weight) {
@@ -179,8 +182,7 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
         }
       }
       if (ph[i].gait == Gait::walk && k % 4 == 0) {
-        const double m = signed_distance_to_polygon(
-            s.ecmp.head<2>(), support_polygon(ph[i].support, scenario.robot.foot_length, scenario.robot.foot_width));
+        const double m = signed_distance_to_polygon(s.ecmp.head<2>(), polygon);
         if (m < f.min_ecmp_margin) {
           f.min_ecmp_margin = m;
           f.min_ecmp_where = fmt::format("phase {} ({}), t = {:.6g} s", i, to_string(ph[i].kind), s.t);

@@ -3,6 +3,7 @@
 // once parsed. Exit status: 0 success, 2 bad input (nothing written), 1 other failure (or, for verify, a check
 // that does not hold).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -23,6 +24,10 @@ struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
 };
+
+/// Creates an output directory (and its parents).
+/// @throws std::runtime_error naming the directory if it cannot be created
+void make_output_dir(const std::filesystem::path& dir);
 
 /// Loads and validates a scenario file; any problem becomes BadInput naming the file.
 [[nodiscard]] Scenario load(const std::string& file);

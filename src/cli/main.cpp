@@ -7,6 +7,12 @@
 
 namespace walkrun::cli {
 
+void make_output_dir(const std::filesystem::path& d) {
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) throw std::runtime_error(d.string() + ": cannot create directory (" + ec.message() + ")");
+}
+
 Scenario load(const std::string& file) {
   try {
     return load_scenario(file);

@@ -30,9 +30,7 @@ int run_plan(const PlanArgs& a) {
   json["global_system"] = global_system_json(stages.system, stages.solution);
   json["scenario"] = std::filesystem::absolute(a.scenario).string();  // for walkrun report
   const std::filesystem::path out_dir = a.out;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw std::runtime_error(out_dir.string() + ": cannot create directory (" + ec.message() + ")");
+  make_output_dir(out_dir);
   write_files_atomically({
       {out_dir / "trajectory.csv", [&](std::ostream& o) { write_trajectory_csv(plan, a.dt, o); }},
       {out_dir / "plan.json", [&](std::ostream& o) { o << json.dump(2) << '\n'; }},

@@ -68,9 +68,7 @@ int run_scale(const ScaleArgs& a) {
   json["walkrun"] = {{"version", WALKRUN_VERSION}, {"git_revision", WALKRUN_GIT_REVISION}};
   json["machine"]["allocator"] = "glibc, freed memory retained (M_MMAP_MAX 0, M_TRIM_THRESHOLD INT_MAX)";
   const std::filesystem::path out_dir = a.out;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw std::runtime_error(out_dir.string() + ": cannot create directory (" + ec.message() + ")");
+  make_output_dir(out_dir);
   write_files_atomically({
       {out_dir / "scaling.csv", [&](std::ostream& os) { write_scaling_csv(study, os); }},
       {out_dir / "scaling.json", [&](std::ostream& os) { os << json.dump(2) << '\n'; }},

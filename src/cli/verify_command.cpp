@@ -31,12 +31,6 @@ struct VerifyArgs {
   bool report = false;
 };
 
-void make_dir(const std::filesystem::path& d) {
-  std::error_code ec;
-  std::filesystem::create_directories(d, ec);
-  if (ec) throw std::runtime_error(d.string() + ": cannot create directory (" + ec.message() + ")");
-}
-
 #ifdef WALKRUN_WITH_MPI
 /// True when started by mpirun/mpiexec (Open MPI or a PMI launcher): only then is MPI initialised, so a plain
 /// `walkrun verify --sweep` never pays for (or depends on) an MPI runtime.
@@ -121,11 +115,11 @@ int run_sweep_command(const VerifyArgs& a) {
   const SweepReport r = run_sweep(o);
 #endif
   const std::filesystem::path out = a.out;
-  make_dir(out);
+  make_output_dir(out);
   std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> files;
   const nlohmann::json j = sweep_json(r);
   files.push_back({out / "sweep.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }});
-  if (!r.failures.empty()) make_dir(out / "failures");
+  if (!r.failures.empty()) make_output_dir(out / "failures");
   for (const SweepFailure& f : r.failures)
     files.push_back({out / "failures" / fmt::format("seed-{}.yaml", f.seed),
                      [&f](std::ostream& s) { s << "# walkrun verify --sweep failure: " << f.reason << '\n' << f.yaml; }});
@@ -161,7 +155,7 @@ int run_verify(const VerifyArgs& a) {
   const VerifyReport r = verify_scenario(scenario, o);
   const std::string name = std::filesystem::path(a.scenario).filename().string();
   const std::filesystem::path out = a.out;
-  make_dir(out);
+  make_output_dir(out);
   nlohmann::json j = verify_json(r, name);
   j["scenario_path"] = std::filesystem::absolute(a.scenario).string();  // for walkrun report
   write_files_atomically({{out / "verify.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }}});

@@ -1,6 +1,5 @@
 #include "walkrun/io/scenario_yaml.h"
 
-#include <cstdio>
 
 #include <yaml-cpp/yaml.h>
 
@@ -177,29 +176,24 @@ Scenario load_scenario(const std::filesystem::path& file) {
 
 namespace {
 
-std::string num17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string vec17(const Eigen::Vector3d& v) { return "[" + num17(v.x()) + ", " + num17(v.y()) + ", " + num17(v.z()) + "]"; }
+std::string vec17(const Eigen::Vector3d& v) { return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]"; }
 
 }  // namespace
 
 std::string scenario_yaml(const Scenario& s) {
   std::string y;
-  y += "robot: {mass: " + num17(s.robot.mass) + ", gravity: " + num17(s.robot.gravity) +
-       ", foot: {length: " + num17(s.robot.foot_length) + ", width: " + num17(s.robot.foot_width) + "}}\n";
-  y += "walking: {vrp_height: " + num17(s.walking.vrp_height) + ", double_support: " + num17(s.walking.double_support) +
-       ", single_support: " + num17(s.walking.single_support) + ", ecmp: " + to_string(s.walking.ecmp) +
-       ", heel_to_toe: " + num17(s.walking.heel_to_toe) + ", transfer: " + num17(s.walking.transfer) + "}\n";
+  y += "robot: {mass: " + format_number(s.robot.mass) + ", gravity: " + format_number(s.robot.gravity) +
+       ", foot: {length: " + format_number(s.robot.foot_length) + ", width: " + format_number(s.robot.foot_width) + "}}\n";
+  y += "walking: {vrp_height: " + format_number(s.walking.vrp_height) + ", double_support: " + format_number(s.walking.double_support) +
+       ", single_support: " + format_number(s.walking.single_support) + ", ecmp: " + to_string(s.walking.ecmp) +
+       ", heel_to_toe: " + format_number(s.walking.heel_to_toe) + ", transfer: " + format_number(s.walking.transfer) + "}\n";
   if (s.running) {
     const RunningParams& r = *s.running;
-    y += "running: {stance: " + num17(r.stance) + ", apex_height: " + num17(r.apex_height) + ", touchdown_height: " +
-         num17(r.touchdown_height) + ", min_apex_drop: " + num17(r.min_apex_drop) + ", focus_depth: " +
-         num17(r.focus_depth) + "}\n";
+    y += "running: {stance: " + format_number(r.stance) + ", apex_height: " + format_number(r.apex_height) + ", touchdown_height: " +
+         format_number(r.touchdown_height) + ", min_apex_drop: " + format_number(r.min_apex_drop) + ", focus_depth: " +
+         format_number(r.focus_depth) + "}\n";
   }
-  y += "swing: {height: " + num17(s.swing.height) + "}\n";
+  y += "swing: {height: " + format_number(s.swing.height) + "}\n";
   y += "start: {left: " + vec17(s.start_left) + ", right: " + vec17(s.start_right) + "}\n";
   y += "sequences:\n";
   for (const Sequence& q : s.sequences) {

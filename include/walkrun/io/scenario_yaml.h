@@ -25,7 +25,7 @@ class FileError : public std::runtime_error {
 /// @throws FileError if the file cannot be read; ScenarioError as parse_scenario()
 [[nodiscard]] Scenario load_scenario(const std::filesystem::path& file);
 
-/// Writes a scenario in the YAML format, every key explicit and numbers with 17 significant digits, so that
+/// Writes a scenario in the YAML format, every key explicit and numbers in their shortest round-trip form (format_number()), so that
 /// parse_scenario(scenario_yaml(s)) reproduces s exactly (a sweep's failing scenario can be replayed).
 [[nodiscard]] std::string scenario_yaml(const Scenario& scenario);
 

@@ -47,7 +47,7 @@ struct RobotModel {
 /// Reads and parses a URDF file.
 /// @throws std::invalid_argument for an unreadable file (naming it) or as parse_robot_model()
 [[nodiscard]] RobotModel load_robot_model(const std::filesystem::path& file);
-/// Writes the model back as URDF (17 significant digits): parse_robot_model(robot_model_urdf(m)) reproduces m.
+/// Writes the model back as URDF (numbers in their shortest round-trip form, format_number()): parse_robot_model(robot_model_urdf(m)) reproduces m.
 [[nodiscard]] std::string robot_model_urdf(const RobotModel& model);
 
 /// The shipped Toro-like model, sim/models/toro.urdf (path of the source tree or the install).
