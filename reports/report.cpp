@@ -28,7 +28,9 @@ namespace walkrun {
 namespace fs = std::filesystem;
 using report::Figure;
 using report::Frame;
+using report::Note;
 using report::ReportData;
+using report::Snapshot;
 using report::Table;
 
 namespace {
@@ -130,29 +132,43 @@ std::string now_utc() {
 
 struct Header {
   std::string title, scenario, version, date, sources, verdict;  // verdict: PASS, FAIL or "" (not verified)
+  std::string sim_verdict, sim_text;                             // PASS, FAIL or "" (no simulation)
   std::vector<std::string> failures;
 };
 
-/// Report order: per section, summary tables, figures, then the other tables.
+/// Report order: per section, its statements, summary tables, figures, the other tables, then snapshots.
 struct Block {
   const Figure* figure = nullptr;
   const Table* table = nullptr;
+  const Note* note = nullptr;
+  const Snapshot* snapshot = nullptr;
+  std::string section;
 };
 
-std::vector<Block> layout(const std::vector<Figure>& figs, const std::vector<Table>& tables) {
+bool leads(const Table& t) { return t.id.find("summary") != std::string::npos || t.id == "sim-tracking"; }
+
+std::vector<Block> layout(const std::vector<Figure>& figs, const std::vector<Table>& tables,
+                          const std::vector<Note>& notes, const std::vector<Snapshot>& snaps) {
   std::vector<Block> out;
-  for (const char* sec : {"Scenario", "Plan", "Global system", "Verification", "Scaling"}) {
+  for (const char* sec : {"Scenario", "Plan", "Global system", "Verification", "Simulation", "Scaling"}) {
+    for (const Note& n : notes)
+      if (n.section == sec) out.push_back({nullptr, nullptr, &n, nullptr, sec});
     for (const Table& t : tables)
-      if (t.section == sec && t.id.find("summary") != std::string::npos) out.push_back({nullptr, &t});
+      if (t.section == sec && leads(t)) out.push_back({nullptr, &t, nullptr, nullptr, sec});
     for (const Figure& f : figs)
-      if (f.section == sec) out.push_back({&f, nullptr});
+      if (f.section == sec) out.push_back({&f, nullptr, nullptr, nullptr, sec});
     for (const Table& t : tables)
-      if (t.section == sec && t.id.find("summary") == std::string::npos) out.push_back({nullptr, &t});
+      if (t.section == sec && !leads(t)) out.push_back({nullptr, &t, nullptr, nullptr, sec});
+    if (std::string(sec) == "Simulation")
+      for (const Snapshot& s : snaps)
+        if (!s.png.empty()) out.push_back({nullptr, nullptr, nullptr, &s, sec});
   }
   return out;
 }
 
-std::string section_of(const Block& b) { return b.figure ? b.figure->section : b.table->section; }
+const std::string& section_of(const Block& b) { return b.section; }
+
+const char* status_class(int s) { return s < 0 ? "FAIL" : s > 0 ? "PASS" : "NONE"; }
 
 // ---------------------------------------------------------------------------------------------------------
 // HTML
@@ -181,6 +197,9 @@ body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;background:#fff;color:
 h1{margin-bottom:.2em}h2{border-bottom:1px solid #ccc;margin-top:2em}h3{margin-bottom:.3em}
 .verdict{font-size:1.6em;font-weight:bold;padding:.4em .8em;border-radius:6px;display:inline-block;margin:.3em 0}
 .verdict.PASS{background:#d4eecd;color:#145214}.verdict.FAIL{background:#f8d0d0;color:#a00000}.verdict.NONE{background:#eee;color:#444}
+.note{font-weight:bold;padding:.3em .6em;border-radius:4px;display:inline-block;margin:.3em 0}
+.note.PASS{background:#d4eecd;color:#145214}.note.FAIL{background:#f8d0d0;color:#a00000}.note.NONE{background:#f4f4f4;color:#333}
+.snapshot{margin:1em 0;border:1px solid #e4e4e4;padding:.5em}.snapshot img{max-width:100%;height:auto;display:block}
 .meta td{padding:.1em 1em .1em 0;border:none}
 figure{margin:1em 0;border:1px solid #e4e4e4;padding:.5em}figcaption{font-size:.9em;color:#333;margin-top:.3em}
 table{border-collapse:collapse;font-size:.8em;margin:.3em 0 1em}th,td{border:1px solid #ccc;padding:.15em .5em;text-align:left;vertical-align:top}
@@ -192,6 +211,9 @@ ul.failures{color:#a00}nav a{margin-right:1em}
   h += "<header><h1>" + html_escape(hd.title) + "</h1>\n";
   h += "<div class=\"verdict " + v + "\" id=\"verdict\">" +
        (hd.verdict.empty() ? std::string("not verified (no verify.json)") : "Verification: " + hd.verdict) + "</div>\n";
+  if (!hd.sim_verdict.empty())
+    h += "<div class=\"verdict " + hd.sim_verdict + "\" id=\"sim-verdict\">Simulation: " + hd.sim_verdict + " — " +
+         html_escape(hd.sim_text) + "</div>\n";
   if (!hd.failures.empty()) {
     h += "<ul class=\"failures\">";
     for (const auto& f : hd.failures) h += "<li>" + html_escape(f) + "</li>";
@@ -217,7 +239,15 @@ ul.failures{color:#a00}nav a{margin-right:1em}
       replace_all(anchor, " ", "-");
       h += "<h2 id=\"sec-" + anchor + "\">" + html_escape(last) + "</h2>\n";
     }
-    if (b.table) {
+    if (b.note) {
+      h += "<p class=\"note " + std::string(status_class(b.note->status)) + "\" id=\"" + b.note->id + "\">" +
+           html_escape(b.note->text) + "</p>\n";
+    } else if (b.snapshot) {
+      const Snapshot& s = *b.snapshot;
+      h += fmt::format("<div class=\"snapshot\"><h3>{}</h3><img alt=\"{}\" width=\"{}\" height=\"{}\" src=\"data:image/png;base64,",
+                       html_escape(s.file), html_escape(s.file), s.shown_width, s.shown_height);
+      h += report::base64(s.png) + "\">\n<p class=\"caption\">" + html_escape(s.status) + "</p></div>\n";
+    } else if (b.table) {
       h += html_table(*b.table);
     } else {
       const auto i = static_cast<std::size_t>(b.figure - figs.data());
@@ -227,7 +257,9 @@ ul.failures{color:#a00}nav a{margin-right:1em}
   }
   // Records each figure's rendered size (read by the headless-browser test; harmless otherwise).
   h += R"(<pre id="figure-sizes" style="display:none"></pre>
-<script>(function(){var r=[];document.querySelectorAll('figure').forEach(function(f){var s=f.querySelector('svg');var b=s?s.getBoundingClientRect():{width:0,height:0};r.push(f.id+'='+Math.round(b.width)+'x'+Math.round(b.height));});document.getElementById('figure-sizes').textContent='FIGURES '+r.length+' '+r.join(' ');})();</script>
+<pre id="image-sizes" style="display:none"></pre>
+<script>(function(){var r=[];document.querySelectorAll('figure').forEach(function(f){var s=f.querySelector('svg');var b=s?s.getBoundingClientRect():{width:0,height:0};r.push(f.id+'='+Math.round(b.width)+'x'+Math.round(b.height));});document.getElementById('figure-sizes').textContent='FIGURES '+r.length+' '+r.join(' ');
+var q=[];document.querySelectorAll('.snapshot img').forEach(function(i,k){var b=i.getBoundingClientRect();q.push('image'+k+'='+Math.round(b.width)+'x'+Math.round(b.height)+(i.complete&&i.naturalWidth>0?'':'-broken'));});document.getElementById('image-sizes').textContent='IMAGES '+q.length+' '+q.join(' ');})();</script>
 </body></html>
 )";
   return h;
@@ -237,6 +269,12 @@ ul.failures{color:#a00}nav a{margin-right:1em}
 // PDF (PLplot pdfcairo, A4 landscape)
 
 constexpr double kPageW = 842.0, kPageH = 595.0;
+
+// Snapshots in the HTML: at most this wide (px) and this large (PNG bytes) each; all of report.html stays
+// below kHtmlBudget.
+constexpr int kSnapshotWidth = 1100;
+constexpr std::size_t kSnapshotBytes = 600 * 1024;
+constexpr std::size_t kHtmlBudget = 4700 * 1024;
 
 std::size_t u8len(const std::string& s) {
   std::size_t n = 0;
@@ -285,6 +323,11 @@ class PdfWriter {
     const std::string v = hd.verdict.empty() ? "not verified (no verify.json)" : "Verification: " + hd.verdict;
     text(0.05, 0.83, v, 7.0, hd.verdict == "FAIL" ? 15 : hd.verdict == "PASS" ? 4 : 8);
     double y = 0.76;
+    if (!hd.sim_verdict.empty()) {
+      text(0.05, 0.76, u8cut("Simulation: " + hd.sim_verdict + " — " + hd.sim_text, 60), 6.0,
+           hd.sim_verdict == "FAIL" ? 15 : 4);
+      y = 0.69;
+    }
     for (const auto& f : hd.failures) {
       if (y < 0.45) break;
       text(0.07, y, "failed: " + u8cut(f, 150), 2.8, 15);
@@ -370,6 +413,11 @@ class PdfWriter {
     }
     y_ -= 0.025;
   }
+  void note(const Note& n) {
+    if (y_ < 0.1) new_page();
+    text(0.04, y_, u8cut(n.text, 110), 3.6, n.status < 0 ? 15 : n.status > 0 ? 4 : 1);
+    y_ -= 0.045;
+  }
   void section(const std::string& name) {
     if (y_ < 0.25) new_page();
     text(0.04, y_, name, 5.0);
@@ -390,12 +438,12 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const ReportData data = report::load_report_data(dir, options.scenario);
   const std::vector<Figure> figs = report::make_figures(data, options);
-  const std::vector<Table> tables = report::make_tables(data);
-  const std::vector<Block> blocks = layout(figs, tables);
+  std::vector<Table> tables = report::make_tables(data);
+  const std::vector<Note> notes = report::make_notes(data);
+  std::vector<Snapshot> snaps = report::load_snapshots(data, kSnapshotWidth, kSnapshotBytes);
 
   ReportResult res;
   for (const Figure& f : figs) res.figures.push_back(f.id);
-  for (const Table& t : tables) res.tables.push_back(t.id);
   Header hd;
   hd.title = "walkrun report: " + data.name;
   hd.scenario = data.scenario_path ? fs::absolute(*data.scenario_path).lexically_normal().string()
@@ -411,14 +459,42 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& options) {
     for (const auto& f : data.verify_json->value("failures", nlohmann::json::array()))
       hd.failures.push_back(f.is_string() ? f.get<std::string>() : f.dump());
   }
+  if (data.sim) {
+    res.has_simulation = true;
+    res.fell = data.sim->fell;
+    res.passed = res.passed && !res.fell;
+    hd.sim_verdict = res.fell ? "FAIL" : "PASS";
+    hd.sim_text = report::fall_text(*data.sim);
+    if (res.fell) hd.failures.push_back("simulation: " + hd.sim_text);
+  }
 
   const std::string tag = fmt::format(".report-{}", static_cast<long>(::getpid()));
   std::vector<std::pair<fs::path, std::function<void(std::ostream&)>>> files;
   std::string html;
+  std::vector<std::string> svgs;
   if (options.html) {
-    std::vector<std::string> svgs;
     for (std::size_t i = 0; i < figs.size(); ++i)
       svgs.push_back(inline_svg(report::render_svg(figs[i], 900.0, (dir / (tag + ".svg")).string()), "f" + std::to_string(i) + "-"));
+    // The snapshots get what the figures leave of the HTML's budget, in the order sim.json lists them.
+    std::size_t used = 0;
+    for (const auto& svg : svgs) used += svg.size();
+    used += 200000;  // the tables, header and style, generously
+    for (Snapshot& s : snaps) {
+      const std::size_t b64 = (s.png.size() + 2) / 3 * 4 + 400;
+      if (s.png.empty()) continue;
+      if (used + b64 > kHtmlBudget) {
+        s.status = fmt::format("skipped: it would take report.html past {:.1f} MB", kHtmlBudget / 1048576.0);
+        s.png.clear();
+      } else {
+        used += b64;
+        ++res.snapshots_embedded;
+      }
+    }
+  }
+  if (data.sim && !data.sim->snapshots.empty()) tables.push_back(report::snapshot_table(snaps, options.html));
+  for (const Table& t : tables) res.tables.push_back(t.id);
+  const std::vector<Block> blocks = layout(figs, tables, notes, snaps);
+  if (options.html) {
     html = html_document(hd, blocks, svgs, figs);
     res.html = dir / "report.html";
     res.html_bytes = html.size();
@@ -431,7 +507,11 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& options) {
       pdf.header(hd);
       std::string last;
       for (const Block& b : blocks) {
-        if (b.table) {
+        if (b.snapshot) continue;  // named in the snapshot table
+        if (b.note) {
+          if (section_of(b) != last) pdf.section(section_of(b));
+          pdf.note(*b.note);
+        } else if (b.table) {
           if (section_of(b) != last) pdf.section(section_of(b));
           pdf.table(*b.table);
         } else {

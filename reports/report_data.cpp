@@ -1,6 +1,7 @@
 // Loading a report's inputs: plan.json, trajectory.csv, verify.json, scaling.csv/.json and the scenario.
 #include "report_data.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -55,6 +56,10 @@ void split(const std::string& line, std::vector<std::string_view>& out) {
     if (b == std::string::npos) break;
     a = b + 1;
   }
+}
+
+std::string fmt_column(std::size_t i, const std::string& expected, const std::string& got) {
+  return "expected column " + std::to_string(i + 1) + " to be " + expected + ", got " + got;
 }
 
 double to_double(std::string_view s, const fs::path& file, std::size_t line) {
@@ -147,7 +152,210 @@ std::vector<ScalingRow> read_scaling_csv(const fs::path& p) {
   return rows;
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// sim.csv and sim.json (walkrun simulate)
+
+constexpr const char* kSimColumns[] = {
+    "t",         "ref_com_x", "ref_com_y", "ref_com_z", "sim_com_x", "sim_com_y", "sim_com_z", "ref_dcm_x", "ref_dcm_y",
+    "ref_dcm_z", "sim_dcm_x", "sim_dcm_y", "sim_dcm_z", "ref_vrp_x", "ref_vrp_y", "ref_vrp_z", "des_vrp_x", "des_vrp_y",
+    "des_vrp_z", "lfoot_fx",  "lfoot_fy",  "lfoot_fz",  "rfoot_fx",  "rfoot_fy",  "rfoot_fz"};
+constexpr std::size_t kSimFixed = sizeof kSimColumns / sizeof kSimColumns[0];
+
+std::string shown(std::string_view s, std::size_t n = 60) {
+  std::string o(s.substr(0, n));
+  if (s.size() > n) o += "…";
+  return "'" + o + "'";
+}
+
+SimRun read_sim_csv(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw ReportInputError(p.string() + ": cannot open file");
+  auto fail = [&](const std::string& where, const std::string& what) {
+    throw ReportInputError(p.string() + ": " + where + ": " + what);
+  };
+  std::string line;
+  if (!std::getline(in, line)) fail("header", "expected the sim.csv header of docs/formats.md, got an empty file");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::string header = line;  // head views it while `line` takes the rows
+  std::vector<std::string_view> head;
+  split(header, head);
+  SimRun s;
+  for (std::size_t i = 0; i < kSimFixed; ++i)
+    if (i >= head.size() || head[i] != kSimColumns[i])
+      fail("header", fmt_column(i, kSimColumns[i], i < head.size() ? shown(head[i]) : std::string("the end of the header")));
+  for (std::size_t i = kSimFixed; i < head.size(); ++i) {
+    if (head[i].size() <= 4 || head[i].substr(0, 4) != "tau_")
+      fail("header", fmt_column(i, "tau_<joint name>", shown(head[i])));
+    std::string name(head[i].substr(4));
+    if (std::find(s.joints.begin(), s.joints.end(), name) != s.joints.end())
+      fail("header", fmt_column(i, "a joint not named before", shown(head[i])));
+    s.joints.push_back(std::move(name));
+  }
+  s.tau.resize(s.joints.size());
+  std::array<std::vector<double>, 3>* groups[] = {&s.ref_com, &s.sim_com, &s.ref_dcm, &s.sim_dcm,
+                                                  &s.ref_vrp, &s.des_vrp, &s.lforce,  &s.rforce};
+  std::vector<std::string_view> f;
+  std::size_t n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    split(line, f);
+    const std::string where = "line " + std::to_string(n);
+    if (f.size() != head.size())
+      fail(where, "expected " + std::to_string(head.size()) + " fields (as the header), got " + std::to_string(f.size()));
+    auto number = [&](std::size_t c) {
+      double v = 0.0;
+      const auto r = std::from_chars(f[c].data(), f[c].data() + f[c].size(), v);
+      if (r.ec != std::errc() || r.ptr != f[c].data() + f[c].size() || f[c].empty())
+        fail(where + ", column " + std::string(head[c]), "expected a number, got " + shown(f[c]));
+      return v;
+    };
+    const double t = number(0);
+    if (!std::isfinite(t) || (!s.t.empty() && t < s.t.back()))
+      fail(where + ", column t",
+           "expected a finite time" + (s.t.empty() ? std::string() : " not before " + std::to_string(s.t.back())) +
+               ", got " + shown(f[0]));
+    s.t.push_back(t);
+    for (std::size_t g = 0; g < 8; ++g)
+      for (std::size_t a = 0; a < 3; ++a) (*groups[g])[a].push_back(number(1 + 3 * g + a));
+    for (std::size_t j = 0; j < s.joints.size(); ++j) s.tau[j].push_back(number(kSimFixed + j));
+  }
+  if (s.t.size() < 2) fail("rows", "expected at least 2 samples, got " + std::to_string(s.t.size()));
+  return s;
+}
+
+/// Reads sim.json's fields with "FILE: FIELD: expected …, got …" errors.
+class SimJson {
+ public:
+  SimJson(const fs::path& file, nlohmann::json j) : file_(file), j_(std::move(j)) {
+    if (!j_.is_object()) fail("(top level)", "a JSON object", &j_);
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& expected, const nlohmann::json* got) const {
+    std::string g = "nothing (the key is missing)";
+    if (got != nullptr) {
+      g = got->dump();
+      if (g.size() > 60) g = g.substr(0, 60) + "…";
+    }
+    throw ReportInputError(file_.string() + ": " + field + ": expected " + expected + ", got " + g);
+  }
+  /// The value at a dotted path, or null when a key is missing.
+  const nlohmann::json* find(const std::string& path) const {
+    const nlohmann::json* cur = &j_;
+    std::size_t a = 0;
+    while (true) {
+      const std::size_t b = path.find('.', a);
+      const std::string key = path.substr(a, b == std::string::npos ? std::string::npos : b - a);
+      if (!cur->is_object()) fail(path.substr(0, a == 0 ? 0 : a - 1), "a JSON object", cur);
+      const auto it = cur->find(key);
+      if (it == cur->end()) return nullptr;
+      cur = &*it;
+      if (b == std::string::npos) return cur;
+      a = b + 1;
+    }
+  }
+  const nlohmann::json& at(const std::string& path, const std::string& expected) const {
+    const nlohmann::json* v = find(path);
+    if (v == nullptr) fail(path, expected, nullptr);
+    return *v;
+  }
+  double number(const std::string& path, bool non_negative = false) const {
+    const char* what = non_negative ? "a finite number ≥ 0" : "a finite number";
+    const nlohmann::json& v = at(path, what);
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || (non_negative && v.get<double>() < 0)) fail(path, what, &v);
+    return v.get<double>();
+  }
+  long long count(const std::string& path) const {
+    const nlohmann::json& v = at(path, "a whole number ≥ 0");
+    if (!v.is_number() || v.get<double>() < 0 || v.get<double>() != std::floor(v.get<double>()))
+      fail(path, "a whole number ≥ 0", &v);
+    return static_cast<long long>(v.get<double>());
+  }
+  std::string string(const std::string& path) const {
+    const nlohmann::json& v = at(path, "a string");
+    if (!v.is_string()) fail(path, "a string", &v);
+    return v.get<std::string>();
+  }
+  bool boolean(const std::string& path) const {
+    const nlohmann::json& v = at(path, "true or false");
+    if (!v.is_boolean()) fail(path, "true or false", &v);
+    return v.get<bool>();
+  }
+  std::array<double, 3> triple(const std::string& path) const {
+    const char* what = "an array of 3 finite numbers [x, y, z] (mm)";
+    const nlohmann::json& v = at(path, what);
+    if (!v.is_array() || v.size() != 3) fail(path, what, &v);
+    std::array<double, 3> out{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) fail(path, what, &v);
+      out[i] = v[i].get<double>();
+    }
+    return out;
+  }
+  std::map<std::string, double> per_joint(const std::string& path) const {
+    const char* what = "an object of joint names to finite numbers (N m)";
+    const nlohmann::json& v = at(path, what);
+    if (!v.is_object()) fail(path, what, &v);
+    std::map<std::string, double> out;
+    for (const auto& [k, x] : v.items()) {
+      if (!x.is_number() || !std::isfinite(x.get<double>())) fail(path + "." + k, "a finite number (N m)", &x);
+      out[k] = x.get<double>();
+    }
+    return out;
+  }
+
+ private:
+  fs::path file_;
+  nlohmann::json j_;
+};
+
+void read_sim_json(const fs::path& p, SimRun& s) {
+  const SimJson j(p, read_json(p));
+  s.scenario = j.string("scenario");
+  s.robot = j.string("robot");
+  s.duration_s = j.number("duration_s", true);
+  s.ticks = j.count("ticks");
+  const char* names[3] = {"dcm", "com", "vrp"};
+  for (std::size_t q = 0; q < 3; ++q) {
+    s.rms_mm[q] = j.triple(std::string("rms_mm.") + names[q]);
+    s.max_mm[q] = j.triple(std::string("max_mm.") + names[q]);
+  }
+  s.peak_torque = j.per_joint("peak_torque");
+  if (j.find("torque_limit") != nullptr) s.torque_limit = j.per_joint("torque_limit");
+  s.fell = j.boolean("fell");
+  if (const auto* v = j.find("fell_at"); v != nullptr && !v->is_null()) s.fell_at = j.number("fell_at", true);
+  if (const auto* v = j.find("fall_reason"); v != nullptr && !v->is_null()) s.fall_reason = j.string("fall_reason");
+  s.realtime_factor = j.number("realtime_factor", true);
+  j.at("qp", "an object {median_us, p99_us, max_us, failures}");
+  s.qp_median_us = j.number("qp.median_us", true);
+  s.qp_p99_us = j.number("qp.p99_us", true);
+  s.qp_max_us = j.number("qp.max_us", true);
+  s.qp_failures = j.count("qp.failures");
+  if (const auto* v = j.find("tick_us"); v != nullptr && !v->is_null())
+    s.tick_us = std::array<double, 2>{j.number("tick_us.median", true), j.number("tick_us.p99", true)};
+  if (const auto* v = j.find("snapshots"); v != nullptr && !v->is_null()) {
+    if (!v->is_array()) j.fail("snapshots", "an array of PNG paths relative to the directory", v);
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      if (!(*v)[i].is_string() || (*v)[i].get<std::string>().empty())
+        j.fail("snapshots[" + std::to_string(i) + "]", "a PNG path relative to the directory", &(*v)[i]);
+      s.snapshots.push_back((*v)[i].get<std::string>());
+    }
+  }
+  if (const auto* v = j.find("animation"); v != nullptr && !v->is_null()) s.animation = j.string("animation");
+}
+
 }  // namespace
+
+SimRun read_sim(const fs::path& csv, const fs::path& json) {
+  SimRun s = read_sim_csv(csv);
+  read_sim_json(json, s);
+  std::error_code ec;
+  const fs::path frames = csv.parent_path() / "frames";
+  if (fs::is_directory(frames, ec))
+    for (const auto& e : fs::directory_iterator(frames, ec))
+      if (e.path().extension() == ".png") ++s.frames;
+  return s;
+}
 
 Series Series::decimated(std::size_t n) const {
   if (size() <= n || n < 2) return *this;
@@ -186,6 +394,17 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
   if (fs::exists(scaling_file)) d.scaling_json = read_json(scaling_file), d.sources.push_back("scaling.json");
   if (fs::exists(scaling_csv)) d.scaling = read_scaling_csv(scaling_csv), d.sources.push_back("scaling.csv");
   const bool have_traj = fs::exists(traj_file);
+  // The simulation: both files or neither.
+  const fs::path sim_csv = dir / "sim.csv", sim_json = dir / "sim.json";
+  if (fs::exists(sim_csv) || fs::exists(sim_json)) {
+    const bool both = fs::exists(sim_csv) && fs::exists(sim_json);
+    if (!both)
+      throw ReportInputError((fs::exists(sim_csv) ? sim_json : sim_csv).string() +
+                             ": cannot open file (expected sim.csv and sim.json together, as walkrun simulate writes them)");
+    d.sim = read_sim(sim_csv, sim_json);
+    d.sources.push_back("sim.csv");
+    d.sources.push_back("sim.json");
+  }
 
   // The scenario: given, or recorded by plan/verify.
   std::optional<fs::path> sp = scenario;
@@ -193,6 +412,7 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     sp = fs::path((*d.plan_json)["scenario"].get<std::string>());
   if (!sp && d.verify_json && d.verify_json->contains("scenario_path") && (*d.verify_json)["scenario_path"].is_string())
     sp = fs::path((*d.verify_json)["scenario_path"].get<std::string>());
+  if (!sp && d.sim && !d.sim->scenario.empty()) sp = fs::path(d.sim->scenario);
   if (sp && !fs::exists(*sp) && sp->is_relative() && fs::exists(dir / *sp)) sp = dir / *sp;
   if (sp) {
     if (!fs::exists(*sp)) throw ReportInputError(sp->string() + ": cannot open file (the scenario of the report)");
@@ -249,9 +469,10 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     d.duration = d.plan->duration();
     for (const TimelinePhase& p : d.plan->phases()) d.phases.push_back({p.t0, p.t1, p.gait, p.kind, p.support});
   }
-  if (!d.has_plan() && !d.verify_json && d.scaling.empty())
-    throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json or scaling.csv "
-                                          "(run walkrun plan, verify or scale with --out " + dir.string() + ")");
+  if (!d.has_plan() && !d.verify_json && d.scaling.empty() && !d.sim)
+    throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json, scaling.csv or "
+                                          "sim.csv/sim.json (run walkrun plan, verify, scale or simulate with --out " +
+                           dir.string() + ")");
   return d;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -37,6 +38,36 @@ struct ScalingRow {
   double waypoints = 0.0, total_s = 0.0, memory_bytes = 0.0, residual = 0.0;
 };
 
+/// A simulation of the plan (`walkrun simulate SCENARIO --out DIR`): DIR/sim.csv (one row per 1 kHz control
+/// tick) and DIR/sim.json (docs/formats.md).
+struct SimRun {
+  // sim.csv, SI units
+  std::vector<double> t;
+  std::array<std::vector<double>, 3> ref_com, sim_com, ref_dcm, sim_dcm, ref_vrp, des_vrp, lforce, rforce;
+  std::vector<std::string> joints;       ///< from the tau_<joint> columns, in their order
+  std::vector<std::vector<double>> tau;  ///< [joint][sample], N m
+  // sim.json
+  std::string scenario, robot;
+  double duration_s = 0.0;
+  long long ticks = 0;
+  std::array<std::array<double, 3>, 3> rms_mm{}, max_mm{};  ///< [dcm, com, vrp][x, y, z]
+  std::map<std::string, double> peak_torque, torque_limit;  ///< N m; torque_limit may be empty
+  bool fell = false;
+  std::optional<double> fell_at;
+  std::string fall_reason;
+  double realtime_factor = 0.0;
+  double qp_median_us = 0.0, qp_p99_us = 0.0, qp_max_us = 0.0;
+  long long qp_failures = 0;
+  std::optional<std::array<double, 2>> tick_us;  ///< median, p99
+  std::vector<std::string> snapshots;            ///< PNG files relative to DIR
+  std::optional<std::string> animation;
+  std::size_t frames = 0;  ///< PNG files in DIR/frames/
+  [[nodiscard]] std::size_t size() const { return t.size(); }
+};
+
+/// The thesis' RMS tracking errors in simulation (ch. 8), mm, [dcm, com, vrp][x, y, z].
+inline constexpr std::array<std::array<double, 3>, 3> kThesisRmsMm{{{6.3, 2.9, 12.1}, {4.8, 2.1, 10.0}, {12.6, 5.8, 24.1}}};
+
 struct ReportData {
   std::filesystem::path dir;
   std::string name;  ///< scenario name (file name) or DIR's name
@@ -51,8 +82,13 @@ struct ReportData {
   double mass = 0.0, gravity = 9.81, b = 0.0, duration = 0.0;
   double foot_length = 0.22, foot_width = 0.10;
   std::vector<ScalingRow> scaling;
+  std::optional<SimRun> sim;  ///< iff DIR/sim.csv and DIR/sim.json exist
   [[nodiscard]] bool has_plan() const { return !series.t.empty(); }
 };
+
+/// Reads DIR/sim.csv and DIR/sim.json.
+/// @throws ReportInputError naming the file and the field or column: "…/sim.json: rms_mm.dcm: expected …, got …"
+[[nodiscard]] SimRun read_sim(const std::filesystem::path& csv, const std::filesystem::path& json);
 
 /// Loads DIR (see write_report()).
 [[nodiscard]] ReportData load_report_data(const std::filesystem::path& dir,

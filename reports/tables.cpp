@@ -3,11 +3,16 @@
 // quadrature, symbolic) and the scaling fits.
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "figures.h"
 
 namespace walkrun::report {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -29,6 +34,31 @@ std::string pass_text(int s) { return s > 0 ? "pass" : s < 0 ? "FAIL" : ""; }
 std::string vec(const Eigen::Vector3d& v) { return fmt::format("({:.3f}, {:.3f}, {:.3f})", v.x(), v.y(), v.z()); }
 
 }  // namespace
+
+std::string fall_text(const SimRun& s) {
+  if (!s.fell) return "the robot did not fall";
+  std::string t = "the robot fell";
+  if (s.fell_at) t += fmt::format(" at {:.3f} s", *s.fell_at);
+  if (!s.fall_reason.empty()) t += " (" + s.fall_reason + ")";
+  return t;
+}
+
+std::vector<Note> make_notes(const ReportData& d) {
+  std::vector<Note> notes;
+  if (d.sim) {
+    const SimRun& s = *d.sim;
+    notes.push_back({"sim-outcome", "Simulation",
+                     (s.fell ? "FAIL: " : "PASS: ") + fall_text(s) +
+                         fmt::format(" ({:.3f} s simulated, {} control ticks).", s.duration_s, s.ticks),
+                     s.fell ? -1 : 1});
+    int within = 0;
+    for (std::size_t q = 0; q < 3; ++q)
+      for (std::size_t a = 0; a < 3; ++a) within += s.rms_mm[q][a] <= kThesisRmsMm[q][a];
+    notes.push_back({"sim-anchors", "Simulation",
+                     fmt::format("{} of 9 RMS tracking errors are within the thesis' anchors (ch. 8).", within), 0});
+  }
+  return notes;
+}
 
 std::vector<Table> make_tables(const ReportData& d) {
   std::vector<Table> tables;
@@ -234,6 +264,92 @@ std::vector<Table> make_tables(const ReportData& d) {
       }
       tables.push_back(std::move(t));
     }
+  }
+  if (d.sim) {
+    const SimRun& s = *d.sim;
+    Table run{"sim-summary", "Simulation", "Simulation run", "walkrun simulate: sim.csv (one row per control tick) and sim.json.",
+              {"quantity", "value"}, {}, {}};
+    auto row = [&](Table& t, std::vector<std::string> r, int st = 0) {
+      t.rows.push_back(std::move(r));
+      t.status.push_back(st);
+    };
+    row(run, {"outcome", fall_text(s)}, s.fell ? -1 : 1);
+    row(run, {"scenario", s.scenario});
+    row(run, {"robot", s.robot});
+    row(run, {"simulated time", fmt::format("{:.3f} s (sim.csv: t = {:.3f} … {:.3f} s)", s.duration_s, s.t.front(), s.t.back())});
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s.t[i] - s.t[i - 1]);
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    const double mdt = dt[dt.size() / 2];
+    row(run, {"control ticks", fmt::format("{} (sim.json); {} rows in sim.csv, median spacing {:.4g} ms{}", s.ticks, s.size(),
+                                           mdt * 1e3, mdt > 0 ? fmt::format(" ({:.4g} Hz)", 1.0 / mdt) : "")});
+    row(run, {"actuated joints (tau_ columns)", std::to_string(s.joints.size())});
+    if (s.animation) {
+      const bool there = fs::exists(d.dir / *s.animation);
+      row(run, {"animation", *s.animation + (there ? "" : " (not in the directory)")});
+    } else {
+      row(run, {"animation", "– (none recorded)"});
+    }
+    row(run, {"side-view frames", s.frames ? fmt::format("{} PNG files in frames/ (not embedded)", s.frames) : "– (no frames/)"});
+    row(run, {"snapshots", std::to_string(s.snapshots.size()) + " listed in sim.json"});
+    tables.push_back(std::move(run));
+
+    Table tr{"sim-tracking", "Simulation", "Tracking errors against the thesis (ch. 8)",
+             "RMS and maximum from sim.json (mm): simulated − reference DCM and CoM, desired − reference VRP. The "
+             "anchors are the thesis' RMS errors in simulation (ch. 8); a row is within when its RMS is at most the anchor.",
+             {"quantity", "axis", "RMS (mm)", "thesis RMS (mm)", "RMS / thesis", "max (mm)", "within the thesis anchor"}, {}, {}};
+    const char* qn[3] = {"DCM", "CoM", "VRP"};
+    const char* an[3] = {"x", "y", "z"};
+    for (std::size_t q = 0; q < 3; ++q)
+      for (std::size_t a = 0; a < 3; ++a) {
+        const double v = s.rms_mm[q][a], anchor = kThesisRmsMm[q][a];
+        const bool ok = v <= anchor;
+        row(tr, {qn[q], an[a], fmt::format("{:.2f}", v), fmt::format("{:.1f}", anchor), fmt::format("{:.2f}", v / anchor),
+                 fmt::format("{:.2f}", s.max_mm[q][a]), ok ? "yes" : "no (above)"},
+            ok ? 1 : -1);
+      }
+    tables.push_back(std::move(tr));
+
+    Table tq{"sim-torques", "Simulation", "Peak joint torques",
+             s.torque_limit.empty() ? "Peak |τ| from sim.json and the largest |τ| in sim.csv (no torque_limit recorded)."
+                                    : "Peak |τ| from sim.json against the joint's torque_limit, and the largest |τ| in sim.csv.",
+             {"joint", "peak |τ| (N m)", "limit (N m)", "peak / limit", "max |τ| in sim.csv (N m)", "result"}, {}, {}};
+    for (const auto& j : torque_joints(s)) {
+      const double peak = std::abs(s.peak_torque.at(j));
+      const auto lim = s.torque_limit.find(j);
+      std::string csv_max = "– (no tau_ column)";
+      if (const auto it = std::find(s.joints.begin(), s.joints.end(), j); it != s.joints.end()) {
+        double m = 0;
+        for (double v : s.tau[static_cast<std::size_t>(it - s.joints.begin())])
+          if (std::isfinite(v)) m = std::max(m, std::abs(v));
+        csv_max = fmt::format("{:.1f}", m);
+      }
+      if (lim == s.torque_limit.end()) {
+        row(tq, {j, fmt::format("{:.1f}", peak), "–", "–", csv_max, ""});
+      } else {
+        const double l = std::abs(lim->second);
+        const bool ok = peak <= l;
+        row(tq, {j, fmt::format("{:.1f}", peak), fmt::format("{:.1f}", l), l > 0 ? fmt::format("{:.0f} %", 100 * peak / l) : "–",
+                 csv_max, ok ? "within" : "ABOVE LIMIT"},
+            ok ? 1 : -1);
+      }
+    }
+    tables.push_back(std::move(tq));
+
+    Table tm{"sim-timing", "Simulation", "Controller timing", "As recorded by walkrun simulate; the control period is 1000 µs (1 kHz).",
+             {"quantity", "value"}, {}, {}};
+    row(tm, {"realtime factor", fmt::format("{:.3g}", s.realtime_factor)});
+    row(tm, {"QP solve, median", fmt::format("{:.1f} µs", s.qp_median_us)});
+    row(tm, {"QP solve, p99", fmt::format("{:.1f} µs", s.qp_p99_us)});
+    row(tm, {"QP solve, max", fmt::format("{:.1f} µs", s.qp_max_us)});
+    row(tm, {"QP failures", std::to_string(s.qp_failures)}, s.qp_failures > 0 ? -1 : 1);
+    if (s.tick_us) {
+      row(tm, {"control tick, median", fmt::format("{:.1f} µs", (*s.tick_us)[0])});
+      row(tm, {"control tick, p99", fmt::format("{:.1f} µs", (*s.tick_us)[1])});
+    } else {
+      row(tm, {"control tick, median / p99", "– (tick_us not recorded)"});
+    }
+    tables.push_back(std::move(tm));
   }
   if (d.scaling_json && d.scaling_json->contains("fits")) {
     Table t{"scaling-fits", "Scaling", "Fitted exponents", "Least-squares slope of log(quantity) against log(N_wp).",

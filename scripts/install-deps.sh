@@ -17,6 +17,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   # simulation and off-screen rendering
   libsimbody-dev libosmesa6-dev liburdfdom-dev
+  # the reference solver the controller's QP is cross-checked against (walkrun::verify)
+  coinor-libipopt-dev
   # reports: PLplot with its cairo drivers (pdfcairo, svgcairo, pngcairo)
   libplplot-dev plplot-driver-cairo
 )

@@ -3,12 +3,21 @@
 include(${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindUrdfdom.cmake)
 walkrun_add_library(sim
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simbody_robot.cpp
-  PUBLIC_DEPS walkrun::core
-  PRIVATE_DEPS PkgConfig::URDFDOM ${Simbody_LIBRARIES})
+          ${CMAKE_CURRENT_SOURCE_DIR}/qp_solver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/whole_body_controller.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/simbody_world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_output.cpp
+  PUBLIC_DEPS walkrun::core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS PkgConfig::URDFDOM ${Simbody_LIBRARIES} PkgConfig::OSMESA PNG::PNG)
 target_include_directories(walkrun_sim PRIVATE ${Simbody_INCLUDE_DIR})
 # The shipped models: the source tree while building; tests and the CLI use toro_urdf_path().
 target_compile_definitions(walkrun_sim PRIVATE WALKRUN_SIM_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/models DESTINATION ${CMAKE_INSTALL_DATADIR}/walkrun)
 # Simbody 3.7's headers do not compile as C++20 (its ID types' operator== becomes ambiguous with C++20's rewritten
-# comparisons), so the one file that includes them is compiled as C++17; its header exposes no Simbody type.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simbody_robot.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+# comparisons), so the files that include them are compiled as C++17; their headers expose no Simbody type.
+# -UNDEBUG: Debian's libSimTKcommon is built without NDEBUG, and StateImpl.h's CacheEntryInfo has debug-only
+# members under #ifndef NDEBUG, so our inline copies must see the same layout (with NDEBUG, set_configuration()'s
+# updQ() crashed in ListOfDependents::notePrerequisiteChange). -fvisibility-inlines-hidden keeps our copies of
+# those inline internals from interposing on the library's own (without it a 20-line program crashed in
+# realizeTopology() at -O2).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/simbody_robot.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simbody_world.cpp
+  PROPERTIES COMPILE_OPTIONS "-std=c++17;-UNDEBUG;-fvisibility-inlines-hidden")

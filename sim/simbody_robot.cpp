@@ -1,6 +1,6 @@
 #include "walkrun/sim/simbody_robot.h"
 
-#include <Simbody.h>
+#include "simbody_build.h"
 
 #include <map>
 #include <stdexcept>
@@ -14,9 +14,17 @@ struct SimbodyRobot::Impl {
   SimTK::State state;
 };
 
-namespace {
+SimbodyRobot::SimbodyRobot(const RobotModel& m) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.bodies = simbody::build_robot(m, s.matter).bodies;
+  s.system.realizeTopology();
+  s.state = s.system.getDefaultState();
+  s.system.realize(s.state, SimTK::Stage::Position);
+}
 
-SimTK::Vec3 v3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+namespace simbody {
+
+namespace {
 
 /// Body with the link's mass properties: Simbody wants the inertia about the body origin, URDF gives it about the
 /// centre of mass — shift it (parallel-axis theorem).
@@ -28,30 +36,38 @@ SimTK::Body::Rigid body_of(const RobotLink& l) {
 
 }  // namespace
 
-SimbodyRobot::SimbodyRobot(const RobotModel& m) : impl_(std::make_unique<Impl>()) {
-  Impl& s = *impl_;
+BuiltRobot build_robot(const RobotModel& m, SimTK::SimbodyMatterSubsystem& matter,
+                       const std::function<void(const RobotLink&, SimTK::Body::Rigid&)>& decorate) {
+  BuiltRobot out;
   std::map<std::string, const RobotLink*> links;
   for (const RobotLink& l : m.links) links[l.name] = &l;
-  SimTK::MobilizedBody::Free base(s.matter.Ground(), SimTK::Transform(), body_of(*links.at(m.root)), SimTK::Transform());
-  s.bodies[m.root] = base.getMobilizedBodyIndex();
+  auto make_body = [&](const RobotLink& l) {
+    SimTK::Body::Rigid body = body_of(l);
+    if (decorate) decorate(l, body);
+    return body;
+  };
+  SimTK::MobilizedBody::Free base(matter.Ground(), SimTK::Transform(), make_body(*links.at(m.root)), SimTK::Transform());
+  out.base = base.getMobilizedBodyIndex();
+  out.bodies[m.root] = out.base;
   for (const RobotJoint& j : m.joints) {  // parents before children (RobotModel's order)
-    SimTK::MobilizedBody& parent = s.matter.updMobilizedBody(s.bodies.at(j.parent));
-    const SimTK::Body::Rigid body = body_of(*links.at(j.child));
+    SimTK::MobilizedBody& parent = matter.updMobilizedBody(out.bodies.at(j.parent));
+    const SimTK::Body::Rigid body = make_body(*links.at(j.child));
     if (j.type == RobotJoint::Type::revolute) {
       // A Pin turns about the common z of its F (in the parent) and M (in the child) frames: rotate both so that
       // their z is the joint axis.
       const SimTK::Rotation R(SimTK::UnitVec3(v3(j.axis)), SimTK::ZAxis);
       SimTK::MobilizedBody::Pin pin(parent, SimTK::Transform(R, v3(j.origin)), body, SimTK::Transform(R));
-      s.bodies[j.child] = pin.getMobilizedBodyIndex();
+      out.bodies[j.child] = pin.getMobilizedBodyIndex();
+      out.joint_bodies.push_back(pin.getMobilizedBodyIndex());
     } else {
       SimTK::MobilizedBody::Weld weld(parent, SimTK::Transform(v3(j.origin)), body, SimTK::Transform());
-      s.bodies[j.child] = weld.getMobilizedBodyIndex();
+      out.bodies[j.child] = weld.getMobilizedBodyIndex();
     }
   }
-  s.system.realizeTopology();
-  s.state = s.system.getDefaultState();
-  s.system.realize(s.state, SimTK::Stage::Position);
+  return out;
 }
+
+}  // namespace simbody
 
 SimbodyRobot::~SimbodyRobot() = default;
 

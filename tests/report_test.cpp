@@ -1,7 +1,10 @@
 // Reports (issue 6): walkrun::write_report on the thesis scenario's plan and verification, checked the way a
 // reader sees them — pdfinfo reads the PDF with the expected page count, pdftoppm renders every page and no page
 // is blank, headless Chromium loads the HTML, every figure has a non-zero size and the screenshot is not blank —
-// plus a failing verification (FAIL at the top), a verify-only directory, a scaling study and bad input.
+// plus a failing verification (FAIL at the top), a verify-only directory, a scaling study and bad input; and
+// the simulation section from synthetic sim.csv/sim.json files (as `walkrun simulate` will write them): its
+// figures, tracking table against the thesis anchors, snapshots inline, a fall in the header, and errors that
+// name the file and the field.
 #include <png.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -72,7 +76,7 @@ double png_variance(const fs::path& file) {
 
 /// plan + verify of the thesis scenario written as `walkrun plan` and `walkrun verify` write them, with the
 /// scenario recorded.
-void write_plan_and_verify(const fs::path& dir, bool plan_files = true, bool passed = true) {
+void write_plan_and_verify(const fs::path& dir, bool plan_files = true, bool passed = true, bool verify = true) {
   const Scenario s = load_scenario(kThesis);
   if (plan_files) {
     const PlanStages st = plan_stages(s);
@@ -83,6 +87,7 @@ void write_plan_and_verify(const fs::path& dir, bool plan_files = true, bool pas
     write_files_atomically({{dir / "trajectory.csv", [&](std::ostream& o) { write_trajectory_csv(plan, 0.001, o); }},
                             {dir / "plan.json", [&](std::ostream& o) { o << j.dump(2); }}});
   }
+  if (!verify) return;
   VerifyOptions o;
   o.symbolic_samples = 5;
   nlohmann::json v = verify_json(verify_scenario(s, o), "thesis.yaml");
@@ -132,8 +137,9 @@ std::string chromium(const fs::path& html, const std::string& args) {
   return out;
 }
 
-/// The HTML in headless Chromium: the inline script's record of each figure's size, and a screenshot.
-void check_html_in_browser(const fs::path& html, std::size_t figures) {
+/// The HTML in headless Chromium: the inline script's record of each figure's and snapshot's size, and a
+/// screenshot.
+void check_html_in_browser(const fs::path& html, std::size_t figures, std::size_t images = 0) {
   const std::string dom = chromium(html, "--dump-dom");
   std::smatch m;
   BOOST_REQUIRE_MESSAGE(std::regex_search(dom, m, std::regex("FIGURES (\\d+)([^<]*)<")), "no figure sizes in the DOM");
@@ -148,11 +154,142 @@ void check_html_in_browser(const fs::path& html, std::size_t figures) {
     BOOST_TEST(std::stoi((*it)[3]) > 50);
   }
   BOOST_TEST(seen == figures);
+  BOOST_REQUIRE_MESSAGE(std::regex_search(dom, m, std::regex("IMAGES (\\d+)([^<]*)<")), "no image sizes in the DOM");
+  BOOST_TEST(std::stoul(m[1]) == images);
+  const std::string isizes = m[2];
+  std::regex img("(image\\d+)=(\\d+)x(\\d+)(-broken)?");
+  std::size_t iseen = 0;
+  for (auto it = std::sregex_iterator(isizes.begin(), isizes.end(), img); it != std::sregex_iterator(); ++it) {
+    ++iseen;
+    BOOST_TEST_INFO((*it)[1]);
+    BOOST_TEST(std::stoi((*it)[2]) > 100);
+    BOOST_TEST(std::stoi((*it)[3]) > 10);
+    BOOST_TEST(!(*it)[4].matched);
+  }
+  BOOST_TEST(iseen == images);
   const fs::path shot = html.parent_path() / "screenshot.png";
   chromium(html, "--hide-scrollbars --window-size=1200,2400 --screenshot='" + shot.string() + "'");
   BOOST_REQUIRE(fs::exists(shot));
   BOOST_TEST(png_variance(shot) > 20.0);
   fs::remove(shot);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Synthetic simulation output (the format of docs/formats.md, "DIR/sim.csv, DIR/sim.json")
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// 25 made-up joint names: a waist, two legs and two arms of six.
+std::vector<std::string> sim_joints() {
+  std::vector<std::string> j{"waist_q"};
+  for (const char* part : {"left_leg", "right_leg", "left_arm", "right_arm"})
+    for (int k = 1; k <= 6; ++k) j.push_back(std::string(part) + "_q" + std::to_string(k));
+  return j;
+}
+
+struct SimSpec {
+  double seconds = 10.0;
+  bool fell = false;
+  std::vector<std::string> snapshots;
+};
+
+/// Writes DIR/sim.csv (one row per 1 ms tick, formulas of t) and DIR/sim.json; returns the JSON.
+nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
+  const auto joints = sim_joints();
+  const long ticks = std::lround(spec.seconds * 1000.0);
+  {
+    std::ofstream o(dir / "sim.csv");
+    o << "t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,ref_dcm_z,sim_dcm_x,"
+         "sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,des_vrp_z,lfoot_fx,lfoot_fy,lfoot_fz,"
+         "rfoot_fx,rfoot_fy,rfoot_fz";
+    for (const auto& j : joints) o << ",tau_" << j;
+    o << '\n';
+    char buf[64];
+    for (long k = 0; k < ticks; ++k) {
+      const double t = 0.001 * static_cast<double>(k), w = 2 * kPi / 1.4;
+      const double com[3] = {0.3 * t, 0.05 * std::sin(w * t), 0.85 + 0.01 * std::sin(2 * w * t)};
+      const double dcm[3] = {com[0] + 0.1, com[1] + 0.03 * std::cos(w * t), com[2]};
+      const double vrp[3] = {dcm[0] - 0.05, dcm[1] + 0.04 * std::cos(w * t), dcm[2] + 0.02 * std::sin(w * t)};
+      const double row[24] = {
+          com[0], com[1], com[2],
+          com[0] + 0.004 * std::sin(5 * t), com[1] + 0.002 * std::sin(7 * t + 1), com[2] + 0.008 * std::sin(3 * t + 2),
+          dcm[0], dcm[1], dcm[2],
+          dcm[0] + 0.006 * std::sin(4 * t), dcm[1] + 0.003 * std::sin(6 * t), dcm[2] + 0.01 * std::sin(2 * t),
+          vrp[0], vrp[1], vrp[2],
+          vrp[0] + 0.012 * std::sin(9 * t), vrp[1] + 0.006 * std::sin(11 * t), vrp[2] + 0.02 * std::sin(5 * t),
+          20 * std::sin(w * t), 15 * std::cos(w * t), 400 * (1 + std::sin(w * t)),
+          -20 * std::sin(w * t), -15 * std::cos(w * t), 400 * (1 - std::sin(w * t))};
+      std::snprintf(buf, sizeof buf, "%.3f", t);
+      o << buf;
+      for (double v : row) {
+        std::snprintf(buf, sizeof buf, ",%.6g", v);
+        o << buf;
+      }
+      for (std::size_t j = 0; j < joints.size(); ++j) {
+        const double jj = static_cast<double>(j);
+        std::snprintf(buf, sizeof buf, ",%.5g", (10 + 5 * jj) * std::sin(2 * kPi * (0.5 + 0.1 * jj) * t + jj));
+        o << buf;
+      }
+      o << '\n';
+    }
+  }
+  nlohmann::json j = {{"scenario", fs::absolute(kThesis).string()},
+                      {"robot", "sim/models/toro.urdf"},
+                      {"duration_s", spec.seconds},
+                      {"ticks", ticks},
+                      {"rms_mm", {{"dcm", {5.137, 2.412, 13.05}}, {"com", {4.2, 1.95, 9.81}}, {"vrp", {11.7, 6.02, 22.3}}}},
+                      {"max_mm", {{"dcm", {9.91, 4.44, 21.5}}, {"com", {7.77, 3.31, 16.2}}, {"vrp", {25.25, 12.5, 41.0}}}},
+                      {"fell", spec.fell},
+                      {"fell_at", spec.fell ? nlohmann::json(4.25) : nlohmann::json(nullptr)},
+                      {"fall_reason", spec.fell ? "left foot slipped" : ""},
+                      {"realtime_factor", 3.1},
+                      {"qp", {{"median_us", 37.5}, {"p99_us", 88.25}, {"max_us", 161.0}, {"failures", 0}}},
+                      {"tick_us", {{"median", 212.5}, {"p99", 401.75}}},
+                      {"snapshots", spec.snapshots},
+                      {"animation", "side.mp4"}};
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    j["peak_torque"][joints[k]] = 10.0 + 5.0 * static_cast<double>(k);
+    j["torque_limit"][joints[k]] = 180.0;
+  }
+  j["peak_torque"]["left_leg_q4"] = 191.5;  // above its limit
+  std::ofstream(dir / "sim.json") << j.dump(2);
+  return j;
+}
+
+/// A w × h RGB PNG: a smooth gradient, or deterministic noise (which does not compress).
+void write_test_png(const fs::path& file, int w, int h, bool noise) {
+  std::vector<unsigned char> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  unsigned x = 12345;
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    x = x * 1103515245u + 12345u;
+    const std::size_t pixel = i / 3, col = pixel % static_cast<std::size_t>(w);
+    px[i] = noise ? static_cast<unsigned char>(x >> 24) : static_cast<unsigned char>(255 * col / static_cast<std::size_t>(w));
+  }
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  img.width = static_cast<png_uint_32>(w);
+  img.height = static_cast<png_uint_32>(h);
+  img.format = PNG_FORMAT_RGB;
+  fs::create_directories(file.parent_path());
+  BOOST_REQUIRE(png_image_write_to_file(&img, file.c_str(), 0, px.data(), 0, nullptr) != 0);
+}
+
+bool has(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+/// write_report's ReportInputError for DIR, which must name every one of `parts`; nothing is written.
+void expect_input_error(const fs::path& dir, const std::vector<std::string>& parts) {
+  try {
+    (void)write_report(dir);
+    BOOST_ERROR("no error; expected one naming " << parts.front());
+  } catch (const ReportInputError& e) {
+    const std::string what = e.what();
+    BOOST_TEST_MESSAGE("error: " << what);
+    const std::invalid_argument* base = &e;  // the CLI maps std::invalid_argument to exit status 2
+    BOOST_TEST(base != nullptr);
+    for (const auto& p : parts) BOOST_TEST(what.find(p) != std::string::npos, "'" << p << "' in: " << what);
+  }
+  BOOST_TEST(!fs::exists(dir / "report.html"));
+  BOOST_TEST(!fs::exists(dir / "report.pdf"));
 }
 
 }  // namespace
@@ -185,6 +322,12 @@ BOOST_AUTO_TEST_CASE(thesis_report_html_and_pdf) {
   BOOST_TEST(html.find("src=\"http") == std::string::npos);
   BOOST_TEST(html.find("href=\"http") == std::string::npos);
   BOOST_TEST(html.find("url(http") == std::string::npos);
+  // Without sim.csv and sim.json there is no simulation section.
+  BOOST_TEST(!r.has_simulation);
+  BOOST_TEST(html.find("id=\"sec-Simulation\"") == std::string::npos);
+  BOOST_TEST(html.find("Simulation:") == std::string::npos);
+  for (const auto& id : r.figures) BOOST_TEST(id.rfind("sim-", 0) != 0, id);
+  for (const auto& id : r.tables) BOOST_TEST(id.rfind("sim-", 0) != 0, id);
   // No temporary files are left behind.
   for (const auto& e : fs::directory_iterator(dir)) BOOST_TEST(e.path().filename().string().rfind(".report", 0) != 0);
   // The PDF: one page per figure plus the header and table pages; all readable and none blank.
@@ -253,4 +396,187 @@ BOOST_AUTO_TEST_CASE(bad_input_writes_nothing) {
   std::ofstream(dir / "verify.json") << "{}";
   BOOST_CHECK_THROW((void)write_report(dir, o), ReportInputError);
   BOOST_TEST(!fs::exists(dir / "report.html"));
+}
+
+BOOST_AUTO_TEST_CASE(simulation_section_html_and_pdf) {
+  BOOST_REQUIRE(have("pdfinfo") && have("pdftoppm") && have("pdftotext") && have("chromium"));
+  const fs::path dir = fresh_dir("sim");
+  write_plan_and_verify(dir, true, true, false);
+  write_test_png(dir / "snapshots" / "walk_to_run.png", 900, 200, false);   // inlined as it is
+  write_test_png(dir / "snapshots" / "run_to_walk.png", 3000, 700, true);   // downsampled
+  std::ofstream(dir / "snapshots" / "broken.png") << "not a PNG";
+  for (int i = 0; i < 3; ++i) write_test_png(dir / "frames" / ("frame_000" + std::to_string(i) + ".png"), 64, 48, false);
+  SimSpec spec;
+  spec.snapshots = {"snapshots/walk_to_run.png", "snapshots/run_to_walk.png", "snapshots/missing.png", "snapshots/broken.png"};
+  write_sim(dir, spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ReportResult r = write_report(dir);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST_MESSAGE("thesis plan + 10 s, 25-joint simulation: " << seconds << " s, HTML " << r.html_bytes << " bytes, "
+                                                                  << r.pdf_pages << " PDF pages, " << r.figures.size()
+                                                                  << " figures, " << r.snapshots_embedded << " snapshots inline");
+  BOOST_TEST(seconds <= 10.0);
+  BOOST_TEST(r.has_simulation);
+  BOOST_TEST(!r.fell);
+  BOOST_TEST(r.passed);
+  BOOST_TEST(r.html_bytes < 5u * 1024 * 1024);
+  BOOST_TEST(fs::file_size(r.html) == r.html_bytes);
+  for (const char* id : {"sim-dcm", "sim-com", "sim-errors", "sim-contact-forces", "sim-leg-torques", "sim-peak-torques"})
+    BOOST_TEST(has(r.figures, id), id);
+  for (const char* id : {"sim-summary", "sim-tracking", "sim-torques", "sim-timing", "sim-snapshots"})
+    BOOST_TEST(has(r.tables, id), id);
+  BOOST_TEST(r.snapshots_embedded == 2u);
+
+  const std::string html = slurp(r.html);
+  // The header says PASS for the simulation; the section opens with the statement, before its figures.
+  const auto header_sim = html.find("Simulation: PASS — the robot did not fall");
+  BOOST_TEST(header_sim < html.find("<figure"));
+  const auto sec = html.find("<h2 id=\"sec-Simulation\">");
+  BOOST_REQUIRE(sec != std::string::npos);
+  const auto outcome = html.find("PASS: the robot did not fall (10.000 s simulated, 10000 control ticks)");
+  BOOST_TEST(outcome > sec);
+  BOOST_TEST(outcome < html.find("<figure id=\"sim-dcm\""));
+  BOOST_TEST(html.find("7 of 9 RMS tracking errors are within") != std::string::npos);
+  // The tracking table holds sim.json's numbers beside the thesis anchors.
+  for (const char* row : {"<tr class=\"pass\"><td>DCM</td><td>x</td><td>5.14</td><td>6.3</td><td>0.82</td><td>9.91</td><td>yes</td>",
+                          "<tr class=\"pass\"><td>DCM</td><td>y</td><td>2.41</td><td>2.9</td>",
+                          "<tr class=\"fail\"><td>DCM</td><td>z</td><td>13.05</td><td>12.1</td><td>1.08</td><td>21.50</td><td>no (above)</td>",
+                          "<tr class=\"pass\"><td>CoM</td><td>x</td><td>4.20</td><td>4.8</td>",
+                          "<tr class=\"pass\"><td>CoM</td><td>z</td><td>9.81</td><td>10.0</td>",
+                          "<tr class=\"pass\"><td>VRP</td><td>x</td><td>11.70</td><td>12.6</td><td>0.93</td><td>25.25</td>",
+                          "<tr class=\"fail\"><td>VRP</td><td>y</td><td>6.02</td><td>5.8</td>",
+                          "<tr class=\"pass\"><td>VRP</td><td>z</td><td>22.30</td><td>24.1</td>"})
+    BOOST_TEST(html.find(row) != std::string::npos, row);
+  BOOST_TEST(html.find("<tr class=\"fail\"><td>left_leg_q4</td><td>191.5</td><td>180.0</td><td>106 %</td>") != std::string::npos);
+  for (const char* cell : {"<td>37.5 µs</td>", "<td>88.2 µs</td>", "<td>161.0 µs</td>", "<td>212.5 µs</td>",
+                           "<td>401.8 µs</td>", "<td>3.1</td>", "3 PNG files in frames/"})
+    BOOST_TEST(html.find(cell) != std::string::npos, cell);
+  // Snapshots: two inline, the missing and the broken one named with the reason.
+  BOOST_TEST(html.find("src=\"data:image/png;base64,") != std::string::npos);
+  BOOST_TEST(html.find("<td>embedded</td>") != std::string::npos);
+  BOOST_TEST(std::regex_search(html, std::regex("<td>embedded, downsampled to \\d+ × \\d+ px \\(\\d+ kB\\)</td>")));
+  BOOST_TEST(html.find("skipped: not in the directory") != std::string::npos);
+  BOOST_TEST(html.find("skipped: not a readable PNG") != std::string::npos);
+
+  BOOST_TEST(pdf_pages(r.pdf) == r.pdf_pages);
+  check_pdf_pages_not_blank(r.pdf, r.pdf_pages);
+  const auto [rc, text] = run("pdftotext '" + r.pdf.string() + "' -");
+  BOOST_TEST(rc == 0);
+  for (const char* s : {"Simulation: PASS", "the robot did not fall", "Tracking errors against the thesis",
+                        "snapshots/run_to_walk.png", "Leg joint torques"})
+    BOOST_TEST(text.find(s) != std::string::npos, s);
+  check_html_in_browser(r.html, r.figures.size(), 2);
+}
+
+BOOST_AUTO_TEST_CASE(a_fall_fails_the_report_header) {
+  BOOST_REQUIRE(have("pdftotext"));
+  const fs::path dir = fresh_dir("sim-fell");
+  write_plan_and_verify(dir);
+  SimSpec spec;
+  spec.seconds = 3.0;
+  spec.fell = true;
+  write_sim(dir, spec);
+  const ReportResult r = write_report(dir);
+  BOOST_TEST(r.has_verification);
+  BOOST_TEST(r.fell);
+  BOOST_TEST(!r.passed);
+  const std::string html = slurp(r.html);
+  const auto first_figure = html.find("<figure");
+  BOOST_TEST(html.find("Verification: PASS") < first_figure);
+  BOOST_TEST(html.find("<div class=\"verdict FAIL\" id=\"sim-verdict\">Simulation: FAIL — the robot fell at 4.250 s "
+                       "(left foot slipped)") < first_figure);
+  BOOST_TEST(html.find("<li>simulation: the robot fell at 4.250 s (left foot slipped)</li>") < first_figure);
+  BOOST_TEST(html.find("<p class=\"note FAIL\" id=\"sim-outcome\">FAIL: the robot fell at 4.250 s") != std::string::npos);
+  const auto [rc, first_page] = run("pdftotext -f 1 -l 1 '" + r.pdf.string() + "' -");
+  BOOST_TEST(rc == 0);
+  BOOST_TEST(first_page.find("Simulation: FAIL") != std::string::npos);
+  BOOST_TEST(first_page.find("failed: simulation: the robot fell at 4.250 s") != std::string::npos);
+}
+
+BOOST_AUTO_TEST_CASE(simulation_only_directory_replans_the_recorded_scenario) {
+  const fs::path dir = fresh_dir("sim-only");
+  SimSpec spec;
+  spec.seconds = 2.0;
+  nlohmann::json j = write_sim(dir, spec);
+  for (const char* key : {"snapshots", "animation", "tick_us", "torque_limit", "fall_reason", "fell_at"}) j.erase(key);
+  std::ofstream(dir / "sim.json") << j.dump();  // the optional keys left out
+  const ReportResult r = write_report(dir);
+  BOOST_TEST(r.has_simulation);
+  BOOST_TEST(!r.has_verification);
+  BOOST_TEST(r.passed);
+  BOOST_TEST(has(r.figures, "top-view"));  // re-planned from sim.json's scenario
+  BOOST_TEST(has(r.figures, "sim-dcm"));
+  BOOST_TEST(!has(r.tables, "sim-snapshots"));
+  const std::string html = slurp(r.html);
+  BOOST_TEST(html.find("tick_us not recorded") != std::string::npos);
+  BOOST_TEST(html.find("no torque_limit recorded") != std::string::npos);
+  BOOST_TEST(pdf_pages(r.pdf) == r.pdf_pages);
+}
+
+BOOST_AUTO_TEST_CASE(malformed_simulation_files_name_the_file_and_the_field) {
+  const fs::path dir = fresh_dir("sim-bad");
+  write_plan_and_verify(dir, true, true, false);
+  SimSpec spec;
+  spec.seconds = 1.0;
+  const nlohmann::json good = write_sim(dir, spec);
+  const std::string good_csv = slurp(dir / "sim.csv");
+  auto with_json = [&](const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json j = good;
+    change(j);
+    std::ofstream(dir / "sim.json") << j.dump();
+  };
+  const std::string json_file = (dir / "sim.json").string(), csv_file = (dir / "sim.csv").string();
+  with_json([](nlohmann::json& j) { j.erase("rms_mm"); });
+  expect_input_error(dir, {json_file + ": rms_mm.dcm: expected an array of 3 finite numbers", "got nothing"});
+  with_json([](nlohmann::json& j) { j["rms_mm"]["vrp"] = {1.0, 2.0}; });
+  expect_input_error(dir, {json_file + ": rms_mm.vrp: expected an array of 3", "got [1.0,2.0]"});
+  with_json([](nlohmann::json& j) { j["max_mm"]["com"][1] = "x"; });
+  expect_input_error(dir, {json_file + ": max_mm.com: expected", "got [7.77,\"x\",16.2]"});
+  with_json([](nlohmann::json& j) { j["qp"]["failures"] = "none"; });
+  expect_input_error(dir, {json_file + ": qp.failures: expected a whole number ≥ 0, got \"none\""});
+  with_json([](nlohmann::json& j) { j["qp"].erase("p99_us"); });
+  expect_input_error(dir, {json_file + ": qp.p99_us: expected a finite number ≥ 0, got nothing"});
+  with_json([](nlohmann::json& j) { j["fell"] = "no"; });
+  expect_input_error(dir, {json_file + ": fell: expected true or false, got \"no\""});
+  with_json([](nlohmann::json& j) { j["peak_torque"]["left_leg_q1"] = "big"; });
+  expect_input_error(dir, {json_file + ": peak_torque.left_leg_q1: expected a finite number (N m), got \"big\""});
+  with_json([](nlohmann::json& j) { j["snapshots"] = "a.png"; });
+  expect_input_error(dir, {json_file + ": snapshots: expected an array of PNG paths", "got \"a.png\""});
+  with_json([](nlohmann::json& j) { j = nlohmann::json::array(); });
+  expect_input_error(dir, {json_file + ": (top level): expected a JSON object, got []"});
+  std::ofstream(dir / "sim.json") << "{\"scenario\": ";
+  expect_input_error(dir, {json_file + ": not valid JSON"});
+  with_json([](nlohmann::json&) {});
+
+  auto with_csv = [&](const std::string& from, const std::string& to) {
+    std::string c = good_csv;
+    const auto p = c.find(from);
+    BOOST_REQUIRE(p != std::string::npos);
+    c.replace(p, from.size(), to);
+    std::ofstream(dir / "sim.csv") << c;
+  };
+  with_csv("sim_dcm_y,", "");
+  expect_input_error(dir, {csv_file + ": header: expected column 12 to be sim_dcm_y, got 'sim_dcm_z'"});
+  with_csv(",rfoot_fz", "");
+  expect_input_error(dir, {csv_file + ": header: expected column 25 to be rfoot_fz, got 'tau_waist_q'"});
+  with_csv("tau_waist_q", "torque_waist_q");
+  expect_input_error(dir, {csv_file + ": header: expected column 26 to be tau_<joint name>, got 'torque_waist_q'"});
+  with_csv("\n0.001,", "\n0.001,abc");
+  expect_input_error(dir, {csv_file + ": line 3, column ref_com_x: expected a number, got 'abc0"});
+  with_csv("\n0.001,", "\n0.001,1,");
+  expect_input_error(dir, {csv_file + ": line 3: expected 50 fields (as the header), got 51"});
+  std::ofstream(dir / "sim.csv") << "";
+  expect_input_error(dir, {csv_file + ": header: expected the sim.csv header", "got an empty file"});
+  fs::remove(dir / "sim.csv");
+  expect_input_error(dir, {csv_file + ": cannot open file (expected sim.csv and sim.json together"});
+
+  // The CLI maps the error to exit status 2 with the same message.
+  const fs::path cli = WALKRUN_CLI;
+  if (fs::exists(cli)) {
+    const auto [rc, out] = run("('" + cli.string() + "' report '" + dir.string() + "' 2>&1)");
+    BOOST_TEST(rc == 2);
+    BOOST_TEST(out.find("error: " + csv_file + ": cannot open file") != std::string::npos, out);
+  } else {
+    BOOST_TEST_MESSAGE("walkrun not built: the CLI check is skipped");
+  }
 }

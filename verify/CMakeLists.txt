@@ -7,4 +7,4 @@ walkrun_add_library(verify
   SOURCES ${_verify_sources}
   PUBLIC_DEPS walkrun::core walkrun::io
   PRIVATE_DEPS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-               PkgConfig::GINAC SuiteSparse::SuiteSparse fmt::fmt)
+               PkgConfig::GINAC SuiteSparse::SuiteSparse fmt::fmt PkgConfig::IPOPT)

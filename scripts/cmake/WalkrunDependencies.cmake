@@ -21,6 +21,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/WalkrunFindSuiteSparse.cmake)
 # --- simulation and rendering ---------------------------------------------------------
 find_package(Simbody 3.7 REQUIRED)        # ${Simbody_LIBRARIES}, header Simbody.h
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)   # link -lOSMesa alone, never -lGL before it
+# Ipopt: the reference solver the controller's active-set QP is cross-checked against (verify/ipopt_qp.cpp).
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # --- benchmarks (optional; on by default in Release builds, never run by CI) ---------------
 if(CMAKE_BUILD_TYPE STREQUAL "Release")

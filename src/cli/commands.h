@@ -38,6 +38,7 @@ Command add_plan_command(CLI::App& app);
 Command add_verify_command(CLI::App& app);
 Command add_scale_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
+Command add_simulate_command(CLI::App& app);
 /// Writes DIR/report.html + DIR/report.pdf (scenario: re-planned; "" = the one recorded in DIR).
 int run_report(const std::string& dir, const std::string& scenario);
 

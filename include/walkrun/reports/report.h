@@ -7,6 +7,12 @@
 /// or verify.json (`scenario_path`), or given explicitly, is re-planned for its parameters, the sole outlines
 /// and the global-system heatmaps (thesis Figs. 5.3–5.5); the time series come from trajectory.csv when it is
 /// there (decimated for drawing only).
+///
+/// When DIR holds sim.csv and sim.json (`walkrun simulate SCENARIO --out DIR`, docs/formats.md) the report has a
+/// Simulation section: whether the robot fell (PASS/FAIL, also in the header), the RMS and maximum tracking errors
+/// against the thesis' anchors (ch. 8), reference and simulated DCM/CoM with the desired VRP (Figs. 8.2/8.3), the
+/// tracking errors, the feet's contact forces, the legs' joint torques, peak torque per joint against its limit,
+/// the controller's timing, and the PNG snapshots sim.json lists (inline in the HTML, named in the PDF).
 
 #include <cstddef>
 #include <filesystem>
@@ -17,7 +23,8 @@
 
 namespace walkrun {
 
-/// DIR holds nothing a report can be made of, or a file in it cannot be read: what() names the file.
+/// DIR holds nothing a report can be made of, or a file in it cannot be read or is malformed: what() names the
+/// file and, for sim.csv/sim.json, the column or field ("…/sim.json: rms_mm.dcm: expected …, got …").
 class ReportInputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
@@ -45,7 +52,10 @@ struct ReportResult {
   std::vector<std::string> figures;  ///< figure ids, in order
   std::vector<std::string> tables;   ///< table ids, in order
   bool has_verification = false;
-  bool passed = true;                ///< verify.json's `passed` (true without verification)
+  bool has_simulation = false;       ///< DIR had sim.csv and sim.json
+  bool fell = false;                 ///< sim.json's `fell`
+  bool passed = true;                ///< verify.json's `passed` (true without verification) and the robot did not fall
+  std::size_t snapshots_embedded = 0;  ///< snapshot PNGs inlined in the HTML
   double seconds = 0.0;
 };
 
@@ -53,7 +63,8 @@ struct ReportResult {
 [[nodiscard]] std::string report_version();
 
 /// Writes DIR/report.html and DIR/report.pdf (both or neither: temporary names, renamed when complete).
-/// @throws ReportInputError if DIR has no plan.json, trajectory.csv, verify.json or scaling.csv, or one is malformed
+/// @throws ReportInputError if DIR has no plan.json, trajectory.csv, verify.json, scaling.csv or sim.csv/sim.json,
+///         one is malformed, or only one of sim.csv and sim.json is there
 /// @throws std::runtime_error if PLplot or the file system fails
 ReportResult write_report(const std::filesystem::path& dir, const ReportOptions& options = {});
 

@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// The simulated ground contact's parameters and the stepping-stone boxes (thesis ch. 8), in one place.
+
+#include <Eigen/Core>
+
+namespace walkrun {
+
+/// Contact between the soles and the ground, in one place (Simbody CompliantContactSubsystem, Hertz +
+/// Hunt–Crossley): four spheres per sole (at the corners), against the floor half-space and stepping-stone bricks.
+struct ContactParameters {
+  /// Material stiffness E (Pa) of spheres and ground; Hertz sphere–plane: F = 4/3 E_eff √R δ^{3/2} with
+  /// E_eff = E/2 for two equal materials. 2e8 Pa and R = 1 cm give ≈ 0.9 mm compression for a quarter of a
+  /// 79.2 kg robot's weight per corner (standing on one foot) and ≈ 2 mm at 3 body weights in running.
+  double stiffness = 2e8;
+  double dissipation = 1.0;        ///< Hunt–Crossley c (s/m): ≈ critically damped impacts at 1 m/s
+  double static_friction = 1.0;    ///< μ_s (rubber sole on floor); the controller plans with μ = 0.5
+  double dynamic_friction = 0.8;   ///< μ_d
+  double viscous_friction = 0.0;   ///< μ_v (s/m)
+  /// Stribeck transition velocity (m/s): below it friction grows linearly with the slip speed. Smaller values
+  /// stiffen the ODE; 0.01 m/s bounds the slip speed at the planned ≤ 0.3 force ratio to ≈ 3 mm/s.
+  double transition_velocity = 0.01;
+  double sphere_radius = 0.01;     ///< corner spheres (m)
+};
+
+/// A box of the ground (stepping stone), world frame (m).
+struct GroundBox {
+  Eigen::Vector3d center, half_extents;
+};
+
+}  // namespace walkrun

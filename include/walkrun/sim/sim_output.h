@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// What `walkrun simulate` reports (thesis ch. 8): tracking statistics, peak torques, timings, and the writers of
+/// DIR/sim.csv and DIR/sim.json (formats in docs/formats.md).
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "walkrun/sim/simulation.h"
+
+namespace walkrun {
+
+/// Tracking errors and timings of a simulation run.
+struct SimulationSummary {
+  /// RMS and maximum |sim − ref| per axis x/y/z over all ticks (mm): DCM, CoM, and the VRP error
+  /// v_des − v_ref (the desired VRP (5.59) that the controller commands against the plan's VRP).
+  Eigen::Vector3d rms_dcm_mm, rms_com_mm, rms_vrp_mm, max_dcm_mm, max_com_mm, max_vrp_mm;
+  std::vector<double> peak_torque;   ///< max |τ_j| (N m), per joint
+  double qp_median_us = 0, qp_p99_us = 0, qp_max_us = 0;
+  double tick_median_us = 0, tick_p99_us = 0;
+  int ticks = 0;
+};
+
+/// Computes the summary (all zero for a run without ticks, e.g. a fall while settling).
+[[nodiscard]] SimulationSummary summarize(const SimulationResult& result);
+
+/// Writes sim.csv: header `t,ref_com_x,…,rfoot_fz,tau_<joint>…`, one row per tick, numbers in round-trip form.
+void write_simulation_csv(std::ostream& out, const SimulationResult& result);
+
+/// The sim.json document: scenario and robot paths, duration, ticks, rms_mm / max_mm {dcm, com, vrp: [x, y, z]},
+/// peak_torque and torque_limit per joint, fell / fell_at / fall_reason, realtime_factor, qp {median_us, p99_us,
+/// max_us, failures}, tick_us {median, p99}, snapshots (paths relative to DIR), animation (path or null).
+[[nodiscard]] nlohmann::json simulation_json(const SimulationResult& result, const SimulationSummary& summary,
+                                             const std::string& scenario, const std::string& robot,
+                                             const std::vector<std::string>& snapshots, const std::string& animation);
+
+}  // namespace walkrun

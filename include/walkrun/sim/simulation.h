@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// The whole-body simulation of thesis ch. 8: a RobotModel as a Simbody multibody system with compliant sole
+/// contact, driven at 1 kHz (zero-order hold) by the ch. 7 controller (whole_body_controller.h) tracking a Plan.
+/// Simbody types stay inside sim/simulation.cpp.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "walkrun/core/plan.h"
+#include "walkrun/core/scenario.h"
+#include "walkrun/sim/contact.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/whole_body_controller.h"
+
+namespace walkrun {
+
+/// Options of a simulation run (plain struct, defaults are the shipped settings).
+struct SimulationOptions {
+  double control_period = 1e-3;        ///< controller tick (s), zero-order hold of the torques
+  double integrator_accuracy = 1e-3;   ///< SemiExplicitEuler2Integrator accuracy
+  double settle = 0.5;   ///< standing in the plan's start state before plan time 0 (s)
+  double hold = 0.5;     ///< standing in the plan's end state after its end (s)
+  /// Stop at this plan time instead of the plan end + hold (s); e.g. a standing test on the start state.
+  std::optional<double> stop_time;
+  double contact_fade = 0.01;   ///< linear fade-in/out of a foot's contact force bound around touchdown/lift-off (s)
+  ContactParameters contact;
+  WholeBodyControllerOptions controller;
+  /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to;
+  /// the shipped toro.urdf has its ankle 0.02 m behind and 0.10 m above it.
+  Eigen::Vector3d sole_center{0.02, 0.0, -0.10};
+  std::string torso_link = "torso";   ///< the link whose orientation is held upright
+  double frame_period = 0.02;   ///< link poses recorded for rendering every … (s); 0 = none
+  double max_wall_seconds = 1800.0;  ///< watchdog: abort (reported as a fall) after this wall time (s)
+  int record_qp_every = 0;     ///< record the QP of every k-th tick (0 = none), at most record_qp_limit
+  int record_qp_limit = 20;
+  /// Called now and then with the fraction done in [0, 1] (e.g. a progress bar).
+  std::function<void(double)> progress;
+};
+
+/// One control tick (world frame, SI): reference and simulated CoM/DCM, reference and desired VRP, measured
+/// contact force of each foot (sum over its contacts), the commanded joint torques.
+struct SimulationTick {
+  double t = 0.0;  ///< plan time (s)
+  Eigen::Vector3d ref_com, sim_com, ref_dcm, sim_dcm, ref_vrp, des_vrp, left_force, right_force;
+  Eigen::VectorXd torques;  ///< τ (n_j) (N m)
+};
+
+/// Link poses at one time, for rendering (links in RobotModel order).
+struct PoseFrame {
+  double t = 0.0;  ///< plan time (s)
+  std::vector<Eigen::Isometry3d> links;
+};
+
+/// The result of a simulation run: immutable value.
+struct SimulationResult {
+  std::vector<std::string> joint_names;   ///< actuated joints in RobotModel order
+  std::vector<double> torque_limits;      ///< their effort limits (N m)
+  std::vector<SimulationTick> ticks;      ///< plan time ≥ 0 only
+  std::vector<PoseFrame> frames;
+  std::vector<GroundBox> stones;
+  double floor_z = 0.0;                   ///< height of the floor half-space (m)
+  bool fell = false;
+  double fell_at = 0.0;      ///< plan time of the fall (s), when fell
+  std::string fall_reason;   ///< why it counts as a fall
+  double simulated_seconds = 0.0, wall_seconds = 0.0;
+  std::vector<double> qp_seconds;    ///< per tick
+  std::vector<double> tick_seconds;  ///< dynamics + controller per tick
+  int qp_failures = 0;
+  std::vector<RecordedQp> qps;
+  double standing_com_height = 0.0;  ///< initial CoM height above the soles (m)
+  [[nodiscard]] double realtime_factor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0.0; }
+};
+
+/// Simulates the robot following the plan from standing to standing.
+/// The robot starts in the plan's start state (legs by inverse kinematics, arms at the posture), stands
+/// `settle` s, follows the plan and stands `hold` s more. A fall (CoM below 60 % of its standing height, a body
+/// other than a foot near the ground, a diverging state or the watchdog) ends the run and is reported, never thrown.
+/// @param model the robot (needs links left_foot and right_foot)
+/// @param plan the reference
+/// @param scenario the scenario the plan came from (foot size; footholds above/below the floor become stones)
+/// @throws std::invalid_argument for inconsistent options or a start state the legs cannot reach
+[[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
+                                        const SimulationOptions& options = {});
+
+}  // namespace walkrun

@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// The whole-body controller of thesis ch. 7: DCM tracking (5.57)–(5.61) gives the desired leg force; one
+/// weighted least-squares QP (7.21) over u = [τ; ρ] (joint torques and friction-pyramid contact weights) tracks
+/// the centroidal momentum (7.13)–(7.15), the feet (7.16)–(7.20), the torso orientation and a posture (Table 7.1)
+/// subject to torque bounds and ρ ≥ 0. Pure Eigen: the simulator fills a RobotState each tick.
+///
+/// Generalized velocities ν (size n_ν = 6 + n_j) are [ω_base; v_base; q̇_joints] with the base's angular and linear
+/// velocity in the world frame (Simbody's Free mobilizer), the joints in RobotModel order.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "walkrun/core/dcm_tracking.h"
+#include "walkrun/core/plan.h"
+#include "walkrun/sim/qp_solver.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/robot_state.h"
+
+namespace walkrun {
+
+/// The four contact points of a sole, in the sole-centre frame (m): corners of a length × width rectangle.
+[[nodiscard]] std::array<Eigen::Vector3d, 4> sole_corners(double length, double width);
+
+/// Contact wrench map (7.5) of one foot: the wrench [moment about the frame origin; force] (world) that
+/// contact weights ρ (16, ≥ 0) produce through four points × a four-sided friction pyramid (7.4)–(7.7).
+/// Generator k of point i is (±μ e_x or ±μ e_y + e_z)/√(1 + μ²) in the world frame (flat ground, normal z).
+/// @param foot the sole-centre pose in world
+/// @param corners the contact points in the sole frame
+/// @param friction μ of the pyramid (inner approximation of the friction cone)
+[[nodiscard]] Eigen::Matrix<double, 6, 16> contact_wrench_map(const Eigen::Isometry3d& foot,
+                                                              const std::array<Eigen::Vector3d, 4>& corners,
+                                                              double friction);
+
+/// Gains and weights (Table 7.1). Weights multiply squared residuals in acceleration units (m/s², rad/s²);
+/// the centroidal rows are divided by the mass first.
+struct WholeBodyControllerOptions {
+  double dcm_gain = 6.0;                ///< k_ξ (1/s), (5.57)
+  double angular_momentum_gain = 5.0;   ///< L̇_des = −k_L L (1/s), (7.13)
+  double friction = 0.5;                ///< μ of the pyramid (the simulated contact has μ = 1)
+  double max_point_force = 3000.0;      ///< upper bound of each ρ_k (N)
+  double foot_kp = 900.0, foot_kd = 60.0;      ///< swing foot PD (1/s², 1/s), (7.20)
+  double stance_kd = 20.0;              ///< stance foot: ν̇_des = −k_d ν (1/s), damps residual sliding
+  double torso_kp = 200.0, torso_kd = 30.0;    ///< torso orientation PD
+  double posture_kp = 100.0, posture_kd = 20.0;  ///< joint posture PD
+  double weight_momentum_linear = 10.0;   ///< on (Σf)/m − F_des/m
+  double weight_momentum_angular = 1.0;   ///< on (Σ r × f)/m + k_L L/m
+  double weight_stance_foot = 100.0;
+  double weight_swing_foot = 10.0;
+  double weight_torso = 5.0;
+  double weight_posture = 0.05;
+  double weight_torque = 1e-7;          ///< regularisation of τ (per (N m)²)
+  double weight_contact = 1e-8;         ///< regularisation of ρ (per N²)
+  BoxQpOptions qp;
+};
+
+/// The reference of one tick: the plan sample and each foot's contact scale in [0, 1] (0 = no contact force
+/// allowed, 1 = full; in between the linear fade of ch. 8).
+struct ControllerReference {
+  PlanSample plan;
+  double left_contact = 1.0;
+  double right_contact = 1.0;
+};
+
+/// The controller's output at one tick.
+struct ControllerCommand {
+  Eigen::VectorXd torques;             ///< τ (n_j) (N m)
+  Eigen::VectorXd contact_weights;     ///< ρ (32): left foot 16, right foot 16 (N)
+  DcmTrackingCommand dcm;              ///< (5.59)–(5.61)
+  Eigen::Vector3d left_force = Eigen::Vector3d::Zero();   ///< planned contact force of the left foot (N)
+  Eigen::Vector3d right_force = Eigen::Vector3d::Zero();  ///< … of the right foot (N)
+  BoxQpStatus qp_status = BoxQpStatus::optimal;
+  int qp_iterations = 0;
+  double qp_seconds = 0.0;   ///< wall time of the QP solve alone (s)
+};
+
+/// One QP as built at one tick, recorded for tests (7.21): min ½ uᵀHu + gᵀu, l ≤ u ≤ u_max.
+struct RecordedQp {
+  Eigen::MatrixXd hessian;
+  Eigen::VectorXd gradient, lower, upper;
+};
+
+/// The ch. 7 controller. Holds the QP workspace (warm start), so one instance per simulated robot.
+class WholeBodyController {
+ public:
+  /// @param model the robot (joint torque limits, mass)
+  /// @param corners contact points of each sole in its frame
+  /// @param constants m, g, b of the plan that is tracked
+  /// @param posture q_j reference (n_j) (rad)
+  /// @param options gains and weights
+  /// @throws std::invalid_argument if posture has the wrong size or a gain is not positive
+  WholeBodyController(const RobotModel& model, std::array<Eigen::Vector3d, 4> corners, PlanConstants constants,
+                      Eigen::VectorXd posture, WholeBodyControllerOptions options = {});
+  ~WholeBodyController();
+  WholeBodyController(const WholeBodyController&) = delete;
+  WholeBodyController& operator=(const WholeBodyController&) = delete;
+
+  /// Computes u for one tick.
+  [[nodiscard]] ControllerCommand compute(const RobotState& state, const ControllerReference& reference);
+  /// The QP of the last compute() call.
+  [[nodiscard]] RecordedQp last_qp() const;
+  [[nodiscard]] const WholeBodyControllerOptions& options() const { return options_; }
+
+ private:
+  struct Workspace;
+  WholeBodyControllerOptions options_;
+  PlanConstants constants_;
+  std::array<Eigen::Vector3d, 4> corners_;
+  Eigen::VectorXd posture_, effort_;
+  double mass_ = 0.0;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace walkrun

@@ -1,0 +1,114 @@
+// Simulation statistics and writers (sim_output.h).
+#include "walkrun/sim/sim_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "walkrun/core/scenario.h"
+
+namespace walkrun {
+
+namespace {
+
+/// The q-quantile (0 ≤ q ≤ 1) of a sample by the nearest-rank rule.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) -
+                                                   (q > 0 ? 1 : 0));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+SimulationSummary summarize(const SimulationResult& r) {
+  SimulationSummary s;
+  s.ticks = static_cast<int>(r.ticks.size());
+  Eigen::Vector3d sd = Eigen::Vector3d::Zero(), sc = sd, sv = sd;
+  s.max_dcm_mm = s.max_com_mm = s.max_vrp_mm = Eigen::Vector3d::Zero();
+  int nv = 0;
+  const std::size_t nj = r.joint_names.size();
+  s.peak_torque.assign(nj, 0.0);
+  for (const SimulationTick& t : r.ticks) {
+    const Eigen::Vector3d ed = 1e3 * (t.sim_dcm - t.ref_dcm), ec = 1e3 * (t.sim_com - t.ref_com);
+    sd += ed.cwiseAbs2();
+    sc += ec.cwiseAbs2();
+    s.max_dcm_mm = s.max_dcm_mm.cwiseMax(ed.cwiseAbs());
+    s.max_com_mm = s.max_com_mm.cwiseMax(ec.cwiseAbs());
+    if (t.des_vrp.allFinite()) {  // NaN on a tick whose QP failed (no command)
+      const Eigen::Vector3d ev = 1e3 * (t.des_vrp - t.ref_vrp);
+      sv += ev.cwiseAbs2();
+      s.max_vrp_mm = s.max_vrp_mm.cwiseMax(ev.cwiseAbs());
+      ++nv;
+    }
+    for (std::size_t j = 0; j < nj; ++j)
+      s.peak_torque[j] = std::max(s.peak_torque[j], std::abs(t.torques(static_cast<Eigen::Index>(j))));
+  }
+  const double n = std::max(1, s.ticks);  // no ticks (a fall during the settling): all zero
+  s.rms_dcm_mm = (sd / n).cwiseSqrt();
+  s.rms_com_mm = (sc / n).cwiseSqrt();
+  s.rms_vrp_mm = nv > 0 ? Eigen::Vector3d((sv / nv).cwiseSqrt()) : Eigen::Vector3d::Zero();
+  std::vector<double> qp, tick;
+  for (double x : r.qp_seconds) qp.push_back(1e6 * x);
+  for (double x : r.tick_seconds) tick.push_back(1e6 * x);
+  s.qp_median_us = quantile(qp, 0.5);
+  s.qp_p99_us = quantile(qp, 0.99);
+  s.qp_max_us = qp.empty() ? 0.0 : *std::max_element(qp.begin(), qp.end());
+  s.tick_median_us = quantile(tick, 0.5);
+  s.tick_p99_us = quantile(tick, 0.99);
+  return s;
+}
+
+void write_simulation_csv(std::ostream& out, const SimulationResult& r) {
+  out << "t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,ref_dcm_z,sim_dcm_x,"
+         "sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,des_vrp_z,lfoot_fx,lfoot_fy,lfoot_fz,"
+         "rfoot_fx,rfoot_fy,rfoot_fz";
+  for (const std::string& j : r.joint_names) out << ",tau_" << j;
+  out << '\n';
+  std::string line;
+  for (const SimulationTick& t : r.ticks) {
+    line = format_number(t.t);
+    for (const Eigen::Vector3d* v : {&t.ref_com, &t.sim_com, &t.ref_dcm, &t.sim_dcm, &t.ref_vrp, &t.des_vrp,
+                                     &t.left_force, &t.right_force})
+      for (int i = 0; i < 3; ++i) (line += ',') += format_number((*v)(i));
+    for (Eigen::Index j = 0; j < t.torques.size(); ++j) (line += ',') += format_number(t.torques(j));
+    out << line << '\n';
+  }
+}
+
+nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummary& s, const std::string& scenario,
+                               const std::string& robot, const std::vector<std::string>& snapshots,
+                               const std::string& animation) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["robot"] = robot;
+  j["duration_s"] = r.ticks.empty() ? 0.0 : r.ticks.back().t;
+  j["ticks"] = s.ticks;
+  j["rms_mm"] = {{"dcm", vec(s.rms_dcm_mm)}, {"com", vec(s.rms_com_mm)}, {"vrp", vec(s.rms_vrp_mm)}};
+  j["max_mm"] = {{"dcm", vec(s.max_dcm_mm)}, {"com", vec(s.max_com_mm)}, {"vrp", vec(s.max_vrp_mm)}};
+  nlohmann::json peak = nlohmann::json::object(), limit = nlohmann::json::object();
+  for (std::size_t i = 0; i < r.joint_names.size(); ++i) {
+    peak[r.joint_names[i]] = s.peak_torque[i];
+    limit[r.joint_names[i]] = r.torque_limits[i];
+  }
+  j["peak_torque"] = peak;
+  j["torque_limit"] = limit;
+  j["fell"] = r.fell;
+  j["fell_at"] = r.fell ? nlohmann::json(r.fell_at) : nlohmann::json(nullptr);
+  j["fall_reason"] = r.fall_reason;
+  j["standing_com_height"] = r.standing_com_height;
+  j["simulated_s"] = r.simulated_seconds;
+  j["wall_s"] = r.wall_seconds;
+  j["realtime_factor"] = r.realtime_factor();
+  j["qp"] = {{"median_us", s.qp_median_us}, {"p99_us", s.qp_p99_us}, {"max_us", s.qp_max_us},
+             {"failures", r.qp_failures}};
+  j["tick_us"] = {{"median", s.tick_median_us}, {"p99", s.tick_p99_us}};
+  j["snapshots"] = snapshots;
+  j["animation"] = animation.empty() ? nlohmann::json(nullptr) : nlohmann::json(animation);
+  return j;
+}
+
+}  // namespace walkrun

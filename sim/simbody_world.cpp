@@ -1,0 +1,252 @@
+// The simulated world (simbody_world.h). C++17: Simbody 3.7's headers do not compile as C++20.
+#include "simbody_world.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "simbody_build.h"
+
+namespace walkrun::detail {
+
+namespace {
+
+Eigen::Vector3d e3(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+Eigen::Isometry3d iso(const SimTK::Transform& X) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = X.R()[r][c];
+  T.translation() = e3(X.p());
+  return T;
+}
+
+}  // namespace
+
+/// Calls the controller every period and writes its torques into Force::DiscreteForces (held until the next tick).
+class ControlHandler : public SimTK::PeriodicEventHandler {
+ public:
+  ControlHandler(SimbodyWorld::Impl& world, double period) : SimTK::PeriodicEventHandler(period), world_(world) {}
+  void handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const override;
+  /// Runs the controller on `state` and stores its torques; false when it asks to stop.
+  static bool apply(SimbodyWorld::Impl& w, SimTK::State& state);
+
+ private:
+  SimbodyWorld::Impl& world_;
+};
+
+struct SimbodyWorld::Impl {
+  RobotModel model;
+  WorldSetup setup;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::ContactTrackerSubsystem tracker{system};
+  SimTK::CompliantContactSubsystem contact{system, tracker};
+  SimTK::Force::Gravity gravity{forces, matter, -SimTK::ZAxis, setup.gravity};
+  SimTK::Force::DiscreteForces discrete{forces, matter};
+  simbody::BuiltRobot robot;
+  SimTK::MobilizedBodyIndex left, right, torso;
+  std::vector<SimTK::MobilizedBodyIndex> links;  // RobotModel order
+  std::vector<int> joint_q, joint_u;
+  SimTK::State state;
+  int nu = 0;
+  ControlCallback control;
+
+  Impl(const RobotModel& m, const WorldSetup& s) : model(m), setup(s) {
+    const ContactParameters& c = s.contact;
+    const SimTK::ContactMaterial material(c.stiffness, c.dissipation, c.static_friction, c.dynamic_friction,
+                                          c.viscous_friction);
+    contact.setTransitionVelocity(c.transition_velocity);
+    // A half-space fills x > 0 of its frame: R_y(π/2) maps that x onto world −z, so the floor is z < floor_z.
+    matter.Ground().updBody().addContactSurface(
+        SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis), SimTK::Vec3(0, 0, s.floor_z)),
+        SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
+    // Corner spheres on both soles, their lowest points on the sole plane; one clique so feet never collide.
+    const SimTK::ContactCliqueId clique = SimTK::ContactSurface::createNewContactClique();
+    robot = simbody::build_robot(m, matter, [&](const RobotLink& l, SimTK::Body::Rigid& body) {
+      if (l.name != "left_foot" && l.name != "right_foot") return;
+      for (const Eigen::Vector3d& corner : s.corners) {
+        const Eigen::Vector3d p = s.sole_center + corner + Eigen::Vector3d(0, 0, c.sphere_radius);
+        SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(c.sphere_radius), material);
+        surface.joinClique(clique);
+        body.addContactSurface(SimTK::Transform(simbody::v3(p)), surface);
+      }
+    });
+    left = robot.bodies.at("left_foot");
+    right = robot.bodies.at("right_foot");
+    const auto t = robot.bodies.find(s.torso);
+    if (t == robot.bodies.end())
+      throw std::invalid_argument("simulate: expected a torso link named " + s.torso + ", got none");
+    torso = t->second;
+    for (const RobotLink& l : m.links) links.push_back(robot.bodies.at(l.name));
+    system.addEventHandler(new ControlHandler(*this, s.control_period));  // the system owns it
+    system.realizeTopology();
+    state = system.getDefaultState();
+    system.realizeModel(state);
+    nu = state.getNU();
+    for (SimTK::MobilizedBodyIndex b : robot.joint_bodies) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      joint_q.push_back(mb.getFirstQIndex(state));
+      joint_u.push_back(mb.getFirstUIndex(state));
+    }
+    // The controller's ν ordering is [base 6; joints in model order]: Simbody numbers u by mobilized body, which is
+    // the model order, so the mapping is the identity — checked, since the controller depends on it.
+    for (std::size_t j = 0; j < joint_u.size(); ++j)
+      SimTK_ASSERT_ALWAYS(joint_u[j] == 6 + static_cast<int>(j), "walkrun: unexpected Simbody u ordering");
+    system.realize(state, SimTK::Stage::Position);
+  }
+
+  FrameState frame(SimTK::MobilizedBodyIndex b, const Eigen::Vector3d& station) const {
+    const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+    FrameState f;
+    const SimTK::Transform X = mb.getBodyTransform(state);
+    f.pose = iso(X);
+    f.pose.translation() = e3(mb.findStationLocationInGround(state, simbody::v3(station)));
+    const SimTK::Vec3 w = mb.getBodyAngularVelocity(state);
+    const SimTK::Vec3 v = mb.findStationVelocityInGround(state, simbody::v3(station));
+    f.velocity << e3(w), e3(v);
+    SimTK::Matrix J;
+    matter.calcFrameJacobian(state, b, simbody::v3(station), J);
+    f.jacobian.resize(6, nu);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < nu; ++c) f.jacobian(r, c) = J(r, c);
+    const SimTK::SpatialVec bias = matter.calcBiasForFrameJacobian(state, b, simbody::v3(station));
+    f.bias_acceleration << e3(bias[0]), e3(bias[1]);
+    return f;
+  }
+
+  RobotState read() const {
+    system.realize(state, SimTK::Stage::Velocity);
+    RobotState r;
+    r.time = state.getTime();
+    SimTK::Matrix M;
+    matter.calcM(state, M);
+    r.mass_matrix.resize(nu, nu);
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nu; ++j) r.mass_matrix(i, j) = M(i, j);
+    // h = C(q, ν) − g(q): the residual of the equations of motion with ν̇ = 0 and gravity as the only applied
+    // force (7.8). Force::Gravity's body forces are available from Stage::Position … but Force evaluation is at
+    // Dynamics, so build them here: m g at each body's mass centre, as a spatial force at the body origin.
+    SimTK::Vector_<SimTK::SpatialVec> body_forces(matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      const SimTK::MassProperties& mp = mb.getBodyMassProperties(state);
+      const SimTK::Vec3 F(0, 0, -setup.gravity * mp.getMass());
+      const SimTK::Vec3 r_com = mb.getBodyRotation(state) * mp.getMassCenter();
+      body_forces[b] = SimTK::SpatialVec(r_com % F, F);
+    }
+    SimTK::Vector residual;
+    matter.calcResidualForceIgnoringConstraints(state, SimTK::Vector(nu, 0.0), body_forces, SimTK::Vector(nu, 0.0),
+                                                residual);
+    r.bias.resize(nu);
+    for (int i = 0; i < nu; ++i) r.bias(i) = residual[i];
+    const int nj = static_cast<int>(joint_q.size());
+    r.joint_positions.resize(nj);
+    r.joint_velocities.resize(nj);
+    for (int j = 0; j < nj; ++j) {
+      r.joint_positions(j) = state.getQ()[joint_q[static_cast<std::size_t>(j)]];
+      r.joint_velocities(j) = state.getU()[joint_u[static_cast<std::size_t>(j)]];
+    }
+    r.left_foot = frame(left, setup.sole_center);
+    r.right_foot = frame(right, setup.sole_center);
+    r.torso = frame(torso, Eigen::Vector3d::Zero());
+    r.com = e3(matter.calcSystemMassCenterLocationInGround(state));
+    r.com_velocity = e3(matter.calcSystemMassCenterVelocityInGround(state));
+    r.angular_momentum = e3(matter.calcSystemCentralMomentum(state)[0]);
+    return r;
+  }
+
+  WorldMeasurements measure() const {
+    system.realize(state, SimTK::Stage::Dynamics);
+    WorldMeasurements m;
+    const SimTK::ContactSnapshot& active = tracker.getActiveContacts(state);
+    for (int i = 0; i < contact.getNumContactForces(state); ++i) {
+      const SimTK::ContactForce& cf = contact.getContactForce(state, i);
+      const SimTK::Contact& c = active.getContactById(cf.getContactId());
+      if (c.isEmpty()) continue;
+      const SimTK::Vec3 f2 = cf.getForceOnSurface2()[1];
+      const SimTK::MobilizedBodyIndex b1 = tracker.getMobilizedBody(c.getSurface1()).getMobilizedBodyIndex();
+      const SimTK::MobilizedBodyIndex b2 = tracker.getMobilizedBody(c.getSurface2()).getMobilizedBodyIndex();
+      if (b2 == left) m.left_force += e3(f2);
+      if (b2 == right) m.right_force += e3(f2);
+      if (b1 == left) m.left_force -= e3(f2);
+      if (b1 == right) m.right_force -= e3(f2);
+    }
+    m.link_poses.reserve(links.size());
+    for (SimTK::MobilizedBodyIndex b : links) m.link_poses.push_back(iso(matter.getMobilizedBody(b).getBodyTransform(state)));
+    return m;
+  }
+};
+
+SimbodyWorld::SimbodyWorld(const RobotModel& model, const WorldSetup& setup)
+    : impl_(std::make_unique<Impl>(model, setup)) {}
+SimbodyWorld::~SimbodyWorld() = default;
+
+void SimbodyWorld::set_configuration(const Eigen::Isometry3d& base, const Eigen::VectorXd& joints) {
+  Impl& s = *impl_;
+  if (joints.size() != static_cast<Eigen::Index>(s.joint_q.size()))
+    throw std::invalid_argument("SimbodyWorld: expected " + std::to_string(s.joint_q.size()) + " joint angles, got " +
+                                std::to_string(joints.size()));
+  SimTK::Mat33 R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = base.linear()(r, c);
+  const SimTK::MobilizedBody& b = s.matter.getMobilizedBody(s.robot.base);
+  b.setQToFitTransform(s.state, SimTK::Transform(SimTK::Rotation(R, true), simbody::v3(base.translation())));
+  for (std::size_t j = 0; j < s.joint_q.size(); ++j) s.state.updQ()[s.joint_q[j]] = joints(static_cast<Eigen::Index>(j));
+  s.state.updU() = 0.0;
+  s.system.realize(s.state, SimTK::Stage::Position);
+}
+
+Eigen::Vector3d SimbodyWorld::center_of_mass() const {
+  impl_->system.realize(impl_->state, SimTK::Stage::Position);
+  return e3(impl_->matter.calcSystemMassCenterLocationInGround(impl_->state));
+}
+
+Eigen::Isometry3d SimbodyWorld::sole_pose(bool left) const {
+  const Impl& s = *impl_;
+  s.system.realize(s.state, SimTK::Stage::Position);
+  const SimTK::MobilizedBody& mb = s.matter.getMobilizedBody(left ? s.left : s.right);
+  Eigen::Isometry3d T = iso(mb.getBodyTransform(s.state));
+  T.translation() = e3(mb.findStationLocationInGround(s.state, simbody::v3(s.setup.sole_center)));
+  return T;
+}
+
+RobotState SimbodyWorld::robot_state() const { return impl_->read(); }
+
+void ControlHandler::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const {
+  shouldTerminate = !apply(world_, state);
+}
+
+bool ControlHandler::apply(SimbodyWorld::Impl& w, SimTK::State& state) {
+  std::swap(w.state, state);  // read() and measure() work on w.state
+  const auto t0 = std::chrono::steady_clock::now();
+  const RobotState rs = w.read();
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WorldMeasurements m = w.measure();
+  m.read_seconds = read_seconds;
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(w.joint_u.size()));
+  const bool go = w.control(rs, m, tau);
+  std::swap(w.state, state);
+  SimTK::Vector f(w.nu, 0.0);
+  for (std::size_t j = 0; j < w.joint_u.size(); ++j) f[w.joint_u[j]] = tau(static_cast<Eigen::Index>(j));
+  w.discrete.setAllMobilityForces(state, f);
+  return go;
+}
+
+double SimbodyWorld::run(double t_end, const ControlCallback& control) {
+  Impl& s = *impl_;
+  s.control = control;
+  SimTK::State state = s.state;  // the configuration of set_configuration(), at rest, t = 0
+  // The first tick at t = 0 (the periodic handler fires at period, 2·period, …).
+  if (!ControlHandler::apply(s, state)) return 0.0;
+  SimTK::SemiExplicitEuler2Integrator integ(s.system);
+  integ.setAccuracy(s.setup.integrator_accuracy);
+  SimTK::TimeStepper ts(s.system, integ);
+  ts.initialize(state);
+  ts.stepTo(t_end);
+  s.state = integ.getState();
+  return s.state.getTime();
+}
+
+}  // namespace walkrun::detail

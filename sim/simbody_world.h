@@ -1,0 +1,66 @@
+#pragma once
+// Private to walkrun::sim: the simulated world — a RobotModel as a Simbody multibody system with gravity, compliant
+// sole contact against the floor and stepping stones, and torques held constant between control ticks. The
+// header is Eigen-only; Simbody stays in the C++17 translation unit simbody_world.cpp.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <functional>
+#include <string>
+#include <memory>
+#include <vector>
+
+#include "walkrun/sim/contact.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/robot_state.h"
+
+namespace walkrun::detail {
+
+/// How the world is built.
+struct WorldSetup {
+  ContactParameters contact;
+  double gravity = 9.81;                 ///< g (m/s²), along −z
+  double floor_z = 0.0;                  ///< floor half-space top (m)
+  Eigen::Vector3d sole_center = Eigen::Vector3d::Zero();  ///< sole centre in the foot link frame (m)
+  std::array<Eigen::Vector3d, 4> corners;                 ///< contact points in the sole frame (m)
+  double integrator_accuracy = 1e-3;
+  double control_period = 1e-3;          ///< control ticks at 0, period, 2·period, … (s)
+  std::string torso = "torso";           ///< link whose orientation the controller holds
+};
+
+/// Measured per tick besides the controller's RobotState.
+struct WorldMeasurements {
+  Eigen::Vector3d left_force = Eigen::Vector3d::Zero(), right_force = Eigen::Vector3d::Zero();  ///< ground on foot (N)
+  std::vector<Eigen::Isometry3d> link_poses;  ///< RobotModel link order
+  double read_seconds = 0.0;  ///< wall time of reading the dynamics (M, h, Jacobians, momentum) this tick (s)
+};
+
+/// The control callback: reads the state at a tick, writes the torques (n_j) to hold until the next tick;
+/// returns false to stop the run.
+using ControlCallback = std::function<bool(const RobotState&, const WorldMeasurements&, Eigen::VectorXd& torques)>;
+
+class SimbodyWorld {
+ public:
+  SimbodyWorld(const RobotModel& model, const WorldSetup& setup);
+  ~SimbodyWorld();
+  SimbodyWorld(const SimbodyWorld&) = delete;
+  SimbodyWorld& operator=(const SimbodyWorld&) = delete;
+
+  /// Sets the pose of the root link and the joint angles (n_j), all velocities zero.
+  void set_configuration(const Eigen::Isometry3d& base, const Eigen::VectorXd& joints);
+  /// In the current configuration: CoM (m) and the sole-centre poses.
+  [[nodiscard]] Eigen::Vector3d center_of_mass() const;
+  [[nodiscard]] Eigen::Isometry3d sole_pose(bool left) const;
+  /// The controller's view of the current state (dynamics, frames, momentum).
+  [[nodiscard]] RobotState robot_state() const;
+  /// Integrates from time 0 to t_end, calling `control` at t = 0, period, 2·period, … (zero-order hold).
+  /// Once per world. @return the time reached
+  double run(double t_end, const ControlCallback& control);
+
+  struct Impl;  // public so that the event handler in the .cpp can name it
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace walkrun::detail

@@ -1,0 +1,262 @@
+// The whole-body simulation of thesis ch. 8 (simulation.h): reference, controller and recording around the
+// Simbody world of simbody_world.h.
+#include "walkrun/sim/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "simbody_world.h"
+
+namespace walkrun {
+
+namespace {
+
+/// Revolute-joint indices (0 … n_j − 1) on the path from the root to `link`, root side first.
+std::vector<int> chain_to(const RobotModel& model, const std::string& link) {
+  std::vector<int> revolute_index(model.joints.size(), -1);
+  int k = 0;
+  for (std::size_t j = 0; j < model.joints.size(); ++j)
+    if (model.joints[j].type == RobotJoint::Type::revolute) revolute_index[j] = k++;
+  std::vector<int> chain;
+  std::string at = link;
+  while (at != model.root) {
+    const auto it = std::find_if(model.joints.begin(), model.joints.end(),
+                                 [&](const RobotJoint& j) { return j.child == at; });
+    if (it == model.joints.end()) throw std::invalid_argument("simulate: expected link " + at + " in the tree, got none");
+    const int r = revolute_index[static_cast<std::size_t>(it - model.joints.begin())];
+    if (r >= 0) chain.push_back(r);
+    at = it->parent;
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+/// Contact intervals of one foot from its track: the complement of its swings.
+struct ContactSchedule {
+  std::vector<std::pair<double, double>> swings;  ///< [lift-off, touchdown] (plan time, s)
+  /// The fade of ch. 8: 1 in contact, 0 in swing, linear over `fade` after a touchdown and before a lift-off.
+  [[nodiscard]] double scale(double t, double fade) const {
+    double s = 1.0;
+    for (const auto& [t_lo, t_td] : swings) {
+      if (t >= t_lo && t < t_td) return 0.0;
+      if (t < t_lo) s = std::min(s, (t_lo - t) / fade);   // fade-out before lift-off
+      if (t >= t_td) s = std::min(s, (t - t_td) / fade);  // fade-in after touchdown
+    }
+    return std::clamp(s, 0.0, 1.0);
+  }
+};
+
+ContactSchedule schedule_of(const FootTrack& track) {
+  ContactSchedule c;
+  for (const FootTrack::Swing& s : track.swings()) c.swings.emplace_back(s.t0, s.t0 + s.spec.duration);
+  return c;
+}
+
+/// Places the robot in the plan's start state: soles flat on their footholds, CoM at the planned CoM. Gauss–Newton
+/// on each leg's joints (6-D sole pose error, base fixed) inside a fixed-point iteration on the base position
+/// (translating the base moves the CoM one to one).
+Eigen::VectorXd initial_pose(detail::SimbodyWorld& world, const RobotModel& model, const PlanSample& start,
+                             Eigen::Isometry3d& base) {
+  const int nj = model.actuated_joints();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nj);
+  const std::array<std::vector<int>, 2> chains = {chain_to(model, "left_foot"), chain_to(model, "right_foot")};
+  const std::array<Eigen::Vector3d, 2> targets = {start.left_foot.position, start.right_foot.position};
+  // A slightly bent knee as the start guess keeps Gauss–Newton away from the stretched-leg singularity.
+  int k = 0;
+  for (const RobotJoint& j : model.joints) {
+    if (j.type != RobotJoint::Type::revolute) continue;
+    if (j.name.find("knee") != std::string::npos) q(k) = std::clamp(0.4, j.lower, j.upper);
+    ++k;
+  }
+  base = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d root_to_com = [&] {
+    world.set_configuration(base, q);
+    return Eigen::Vector3d(world.center_of_mass());
+  }();
+  base.translation() = start.com - root_to_com;
+  for (int outer = 0; outer < 30; ++outer) {
+    for (int inner = 0; inner < 20; ++inner) {
+      world.set_configuration(base, q);
+      const RobotState s = world.robot_state();
+      double err = 0.0;
+      for (int side = 0; side < 2; ++side) {
+        const FrameState& f = side == 0 ? s.left_foot : s.right_foot;
+        Vector6d e;
+        const Eigen::AngleAxisd aa(f.pose.linear());
+        e << -aa.angle() * aa.axis(), targets[static_cast<std::size_t>(side)] - f.pose.translation();
+        err = std::max(err, e.norm());
+        const std::vector<int>& chain = chains[static_cast<std::size_t>(side)];
+        Eigen::MatrixXd J(6, static_cast<Eigen::Index>(chain.size()));
+        for (std::size_t c = 0; c < chain.size(); ++c) J.col(static_cast<Eigen::Index>(c)) = f.jacobian.col(6 + chain[c]);
+        const Eigen::VectorXd dq = J.completeOrthogonalDecomposition().solve(e);
+        for (std::size_t c = 0; c < chain.size(); ++c) q(chain[c]) += dq(static_cast<Eigen::Index>(c));
+      }
+      if (err < 1e-12) break;
+    }
+    world.set_configuration(base, q);
+    const Eigen::Vector3d dc = start.com - world.center_of_mass();
+    base.translation() += dc;
+    if (dc.norm() < 1e-12) break;
+  }
+  world.set_configuration(base, q);
+  // Reachability: the soles must be where the plan puts them (1 µm) — otherwise the legs are too short/long.
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Isometry3d T = world.sole_pose(side == 0);
+    if ((T.translation() - targets[static_cast<std::size_t>(side)]).norm() > 1e-6)
+      throw std::invalid_argument("simulate: expected a start state the legs can reach, got the " +
+                                  std::string(side == 0 ? "left" : "right") + " sole " +
+                                  std::to_string((T.translation() - targets[static_cast<std::size_t>(side)]).norm()) +
+                                  " m from its foothold with the CoM at height " + std::to_string(start.com.z()));
+  }
+  int j = 0;
+  for (const RobotJoint& joint : model.joints) {
+    if (joint.type != RobotJoint::Type::revolute) continue;
+    if (q(j) < joint.lower || q(j) > joint.upper)
+      throw std::invalid_argument("simulate: expected the start pose within the joint limits, got " + joint.name +
+                                  " = " + std::to_string(q(j)) + " rad");
+    ++j;
+  }
+  return q;
+}
+
+}  // namespace
+
+SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
+                          const SimulationOptions& o) {
+  if (!(o.control_period > 0.0) || !(o.settle >= 0.0) || !(o.hold >= 0.0) || !(o.contact_fade > 0.0))
+    throw std::invalid_argument("simulate: expected a positive control period and fade, non-negative settle/hold");
+  SimulationResult result;
+  for (const RobotJoint& j : model.joints)
+    if (j.type == RobotJoint::Type::revolute) {
+      result.joint_names.push_back(j.name);
+      result.torque_limits.push_back(j.effort);
+    }
+  const PlanConstants& pc = plan.constants();
+  const std::array<Eigen::Vector3d, 4> corners = sole_corners(scenario.robot.foot_length, scenario.robot.foot_width);
+
+  detail::WorldSetup setup;
+  setup.contact = o.contact;
+  setup.gravity = pc.gravity;
+  setup.floor_z = 0.0;
+  setup.sole_center = o.sole_center;
+  setup.corners = corners;
+  setup.integrator_accuracy = o.integrator_accuracy;
+  setup.control_period = o.control_period;
+  setup.torso = o.torso_link;
+  for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()}) {
+    double z = track->final_position().z();
+    for (const FootTrack::Swing& s : track->swings()) z = std::max(std::abs(z), std::abs(s.spec.from.z()));
+    if (std::abs(z) > 1e-9)
+      throw std::invalid_argument("simulate: expected footholds on the floor z = 0, got one at z = " + std::to_string(z) +
+                                  " (stepping stones are not simulated yet)");
+  }
+  detail::SimbodyWorld world(model, setup);
+
+  const PlanSample start = plan.evaluate(0.0);
+  Eigen::Isometry3d base;
+  const Eigen::VectorXd q0 = initial_pose(world, model, start, base);
+  result.standing_com_height = start.com.z() - setup.floor_z;
+  result.floor_z = setup.floor_z;
+
+  WholeBodyController controller(model, corners, pc, q0, o.controller);
+  const std::array<ContactSchedule, 2> schedule = {schedule_of(plan.left_foot()), schedule_of(plan.right_foot())};
+  const double plan_end = o.stop_time ? *o.stop_time : plan.duration() + o.hold;
+  const double t_end = o.settle + plan_end;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> non_feet = [&] {
+    std::vector<std::string> n;
+    for (const RobotLink& link : model.links)
+      if (link.name.find("foot") == std::string::npos && link.name.find("ankle") == std::string::npos)
+        n.push_back(link.name);
+    return n;
+  }();
+  long tick = 0;
+  double next_frame = 0.0, next_progress = 0.0;
+  int recorded = 0;
+  Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
+
+  const detail::ControlCallback control = [&](const RobotState& s, const detail::WorldMeasurements& m,
+                                              Eigen::VectorXd& tau) -> bool {
+    const auto c0 = std::chrono::steady_clock::now();
+    const double tp = s.time - o.settle;  // plan time
+    ControllerReference ref;
+    ref.plan = plan.evaluate(std::clamp(tp, 0.0, plan.duration()));
+    ref.left_contact = tp < 0.0 ? 1.0 : schedule[0].scale(tp, o.contact_fade);
+    ref.right_contact = tp < 0.0 ? 1.0 : schedule[1].scale(tp, o.contact_fade);
+    ControllerCommand cmd;
+    bool qp_ok = true;
+    try {
+      cmd = controller.compute(s, ref);
+      qp_ok = cmd.qp_status == BoxQpStatus::optimal;
+    } catch (const std::exception&) {
+      qp_ok = false;
+    }
+    if (qp_ok) {
+      tau = cmd.torques;
+      last_tau = tau;
+    } else {
+      ++result.qp_failures;
+      tau = last_tau;  // hold the last good torques for this tick
+    }
+    const double tick_s = m.read_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    if (o.record_qp_every > 0 && tick % o.record_qp_every == 0 && recorded < o.record_qp_limit && qp_ok) {
+      result.qps.push_back(controller.last_qp());
+      ++recorded;
+    }
+    ++tick;
+    if (tp >= -1e-12) {
+      SimulationTick row;
+      row.t = tp;
+      row.ref_com = ref.plan.com;
+      row.sim_com = s.com;
+      row.ref_dcm = ref.plan.dcm;
+      row.sim_dcm = s.com + pc.b * s.com_velocity;
+      row.ref_vrp = ref.plan.vrp;
+      row.des_vrp = qp_ok ? cmd.dcm.vrp : Eigen::Vector3d::Constant(std::nan(""));
+      row.left_force = m.left_force;
+      row.right_force = m.right_force;
+      row.torques = tau;
+      result.ticks.push_back(std::move(row));
+      result.qp_seconds.push_back(qp_ok ? cmd.qp_seconds : 0.0);
+      result.tick_seconds.push_back(tick_s);
+      if (o.frame_period > 0.0 && tp >= next_frame - 1e-9) {
+        result.frames.push_back({tp, m.link_poses});
+        next_frame += o.frame_period;
+      }
+    }
+    if (o.progress && s.time >= next_progress) {
+      o.progress(std::min(1.0, s.time / t_end));
+      next_progress += 0.01 * t_end;
+    }
+    // Falls (ch. 8's criterion and this project's guards): CoM below 60 % of the standing height, a body other than
+    // the feet near the ground, a diverging state, the wall-time watchdog.
+    auto fall = [&](std::string why) {
+      result.fell = true;
+      result.fell_at = tp;
+      result.fall_reason = std::move(why);
+      return false;
+    };
+    if (!s.com.allFinite() || !s.com_velocity.allFinite()) return fall("the state is not finite");
+    if (s.com.z() - setup.floor_z < 0.6 * result.standing_com_height)
+      return fall("CoM below 60 % of its standing height");
+    for (std::size_t i = 0; i < model.links.size(); ++i) {
+      const std::string& name = model.links[i].name;
+      if (std::find(non_feet.begin(), non_feet.end(), name) == non_feet.end()) continue;
+      if (m.link_poses[i].translation().z() < setup.floor_z + 0.05) return fall("link " + name + " touched the ground");
+    }
+    if ((s.com - ref.plan.com).norm() > 0.5) return fall("CoM more than 0.5 m from its reference");
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > o.max_wall_seconds)
+      return fall("watchdog: wall time above " + std::to_string(o.max_wall_seconds) + " s");
+    return true;
+  };
+  world.set_configuration(base, q0);
+  const double reached = world.run(t_end, control);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  result.simulated_seconds = reached;
+  if (o.progress) o.progress(1.0);
+  return result;
+}
+
+}  // namespace walkrun

@@ -1,0 +1,198 @@
+// The whole-body controller of thesis ch. 7 (whole_body_controller.h).
+#include "walkrun/sim/whole_body_controller.h"
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace walkrun {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+/// Rotation error e_R with R = exp([e_R]×) R_ref, R_ref = identity (feet flat and heading +x, torso upright).
+Eigen::Vector3d rotation_error(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> sole_corners(double length, double width) {
+  const double a = 0.5 * length, c = 0.5 * width;
+  return {Eigen::Vector3d(a, c, 0), Eigen::Vector3d(a, -c, 0), Eigen::Vector3d(-a, -c, 0), Eigen::Vector3d(-a, c, 0)};
+}
+
+Eigen::Matrix<double, 6, 16> contact_wrench_map(const Eigen::Isometry3d& foot,
+                                                const std::array<Eigen::Vector3d, 4>& corners, double friction) {
+  // (7.4)–(7.7): f_i = Σ_k ρ_ik n_k with the pyramid generators n_k = (±μ t + n)/√(1 + μ²), n = e_z, t ∈ {e_x, e_y};
+  // the wrench about the sole origin p_f is w = Σ_i [ (p_i − p_f) × f_i ; f_i ]  (7.5).
+  const double s = 1.0 / std::sqrt(1.0 + friction * friction);
+  const std::array<Eigen::Vector3d, 4> generators = {
+      Eigen::Vector3d(friction * s, 0, s), Eigen::Vector3d(-friction * s, 0, s), Eigen::Vector3d(0, friction * s, s),
+      Eigen::Vector3d(0, -friction * s, s)};
+  Eigen::Matrix<double, 6, 16> A;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d r = foot.linear() * corners[static_cast<std::size_t>(i)];  // p_i − p_f in world
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d& n = generators[static_cast<std::size_t>(k)];
+      A.block<3, 1>(0, 4 * i + k) = r.cross(n);
+      A.block<3, 1>(3, 4 * i + k) = n;
+    }
+  }
+  return A;
+}
+
+struct WholeBodyController::Workspace {
+  int nj = 0, nv = 0, nu = 0;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd B, Q, D, H;
+  Eigen::VectorXd d, w, acc_free, g, lower, upper;
+  BoxQpSolver qp;
+  Workspace(int joints) : nj(joints), nv(6 + joints), nu(joints + 32), qp(joints + 32) {}
+};
+
+WholeBodyController::WholeBodyController(const RobotModel& model, std::array<Eigen::Vector3d, 4> corners,
+                                         PlanConstants constants, Eigen::VectorXd posture,
+                                         WholeBodyControllerOptions options)
+    : options_(options), constants_(constants), corners_(corners), posture_(std::move(posture)) {
+  const int nj = model.actuated_joints();
+  if (posture_.size() != nj)
+    throw std::invalid_argument("WholeBodyController: expected a posture of " + std::to_string(nj) +
+                                " joint angles, got " + std::to_string(posture_.size()));
+  for (double gain : {options_.dcm_gain, options_.foot_kp, options_.foot_kd, options_.torso_kp, options_.torso_kd,
+                      options_.posture_kp, options_.posture_kd, options_.friction, options_.max_point_force})
+    if (!(gain > 0.0) || !std::isfinite(gain))
+      throw std::invalid_argument("WholeBodyController: expected positive gains, got " + std::to_string(gain));
+  effort_.resize(nj);
+  int j = 0;
+  for (const RobotJoint& joint : model.joints)
+    if (joint.type == RobotJoint::Type::revolute) effort_(j++) = joint.effort;
+  mass_ = model.total_mass();
+  ws_ = std::make_unique<Workspace>(nj);
+  Workspace& w = *ws_;
+  w.B = Eigen::MatrixXd::Zero(w.nv, w.nu);
+  w.B.block(6, 0, nj, nj).setIdentity();  // Sᵀ: torques act on the joints only
+  const int rows = 6 + 6 + 6 + 3 + nj;    // centroidal, two feet, torso, posture
+  w.D.resize(rows, w.nu);
+  w.d.resize(rows);
+  w.w.resize(rows);
+  w.lower.resize(w.nu);
+  w.upper.resize(w.nu);
+}
+
+WholeBodyController::~WholeBodyController() = default;
+
+ControllerCommand WholeBodyController::compute(const RobotState& s, const ControllerReference& ref) {
+  Workspace& w = *ws_;
+  const WholeBodyControllerOptions& o = options_;
+  const int nj = w.nj, nv = w.nv;
+  ControllerCommand cmd;
+
+  // DCM tracking (5.57)–(5.61): ξ = x + b ẋ (3.1) measured, F_leg,des from the plan's ξ_ref, v_ref.
+  const Eigen::Vector3d dcm = s.com + constants_.b * s.com_velocity;
+  cmd.dcm = dcm_tracking(ref.plan, s.com, dcm, o.dcm_gain, constants_);
+
+  // Contact wrench maps (7.5) about each sole origin and, shifted, about the CoM: w_G = [m + (p_f − x) × f ; f].
+  const Eigen::Matrix<double, 6, 16> AL = contact_wrench_map(s.left_foot.pose, corners_, o.friction);
+  const Eigen::Matrix<double, 6, 16> AR = contact_wrench_map(s.right_foot.pose, corners_, o.friction);
+  w.B.block(0, nj, nv, 16).noalias() = s.left_foot.jacobian.transpose() * AL;
+  w.B.block(0, nj + 16, nv, 16).noalias() = s.right_foot.jacobian.transpose() * AR;
+
+  // (7.9): M ν̇ + h = B u  ⇒  ν̇ = Q u + ν̇_MB with Q = M⁻¹B, ν̇_MB = −M⁻¹h.
+  w.llt.compute(s.mass_matrix);
+  if (w.llt.info() != Eigen::Success) throw std::logic_error("WholeBodyController: mass matrix not positive definite");
+  w.Q = w.llt.solve(w.B);
+  w.acc_free = -w.llt.solve(s.bias);
+
+  w.D.setZero();
+  int r = 0;
+  // Centroidal momentum (7.13)–(7.15) in Newton–Euler form: ḣ_G = A_G ν̇ + Ȧ_G ν = Σ w_G + [0; m g], exact for the
+  // whole body, so the task rows act on ρ alone. Linear: Σ f = F_leg,des (5.61); angular: Σ m_G = −k_L L (7.13).
+  const double inv_m = 1.0 / mass_;
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Matrix<double, 6, 16>& A = side == 0 ? AL : AR;
+    const Eigen::Vector3d lever = (side == 0 ? s.left_foot : s.right_foot).pose.translation() - s.com;
+    w.D.block(r, nj + 16 * side, 3, 16) = inv_m * A.bottomRows<3>();
+    w.D.block(r + 3, nj + 16 * side, 3, 16) = inv_m * (A.topRows<3>() + skew(lever) * A.bottomRows<3>());
+  }
+  w.d.segment<3>(r) = inv_m * cmd.dcm.leg_force;
+  w.d.segment<3>(r + 3) = -inv_m * o.angular_momentum_gain * s.angular_momentum;
+  w.w.segment<3>(r).setConstant(o.weight_momentum_linear);
+  w.w.segment<3>(r + 3).setConstant(o.weight_momentum_angular);
+  r += 6;
+
+  // Feet (7.16)–(7.20): J ν̇ + J̇ν = a_des. In contact a_des = −k_d V (zero acceleration, damped); in swing the
+  // plan's foot acceleration with PD feedback on position and a flat, forward-facing orientation.
+  const std::array<const FrameState*, 2> feet = {&s.left_foot, &s.right_foot};
+  const std::array<const FootState*, 2> foot_refs = {&ref.plan.left_foot, &ref.plan.right_foot};
+  const std::array<double, 2> contact = {ref.left_contact, ref.right_contact};
+  for (int side = 0; side < 2; ++side) {
+    const FrameState& f = *feet[static_cast<std::size_t>(side)];
+    const FootState& fr = *foot_refs[static_cast<std::size_t>(side)];
+    Vector6d a;
+    const bool stance = contact[static_cast<std::size_t>(side)] > 0.0;
+    if (stance) {
+      a = -o.stance_kd * f.velocity;
+    } else {
+      a.head<3>() = -o.foot_kp * rotation_error(f.pose.linear()) - o.foot_kd * f.velocity.head<3>();
+      a.tail<3>() = fr.acceleration + o.foot_kd * (fr.velocity - f.velocity.tail<3>()) +
+                    o.foot_kp * (fr.position - f.pose.translation());
+    }
+    w.D.block(r, 0, 6, w.nu).noalias() = f.jacobian * w.Q;
+    w.d.segment<6>(r) = a - f.bias_acceleration - f.jacobian * w.acc_free;
+    w.w.segment<6>(r).setConstant(stance ? o.weight_stance_foot : o.weight_swing_foot);
+    r += 6;
+  }
+
+  // Torso orientation: ω̇ = −k_p e_R − k_d ω (upright, heading +x).
+  {
+    const Eigen::Vector3d alpha = -o.torso_kp * rotation_error(s.torso.pose.linear()) - o.torso_kd * s.torso.velocity.head<3>();
+    w.D.block(r, 0, 3, w.nu).noalias() = s.torso.jacobian.topRows<3>() * w.Q;
+    w.d.segment<3>(r) = alpha - s.torso.bias_acceleration.head<3>() - s.torso.jacobian.topRows<3>() * w.acc_free;
+    w.w.segment<3>(r).setConstant(o.weight_torso);
+    r += 3;
+  }
+  // Posture: q̈_j = k_p (q_ref − q) − k_d q̇.
+  w.D.block(r, 0, nj, w.nu) = w.Q.bottomRows(nj);
+  w.d.segment(r, nj) = o.posture_kp * (posture_ - s.joint_positions) - o.posture_kd * s.joint_velocities -
+                       w.acc_free.tail(nj);
+  w.w.segment(r, nj).setConstant(o.weight_posture);
+  r += nj;
+
+  // (7.21): H = Σ Dᵢᵀ Wᵢ Dᵢ + regularisation, g = −Σ Dᵢᵀ Wᵢ dᵢ.
+  const Eigen::MatrixXd WD = w.w.asDiagonal() * w.D;
+  w.H.noalias() = w.D.transpose() * WD;
+  w.g.noalias() = -(WD.transpose() * w.d);
+  w.H.diagonal().head(nj).array() += o.weight_torque;
+  w.H.diagonal().tail(32).array() += o.weight_contact;
+
+  // Bounds: |τ| ≤ τ_max; 0 ≤ ρ ≤ s ρ_max with the contact scale s (fade-in/out, ch. 8; s = 0 in swing).
+  w.lower.head(nj) = -effort_;
+  w.upper.head(nj) = effort_;
+  w.lower.tail(32).setZero();
+  w.upper.segment(nj, 16).setConstant(std::clamp(ref.left_contact, 0.0, 1.0) * o.max_point_force);
+  w.upper.segment(nj + 16, 16).setConstant(std::clamp(ref.right_contact, 0.0, 1.0) * o.max_point_force);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const BoxQpResult sol = w.qp.solve(w.H, w.g, w.lower, w.upper);
+  cmd.qp_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cmd.qp_status = sol.status;
+  cmd.qp_iterations = sol.iterations;
+  cmd.torques = sol.x.head(nj);
+  cmd.contact_weights = sol.x.tail(32);
+  cmd.left_force = AL.bottomRows<3>() * sol.x.segment(nj, 16);
+  cmd.right_force = AR.bottomRows<3>() * sol.x.segment(nj + 16, 16);
+  return cmd;
+}
+
+RecordedQp WholeBodyController::last_qp() const { return {ws_->H, ws_->g, ws_->lower, ws_->upper}; }
+
+}  // namespace walkrun

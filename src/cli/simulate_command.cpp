@@ -1,0 +1,91 @@
+// walkrun simulate SCENARIO --out DIR: the whole-body simulation of thesis ch. 8 (include/walkrun/sim/).
+// Writes DIR/sim.csv, DIR/sim.json (and snapshots); exit 0 when the robot did not fall, 1 when it fell, 2 on bad
+// input (nothing written).
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "walkrun/io/plan_writer.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/sim_output.h"
+#include "walkrun/sim/simulation.h"
+
+namespace walkrun::cli {
+
+namespace {
+
+struct Args {
+  std::string scenario, out, robot;
+  bool report = false;
+  double stop = -1.0;
+};
+
+/// A one-line progress bar on stderr, only when stderr is a terminal.
+std::function<void(double)> progress_bar() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](double f) {
+    const int width = 40, filled = static_cast<int>(f * width + 0.5);
+    std::fprintf(stderr, "\rsimulate [%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), static_cast<int>(100 * f + 0.5));
+    if (f >= 1.0) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  };
+}
+
+int run(const Args& a) {
+  const Scenario scenario = load(a.scenario);
+  const Plan plan = build_plan(plan_or_bad_input(scenario, a.scenario));
+  const std::string robot_file = a.robot.empty() ? toro_urdf_path().string() : a.robot;
+  RobotModel robot;
+  try {
+    robot = load_robot_model(robot_file);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{robot_file + ": " + e.what()};
+  }
+  SimulationOptions o;
+  o.progress = progress_bar();
+  if (a.stop >= 0.0) o.stop_time = a.stop;
+  SimulationResult r;
+  try {
+    r = simulate(robot, plan, scenario, o);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{a.scenario + ": " + e.what()};
+  }
+  const SimulationSummary s = summarize(r);
+  make_output_dir(a.out);
+  const std::filesystem::path dir(a.out);
+  const nlohmann::json j = simulation_json(r, s, a.scenario, robot_file, {}, "");
+  write_files_atomically({{dir / "sim.csv", [&](std::ostream& os) { write_simulation_csv(os, r); }},
+                          {dir / "sim.json", [&](std::ostream& os) { os << j.dump(2) << '\n'; }}});
+  std::cout << fmt::format(
+      "walkrun simulate: {} after {:.2f} s of {:.2f} s; RMS DCM {:.1f}/{:.1f}/{:.1f} mm, CoM {:.1f}/{:.1f}/{:.1f} mm, "
+      "VRP {:.1f}/{:.1f}/{:.1f} mm; real-time factor {:.2f}; QP median {:.1f} µs, tick median {:.1f} µs, {} QP "
+      "failures -> {}\n",
+      r.fell ? "FELL (" + r.fall_reason + ")" : std::string("did not fall"), r.ticks.empty() ? 0.0 : r.ticks.back().t,
+      plan.duration(), s.rms_dcm_mm.x(), s.rms_dcm_mm.y(), s.rms_dcm_mm.z(), s.rms_com_mm.x(), s.rms_com_mm.y(),
+      s.rms_com_mm.z(), s.rms_vrp_mm.x(), s.rms_vrp_mm.y(), s.rms_vrp_mm.z(), r.realtime_factor(), s.qp_median_us,
+      s.tick_median_us, r.qp_failures, (dir / "sim.json").string());
+  if (a.report) run_report(a.out, a.scenario);
+  return r.fell ? 1 : 0;
+}
+
+}  // namespace
+
+Command add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Simulate a Toro-like humanoid following the plan (Simbody, whole-body QP controller, thesis ch. 7-8)");
+  sub->add_option("SCENARIO", args->scenario, "Scenario YAML file")->required();
+  sub->add_option("--out", args->out, "Output directory (sim.csv, sim.json, snapshots/)")->required();
+  sub->add_option("--robot", args->robot, "URDF of the robot (default: the shipped toro.urdf)");
+  sub->add_option("--stop", args->stop, "Stop at this plan time (s) instead of the plan end + 0.5 s");
+  sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
+  return {sub, [args] { return run(*args); }};
+}
+
+}  // namespace walkrun::cli
