@@ -677,8 +677,9 @@ struct Trace {
 };
 
 /// At most ≈ n points of y(t): n/2 buckets, each drawn by its minimum and maximum in time order (impacts and
-/// torque peaks survive the decimation), or by its first sample when they differ by less than 1/2000 of the
-/// whole range (smooth stretches cost one point per bucket); a bucket with a non-finite value ends with a break.
+/// torque peaks survive the decimation), or by its first sample when the bucket is monotone (its extremes are
+/// its ends) or flat to 1/2000 of the whole range, so smooth stretches cost one point per bucket; the last
+/// sample is kept, and a bucket with a non-finite value ends with a break.
 Trace envelope(const std::vector<double>& t, const std::vector<double>& y, std::size_t n, double scale = 1.0) {
   Trace c;
   const std::size_t m = t.size();
@@ -706,7 +707,8 @@ Trace envelope(const std::vector<double>& t, const std::vector<double>& y, std::
       if (lo == m || y[i] < y[lo]) lo = i;
       if (hi == m || y[i] > y[hi]) hi = i;
     }
-    if (lo != m && y[hi] - y[lo] <= tol) {
+    const bool ends = (lo == a || lo + 1 == b) && (hi == a || hi + 1 == b);
+    if (lo != m && (ends || y[hi] - y[lo] <= tol)) {
       std::size_t first = a;
       while (!std::isfinite(y[first])) ++first;
       c.x.push_back(t[first]), c.y.push_back(y[first] * scale);
@@ -718,6 +720,7 @@ Trace envelope(const std::vector<double>& t, const std::vector<double>& y, std::
     }
     if (broken) c.x.push_back(t[a]), c.y.push_back(nan);
   }
+  if (std::isfinite(y[m - 1]) && (c.x.empty() || c.x.back() != t[m - 1])) c.x.push_back(t[m - 1]), c.y.push_back(y[m - 1] * scale);
   return c;
 }
 
@@ -964,7 +967,7 @@ void draw_sim_torques(plstream& p, const Frame& f, const ReportData& d, const Si
       items.push_back({grp.joints[j], colour, style});
     }
     axes(p, g + 1 == n ? "t (s)" : "", "τ (N m), " + grp.name);
-    legend(p, items, kOutsideRight, 1, 0.6, 0.01, 0.0);
+    legend(p, items, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 1, 0.6, 0.01, 0.0);
   }
   vp(p, f, 0.08, 0.80, 0.0, 0.07);
   p.wind(0, 1, 0, 1);
@@ -1116,7 +1119,7 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
                       "Each route's distance from the production KLU solution and its residual, against its bound.", 0.5,
                       [dp](plstream& p, const Frame& f) { draw_solvers(p, f, *dp); }});
   }
-  if (d.sim) {
+  if (d.sim && d.sim->size() >= 2) {  // the time series (a fall while settling leaves none)
     const ReportData* dp = &d;
     const SimRun* sp = &*d.sim;
     auto c = std::make_shared<const SimCurves>(sim_curves(*d.sim, o.max_points));
@@ -1143,6 +1146,9 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
                                     : "No joint in sim.csv is named like a leg joint (hip, knee, ankle, …): all joints.",
                       aspect, [dp, sp, c](plstream& p, const Frame& f) { draw_sim_torques(p, f, *dp, *sp, *c); }});
     }
+  }
+  if (d.sim) {
+    const SimRun* sp = &*d.sim;
     if (!d.sim->peak_torque.empty())
       figs.push_back({"sim-peak-torques", "Simulation", "Peak joint torque against its limit",
                       "Peak |τ| per joint from sim.json" +

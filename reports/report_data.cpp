@@ -221,8 +221,7 @@ SimRun read_sim_csv(const fs::path& p) {
       for (std::size_t a = 0; a < 3; ++a) (*groups[g])[a].push_back(number(1 + 3 * g + a));
     for (std::size_t j = 0; j < s.joints.size(); ++j) s.tau[j].push_back(number(kSimFixed + j));
   }
-  if (s.t.size() < 2) fail("rows", "expected at least 2 samples, got " + std::to_string(s.t.size()));
-  return s;
+  return s;  // possibly no rows: a robot that fell while settling has no control ticks
 }
 
 /// Reads sim.json's fields with "FILE: FIELD: expected …, got …" errors.
@@ -326,6 +325,8 @@ void read_sim_json(const fs::path& p, SimRun& s) {
   if (const auto* v = j.find("fell_at"); v != nullptr && !v->is_null()) s.fell_at = j.number("fell_at", true);
   if (const auto* v = j.find("fall_reason"); v != nullptr && !v->is_null()) s.fall_reason = j.string("fall_reason");
   s.realtime_factor = j.number("realtime_factor", true);
+  if (const auto* v = j.find("wall_s"); v != nullptr && !v->is_null()) s.wall_s = j.number("wall_s", true);
+  if (const auto* v = j.find("simulated_s"); v != nullptr && !v->is_null()) s.simulated_s = j.number("simulated_s", true);
   j.at("qp", "an object {median_us, p99_us, max_us, failures}");
   s.qp_median_us = j.number("qp.median_us", true);
   s.qp_p99_us = j.number("qp.p99_us", true);

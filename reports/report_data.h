@@ -56,6 +56,7 @@ struct SimRun {
   std::optional<double> fell_at;
   std::string fall_reason;
   double realtime_factor = 0.0;
+  std::optional<double> wall_s, simulated_s;  ///< optional: wall-clock and simulated seconds of the run
   double qp_median_us = 0.0, qp_p99_us = 0.0, qp_max_us = 0.0;
   long long qp_failures = 0;
   std::optional<std::array<double, 2>> tick_us;  ///< median, p99

@@ -276,13 +276,18 @@ std::vector<Table> make_tables(const ReportData& d) {
     row(run, {"outcome", fall_text(s)}, s.fell ? -1 : 1);
     row(run, {"scenario", s.scenario});
     row(run, {"robot", s.robot});
-    row(run, {"simulated time", fmt::format("{:.3f} s (sim.csv: t = {:.3f} … {:.3f} s)", s.duration_s, s.t.front(), s.t.back())});
-    std::vector<double> dt;
-    for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s.t[i] - s.t[i - 1]);
-    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-    const double mdt = dt[dt.size() / 2];
-    row(run, {"control ticks", fmt::format("{} (sim.json); {} rows in sim.csv, median spacing {:.4g} ms{}", s.ticks, s.size(),
-                                           mdt * 1e3, mdt > 0 ? fmt::format(" ({:.4g} Hz)", 1.0 / mdt) : "")});
+    row(run, {"simulated time", s.t.empty() ? fmt::format("{:.3f} s (sim.csv has no rows)", s.duration_s)
+                                            : fmt::format("{:.3f} s (sim.csv: t = {:.3f} … {:.3f} s)", s.duration_s,
+                                                          s.t.front(), s.t.back())});
+    std::string spacing;
+    if (s.size() >= 2) {
+      std::vector<double> dt;
+      for (std::size_t i = 1; i < s.size(); ++i) dt.push_back(s.t[i] - s.t[i - 1]);
+      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+      const double mdt = dt[dt.size() / 2];
+      spacing = fmt::format(", median spacing {:.4g} ms{}", mdt * 1e3, mdt > 0 ? fmt::format(" ({:.4g} Hz)", 1.0 / mdt) : "");
+    }
+    row(run, {"control ticks", fmt::format("{} (sim.json); {} rows in sim.csv{}", s.ticks, s.size(), spacing)});
     row(run, {"actuated joints (tau_ columns)", std::to_string(s.joints.size())});
     if (s.animation) {
       const bool there = fs::exists(d.dir / *s.animation);
@@ -339,6 +344,8 @@ std::vector<Table> make_tables(const ReportData& d) {
     Table tm{"sim-timing", "Simulation", "Controller timing", "As recorded by walkrun simulate; the control period is 1000 µs (1 kHz).",
              {"quantity", "value"}, {}, {}};
     row(tm, {"realtime factor", fmt::format("{:.3g}", s.realtime_factor)});
+    if (s.simulated_s) row(tm, {"simulated (simulated_s)", fmt::format("{:.3f} s", *s.simulated_s)});
+    if (s.wall_s) row(tm, {"wall time (wall_s)", fmt::format("{:.3f} s", *s.wall_s)});
     row(tm, {"QP solve, median", fmt::format("{:.1f} µs", s.qp_median_us)});
     row(tm, {"QP solve, p99", fmt::format("{:.1f} µs", s.qp_p99_us)});
     row(tm, {"QP solve, max", fmt::format("{:.1f} µs", s.qp_max_us)});

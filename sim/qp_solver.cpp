@@ -49,7 +49,6 @@
 
 #include "walkrun/sim/qp_solver.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -85,7 +84,6 @@ void check_problem(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eig
     invalid("expected lower of size " + std::to_string(n) + ", got " + std::to_string(lower.size()));
   if (upper.size() != n)
     invalid("expected upper of size " + std::to_string(n) + ", got " + std::to_string(upper.size()));
-  if (!H.allFinite()) invalid("expected finite H, got a NaN or infinite entry");
   if (!g.allFinite()) invalid("expected finite g, got a NaN or infinite entry");
   for (Eigen::Index i = 0; i < n; ++i) {
     const double l = lower(i), u = upper(i);
@@ -96,11 +94,23 @@ void check_problem(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eig
 }
 
 // S = the symmetric matrix with H's lower triangle, in full (so that S·x is a plain matrix-vector product, about
-// twice as fast as Eigen's symmetric one at this size), and returns ‖S‖∞ = ‖S‖₁ (largest absolute column sum).
+// twice as fast as Eigen's symmetric one at this size). Returns ‖S‖∞ = ‖S‖₁ (the largest absolute column sum), or
+// NaN if the lower triangle has a NaN or infinite entry (whose column sum is then not finite).
 double symmetric_copy(const Eigen::MatrixXd& H, Eigen::MatrixXd& S) {
-  S.triangularView<Eigen::Lower>() = H;
-  S.triangularView<Eigen::StrictlyUpper>() = H.transpose();
-  return H.size() == 0 ? 0.0 : S.cwiseAbs().colwise().sum().maxCoeff();
+  const Eigen::Index n = H.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const auto below = H.col(j).tail(n - j - 1);
+    S(j, j) = H(j, j);
+    S.col(j).tail(n - j - 1) = below;
+    S.row(j).tail(n - j - 1) = below.transpose();
+  }
+  double norm = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double sum = S.col(j).cwiseAbs().sum();
+    if (!std::isfinite(sum)) return std::numeric_limits<double>::quiet_NaN();
+    norm = std::max(norm, sum);
+  }
+  return norm;
 }
 
 // r = S x + g, the one way both solve() and box_qp_kkt_residual() form the gradient.
@@ -139,12 +149,12 @@ double box_qp_kkt_residual(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, c
     invalid("expected g, lower, upper and x of size " + std::to_string(n) + ", got " + std::to_string(g.size()) +
             ", " + std::to_string(lower.size()) + ", " + std::to_string(upper.size()) + " and " +
             std::to_string(x.size()));
-  if (!H.allFinite() || !g.allFinite() || !x.allFinite())
-    invalid("expected finite H, g and x, got a NaN or infinite entry");
+  if (!g.allFinite() || !x.allFinite()) invalid("expected finite g and x, got a NaN or infinite entry");
   if (n == 0) return 0.0;
   Eigen::MatrixXd S(n, n);
   const double h = symmetric_copy(H, S);
-  if (!(h > 0.0)) invalid("expected H with a nonzero entry, got H = 0");
+  if (std::isnan(h)) invalid("expected a finite lower triangle of H, got a NaN or infinite entry");
+  if (!(h > 0.0)) invalid("expected H with a nonzero entry in its lower triangle, got none");
   Eigen::VectorXd r(n);  // as solve() forms it, so that BoxQpResult::kkt_residual is this function's value exactly
   gradient(S, g, x, r);
   return scaled_residual(r, x, lower, upper, h, g.lpNorm<Eigen::Infinity>());
@@ -175,20 +185,32 @@ void BoxQpSolver::reset() {
   std::fill(state_.begin(), state_.end(), Bound::free);
 }
 
-// L Lᵀ = H_FF from scratch (Eigen's blocked Cholesky in place on the leading k×k block of L_; it reads the lower
-// triangle only).
+// L Lᵀ = H_FF from scratch, in place on the leading k×k block of L_, by the left-looking (column) Cholesky algorithm:
+// for j = 0, 1, …:  L_jj = √(H_jj − Σ_{c<j} L_jc²),  L_{j+1:,j} = (H_{j+1:,j} − L_{j+1:,0:j} L_{j,0:j}ᵀ) / L_jj.
+// At k ≈ 40–57 this is 2–2.5× faster than Eigen's blocked LLT (whose panel packing does not pay off yet), and it
+// neither allocates nor reads above the diagonal.
 void BoxQpSolver::factor_free_block() {
   const int k = k_;
   for (int b = 0; b < k; ++b) {
     const double* column = H_.col(free_[b]).data();
     for (int a = b; a < k; ++a) L_(a, b) = column[free_[a]];
   }
-  Eigen::Ref<Eigen::MatrixXd> block = L_.topLeftCorner(k, k);
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(block);
-  if (llt.info() != Eigen::Success) {
-    reset();
-    invalid("expected H positive definite, got a Cholesky failure of its " + std::to_string(k) + "×" +
-            std::to_string(k) + " free block");
+  for (int j = 0; j < k; ++j) {
+    const int below = k - j - 1;
+    const auto row = L_.row(j).head(j);
+    const double pivot = L_(j, j) - row.squaredNorm();
+    if (!(pivot > 0.0)) {
+      reset();
+      invalid("expected H positive definite, got a non-positive Cholesky pivot in its " + std::to_string(k) + "×" +
+              std::to_string(k) + " free block");
+    }
+    const double d = std::sqrt(pivot);
+    L_(j, j) = d;
+    if (below > 0) {
+      auto column = L_.col(j).segment(j + 1, below);
+      column.noalias() -= L_.block(j + 1, 0, below, j) * row.transpose();
+      column /= d;
+    }
   }
 }
 
@@ -255,6 +277,7 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
                                       const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   check_problem(H, g, lower, upper, n_);
   const double h_norm = symmetric_copy(H, H_);
+  if (std::isnan(h_norm)) invalid("expected a finite lower triangle of H, got a NaN or infinite entry");
   const double g_norm = g.lpNorm<Eigen::Infinity>();
 
   // Cold start: the unconstrained minimiser of the variables with l_i < u_i, x_F = −H_FF⁻¹(g_F + H_FW l_W) (from

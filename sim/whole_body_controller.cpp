@@ -175,8 +175,8 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
   w.H.diagonal().tail(32).array() += o.weight_contact;
 
   // Bounds: |τ| ≤ τ_max; 0 ≤ ρ ≤ s ρ_max with the contact scale s (fade-in/out, ch. 8; s = 0 in swing).
-  w.lower.head(nj) = -effort_;
-  w.upper.head(nj) = effort_;
+  w.lower.head(nj) = -o.torque_limit_scale * effort_;
+  w.upper.head(nj) = o.torque_limit_scale * effort_;
   w.lower.tail(32).setZero();
   w.upper.segment(nj, 16).setConstant(std::clamp(ref.left_contact, 0.0, 1.0) * o.max_point_force);
   w.upper.segment(nj + 16, 16).setConstant(std::clamp(ref.right_contact, 0.0, 1.0) * o.max_point_force);

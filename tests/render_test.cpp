@@ -185,6 +185,9 @@ BOOST_AUTO_TEST_CASE(sphere_projects_to_the_pinhole_disc) {
       const Coverage c = coverage(im, bytes(scene.background));
       const double predicted =
           (k.h / 2.0) * (k.r / std::sqrt(k.d * k.d - k.r * k.r)) / std::tan(0.5 * k.fov * std::numbers::pi / 180.0);
+      BOOST_TEST_MESSAGE("predicted radius " << predicted << " px; measured: from the area "
+                         << std::sqrt(c.count / std::numbers::pi) << ", width/2 " << 0.5 * c.width()
+                         << ", height/2 " << 0.5 * c.height());
       // 2 px: the tessellated outline lies within 0.25 px inside the sphere's (render.h) and the pixel-centre
       // sampling moves each edge by < 1 px.
       BOOST_TEST(std::abs(std::sqrt(c.count / std::numbers::pi) - predicted) <= 2.0);

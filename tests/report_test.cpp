@@ -221,8 +221,10 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
           -20 * std::sin(w * t), -15 * std::cos(w * t), 400 * (1 - std::sin(w * t))};
       std::snprintf(buf, sizeof buf, "%.3f", t);
       o << buf;
-      for (double v : row) {
-        std::snprintf(buf, sizeof buf, ",%.6g", v);
+      for (std::size_t c = 0; c < 24; ++c) {
+        // A few ticks without a command (a failed QP): the desired VRP is NaN, as %g writes it.
+        const bool no_command = k >= 2000 && k < 2005 && (c == 15 || c == 16);
+        std::snprintf(buf, sizeof buf, ",%.6g", no_command ? (c == 15 ? NAN : -NAN) : row[c]);
         o << buf;
       }
       for (std::size_t j = 0; j < joints.size(); ++j) {
@@ -243,6 +245,8 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
                       {"fell_at", spec.fell ? nlohmann::json(4.25) : nlohmann::json(nullptr)},
                       {"fall_reason", spec.fell ? "left foot slipped" : ""},
                       {"realtime_factor", 3.1},
+                      {"wall_s", spec.seconds / 3.1},
+                      {"simulated_s", spec.seconds},
                       {"qp", {{"median_us", 37.5}, {"p99_us", 88.25}, {"max_us", 161.0}, {"failures", 0}}},
                       {"tick_us", {{"median", 212.5}, {"p99", 401.75}}},
                       {"snapshots", spec.snapshots},
@@ -437,6 +441,7 @@ BOOST_AUTO_TEST_CASE(simulation_section_html_and_pdf) {
   BOOST_TEST(outcome > sec);
   BOOST_TEST(outcome < html.find("<figure id=\"sim-dcm\""));
   BOOST_TEST(html.find("7 of 9 RMS tracking errors are within") != std::string::npos);
+  BOOST_TEST(html.find("<td>wall time (wall_s)</td><td>3.226 s</td>") != std::string::npos);
   // The tracking table holds sim.json's numbers beside the thesis anchors.
   for (const char* row : {"<tr class=\"pass\"><td>DCM</td><td>x</td><td>5.14</td><td>6.3</td><td>0.82</td><td>9.91</td><td>yes</td>",
                           "<tr class=\"pass\"><td>DCM</td><td>y</td><td>2.41</td><td>2.9</td>",
@@ -491,6 +496,22 @@ BOOST_AUTO_TEST_CASE(a_fall_fails_the_report_header) {
   BOOST_TEST(rc == 0);
   BOOST_TEST(first_page.find("Simulation: FAIL") != std::string::npos);
   BOOST_TEST(first_page.find("failed: simulation: the robot fell at 4.250 s") != std::string::npos);
+
+  // A robot that fell while settling: sim.csv has its header only; the section has its tables, no time series.
+  const fs::path settle = fresh_dir("sim-fell-settling");
+  write_plan_and_verify(settle, true, true, false);
+  spec.seconds = 0.0;
+  write_sim(settle, spec);
+  const ReportResult r2 = write_report(settle);
+  BOOST_TEST(r2.fell);
+  BOOST_TEST(!r2.passed);
+  BOOST_TEST(!has(r2.figures, "sim-dcm"));
+  BOOST_TEST(has(r2.figures, "sim-peak-torques"));
+  BOOST_TEST(has(r2.tables, "sim-tracking"));
+  const std::string html2 = slurp(r2.html);
+  BOOST_TEST(html2.find("Simulation: FAIL — the robot fell at 4.250 s") != std::string::npos);
+  BOOST_TEST(html2.find("sim.csv has no rows") != std::string::npos);
+  BOOST_TEST(pdf_pages(r2.pdf) == r2.pdf_pages);
 }
 
 BOOST_AUTO_TEST_CASE(simulation_only_directory_replans_the_recorded_scenario) {

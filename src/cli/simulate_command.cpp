@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -22,6 +23,7 @@ namespace {
 struct Args {
   std::string scenario, out, robot;
   bool report = false;
+  bool torque_limits = false;
   double stop = -1.0;
 };
 
@@ -50,6 +52,9 @@ int run(const Args& a) {
   SimulationOptions o;
   o.progress = progress_bar();
   if (a.stop >= 0.0) o.stop_time = a.stop;
+  // The thesis disabled the torque limits in its simulation (ch. 8: running loads exceed them); so does the
+  // default here, and sim.json reports the peaks against the URDF limits. --torque-limits enforces them.
+  o.controller.torque_limit_scale = a.torque_limits ? 1.0 : std::numeric_limits<double>::infinity();
   SimulationResult r;
   try {
     r = simulate(robot, plan, scenario, o);
@@ -85,6 +90,8 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--robot", args->robot, "URDF of the robot (default: the shipped toro.urdf)");
   sub->add_option("--stop", args->stop, "Stop at this plan time (s) instead of the plan end + 0.5 s");
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
+  sub->add_flag("--torque-limits", args->torque_limits,
+                "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};
 }
 

@@ -17,9 +17,10 @@ struct ContactParameters {
   double static_friction = 1.0;    ///< μ_s (rubber sole on floor); the controller plans with μ = 0.5
   double dynamic_friction = 0.8;   ///< μ_d
   double viscous_friction = 0.0;   ///< μ_v (s/m)
-  /// Stribeck transition velocity (m/s): below it friction grows linearly with the slip speed. Smaller values
-  /// stiffen the ODE; 0.01 m/s bounds the slip speed at the planned ≤ 0.3 force ratio to ≈ 3 mm/s.
-  double transition_velocity = 0.01;
+  /// Stribeck transition velocity (m/s): below it friction grows linearly with the slip speed, so a stance foot
+  /// creeps at ≈ v_t · (|f_t|/f_n)/μ_s. Smaller values stiffen the ODE: 0.01 m/s ran at a third of the speed of
+  /// 0.1 m/s; 0.05 m/s halves the lateral tracking error of 0.1 m/s on thesis.yaml (measured, docs/simulation.md).
+  double transition_velocity = 0.05;
   double sphere_radius = 0.01;     ///< corner spheres (m)
 };
 

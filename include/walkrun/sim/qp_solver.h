@@ -72,12 +72,12 @@ class BoxQpSolver {
   /// @param lower  n, entries in [−∞, +∞), lower ≤ upper
   /// @param upper  n, entries in (−∞, +∞]
   /// @return the result, stored in the solver: valid until the next solve() (copy it to keep it)
-  /// @throws std::invalid_argument ("expected …, got …") for sizes other than n, a non-finite entry of H or g, a NaN
-  ///         bound, lower_i > upper_i, lower_i = +∞ or upper_i = −∞, or an H whose free block fails its Cholesky
-  ///         factorisation (not positive definite). Positive definiteness is checked on the blocks H_FF the method
-  ///         factors (all of H but the variables with l_i = u_i on a cold start, H_FF of the working set's free
-  ///         variables on a warm one). The input checks throw before anything changes; after the throw for a
-  ///         Cholesky failure the warm start is forgotten, as by reset().
+  /// @throws std::invalid_argument ("expected …, got …") for sizes other than n, a non-finite entry of g or of H's
+  ///         lower triangle, a NaN bound, lower_i > upper_i, lower_i = +∞ or upper_i = −∞, or an H whose free block
+  ///         fails its Cholesky factorisation (not positive definite). Positive definiteness is checked on the blocks
+  ///         H_FF the method factors (all of H but the variables with l_i = u_i on a cold start, H_FF of the working
+  ///         set's free variables on a warm one). The input checks throw before anything changes; after the throw
+  ///         for a Cholesky failure the warm start is forgotten, as by reset().
   const BoxQpResult& solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
                            const Eigen::VectorXd& upper);
 
@@ -128,8 +128,9 @@ class BoxQpSolver {
 ///     complementary;
 ///   - at least h·v for x_i outside [l_i, u_i] by v (bound violation).
 /// Dimensionless; the 1 in the denominator keeps it defined for x = 0, g = 0 (it then measures absolutely).
-/// @param H n×n with ‖H‖∞ > 0; g, lower, upper, x: n; x finite
-/// @throws std::invalid_argument ("expected …, got …") for mismatched sizes, non-finite H, g or x, or H = 0
+/// @param H n×n with ‖H‖∞ > 0 (lower triangle read); g, lower, upper, x: n; x finite
+/// @throws std::invalid_argument ("expected …, got …") for mismatched sizes, a non-finite entry of g, x or H's lower
+///         triangle, or a zero lower triangle
 [[nodiscard]] double box_qp_kkt_residual(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                          const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                          const Eigen::VectorXd& x);

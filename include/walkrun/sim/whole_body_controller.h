@@ -42,18 +42,20 @@ struct WholeBodyControllerOptions {
   double angular_momentum_gain = 5.0;   ///< L̇_des = −k_L L (1/s), (7.13)
   double friction = 0.5;                ///< μ of the pyramid (the simulated contact has μ = 1)
   double max_point_force = 3000.0;      ///< upper bound of each ρ_k (N)
-  double foot_kp = 900.0, foot_kd = 60.0;      ///< swing foot PD (1/s², 1/s), (7.20)
+  double foot_kp = 4900.0, foot_kd = 140.0;    ///< swing foot PD (1/s², 1/s), (7.20): critically damped, 70 rad/s
   double stance_kd = 20.0;              ///< stance foot: ν̇_des = −k_d ν (1/s), damps residual sliding
   double torso_kp = 200.0, torso_kd = 30.0;    ///< torso orientation PD
   double posture_kp = 100.0, posture_kd = 20.0;  ///< joint posture PD
-  double weight_momentum_linear = 10.0;   ///< on (Σf)/m − F_des/m
-  double weight_momentum_angular = 1.0;   ///< on (Σ r × f)/m + k_L L/m
-  double weight_stance_foot = 100.0;
-  double weight_swing_foot = 10.0;
+  double weight_momentum_linear = 3000.0; ///< on (Σf)/m − F_des/m: the primary task (DCM tracking)
+  double weight_momentum_angular = 10.0;  ///< on (Σ r × f)/m + k_L L/m
+  double weight_stance_foot = 100.0;   ///< stance foot ν̇ = −k_d ν (soft: the compliant contact is not rigid)
+  double weight_swing_foot = 1000.0;  ///< a lagging swing foot lands late and costs the next stance its force
   double weight_torso = 5.0;
   double weight_posture = 0.05;
   double weight_torque = 1e-7;          ///< regularisation of τ (per (N m)²)
   double weight_contact = 1e-8;         ///< regularisation of ρ (per N²)
+  /// Bounds |τ| ≤ scale · τ_max from the URDF; the thesis disabled the limits for running (ch. 8): use infinity.
+  double torque_limit_scale = 1.0;
   BoxQpOptions qp;
 };
 
