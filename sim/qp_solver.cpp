@@ -65,6 +65,9 @@ std::string shape(Eigen::Index rows, Eigen::Index cols) {
   return std::to_string(rows) + "×" + std::to_string(cols);
 }
 
+// Entry (i, j) of the symmetric matrix with H's lower triangle.
+inline double lower_entry(const Eigen::MatrixXd& H, int i, int j) { return i >= j ? H(i, j) : H(j, i); }
+
 [[noreturn]] void invalid(const std::string& what) { throw std::invalid_argument("BoxQp: " + what); }
 
 std::string number(double v) {
@@ -93,29 +96,29 @@ void check_problem(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eig
   }
 }
 
-// S = the symmetric matrix with H's lower triangle, in full (so that S·x is a plain matrix-vector product, about
-// twice as fast as Eigen's symmetric one at this size). Returns ‖S‖∞ = ‖S‖₁ (the largest absolute column sum), or
-// NaN if the lower triangle has a NaN or infinite entry (whose column sum is then not finite).
-double symmetric_copy(const Eigen::MatrixXd& H, Eigen::MatrixXd& S) {
+// ‖H‖∞ of the symmetric matrix with H's lower triangle (= its ‖·‖₁, the largest absolute column sum), with `sums`
+// (size n) as workspace; NaN if the lower triangle has a NaN or infinite entry (whose column sum is then not finite).
+double symmetric_inf_norm(const Eigen::MatrixXd& H, Eigen::VectorXd& sums) {
   const Eigen::Index n = H.rows();
+  sums.setZero();
   for (Eigen::Index j = 0; j < n; ++j) {
-    const auto below = H.col(j).tail(n - j - 1);
-    S(j, j) = H(j, j);
-    S.col(j).tail(n - j - 1) = below;
-    S.row(j).tail(n - j - 1) = below.transpose();
+    // Column j below the diagonal is also row j right of the diagonal of the symmetric matrix.
+    const auto below = H.col(j).tail(n - j - 1).cwiseAbs();
+    sums(j) += std::abs(H(j, j)) + below.sum();
+    sums.tail(n - j - 1) += below;
   }
   double norm = 0.0;
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double sum = S.col(j).cwiseAbs().sum();
-    if (!std::isfinite(sum)) return std::numeric_limits<double>::quiet_NaN();
-    norm = std::max(norm, sum);
+    if (!std::isfinite(sums(j))) return std::numeric_limits<double>::quiet_NaN();
+    norm = std::max(norm, sums(j));
   }
   return norm;
 }
 
-// r = S x + g, the one way both solve() and box_qp_kkt_residual() form the gradient.
-void gradient(const Eigen::MatrixXd& S, const Eigen::VectorXd& g, const Eigen::VectorXd& x, Eigen::VectorXd& r) {
-  r.noalias() = S * x;
+// r = H x + g with H's lower triangle (Eigen's symmetric product: at n = 57 within 20% of a plain one, and no copy
+// of H is needed), the one way both solve() and box_qp_kkt_residual() form the gradient.
+void gradient(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+  r.noalias() = H.selfadjointView<Eigen::Lower>() * x;
   r += g;
 }
 
@@ -151,12 +154,12 @@ double box_qp_kkt_residual(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, c
             std::to_string(x.size()));
   if (!g.allFinite() || !x.allFinite()) invalid("expected finite g and x, got a NaN or infinite entry");
   if (n == 0) return 0.0;
-  Eigen::MatrixXd S(n, n);
-  const double h = symmetric_copy(H, S);
+  Eigen::VectorXd sums(n);
+  const double h = symmetric_inf_norm(H, sums);
   if (std::isnan(h)) invalid("expected a finite lower triangle of H, got a NaN or infinite entry");
   if (!(h > 0.0)) invalid("expected H with a nonzero entry in its lower triangle, got none");
   Eigen::VectorXd r(n);  // as solve() forms it, so that BoxQpResult::kkt_residual is this function's value exactly
-  gradient(S, g, x, r);
+  gradient(H, g, x, r);
   return scaled_residual(r, x, lower, upper, h, g.lpNorm<Eigen::Infinity>());
 }
 
@@ -167,7 +170,7 @@ BoxQpSolver::BoxQpSolver(int n, BoxQpOptions options) : n_(n), options_(options)
   if (!(options.optimality_tolerance >= 0.0) || !std::isfinite(options.optimality_tolerance))
     invalid("expected a finite optimality_tolerance ≥ 0, got " + number(options.optimality_tolerance));
   L_.setZero(n, n);
-  H_.setZero(n, n);
+  sums_.setZero(n);
   x_.setZero(n);
   r_.setZero(n);
   p_.setZero(n);
@@ -189,12 +192,10 @@ void BoxQpSolver::reset() {
 // for j = 0, 1, …:  L_jj = √(H_jj − Σ_{c<j} L_jc²),  L_{j+1:,j} = (H_{j+1:,j} − L_{j+1:,0:j} L_{j,0:j}ᵀ) / L_jj.
 // At k ≈ 40–57 this is 2–2.5× faster than Eigen's blocked LLT (whose panel packing does not pay off yet), and it
 // neither allocates nor reads above the diagonal.
-void BoxQpSolver::factor_free_block() {
+void BoxQpSolver::factor_free_block(const Eigen::MatrixXd& H) {
   const int k = k_;
-  for (int b = 0; b < k; ++b) {
-    const double* column = H_.col(free_[b]).data();
-    for (int a = b; a < k; ++a) L_(a, b) = column[free_[a]];
-  }
+  for (int b = 0; b < k; ++b)
+    for (int a = b; a < k; ++a) L_(a, b) = lower_entry(H, free_[a], free_[b]);
   for (int j = 0; j < k; ++j) {
     const int below = k - j - 1;
     const auto row = L_.row(j).head(j);
@@ -215,12 +216,11 @@ void BoxQpSolver::factor_free_block() {
 }
 
 // Moves variable i from the working set to F: appends row/column i to the factor (L ℓ = h, δ² = η − ℓᵀℓ).
-void BoxQpSolver::free_variable(int i) {
+void BoxQpSolver::free_variable(const Eigen::MatrixXd& H, int i) {
   const int k = k_;
-  const double* column = H_.col(i).data();
-  for (int a = 0; a < k; ++a) w_(a) = column[free_[a]];
+  for (int a = 0; a < k; ++a) w_(a) = lower_entry(H, free_[a], i);
   L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(w_.head(k));
-  const double eta = H_(i, i);
+  const double eta = H(i, i);
   const double delta2 = eta - w_.head(k).squaredNorm();
   free_[k] = i;
   position_[i] = k;
@@ -230,7 +230,7 @@ void BoxQpSolver::free_variable(int i) {
     L_.row(k).head(k) = w_.head(k).transpose();
     L_(k, k) = std::sqrt(delta2);
   } else {
-    factor_free_block();  // cancellation (or an indefinite H): refactor, which throws if H_FF is not PD
+    factor_free_block(H);  // cancellation (or an indefinite H): refactor, which throws if H_FF is not PD
   }
 }
 
@@ -276,7 +276,7 @@ void BoxQpSolver::fix_variable(int q) {
 const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                       const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   check_problem(H, g, lower, upper, n_);
-  const double h_norm = symmetric_copy(H, H_);
+  const double h_norm = symmetric_inf_norm(H, sums_);
   if (std::isnan(h_norm)) invalid("expected a finite lower triangle of H, got a NaN or infinite entry");
   const double g_norm = g.lpNorm<Eigen::Infinity>();
 
@@ -299,8 +299,8 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
         position_[i] = k_++;
       }
     }
-    factor_free_block();
-    gradient(H_, g, x_, r_);
+    factor_free_block(H);
+    gradient(H, g, x_, r_);
     const int k = k_;
     for (int a = 0; a < k; ++a) p_(a) = -r_(free_[a]);
     L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(p_.head(k));
@@ -336,7 +336,7 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
     }
   }
   // (If the clipping held nothing, free_ is the cold start's, in the same order, and so is its factor.)
-  if (k_ != cold_free) factor_free_block();
+  if (k_ != cold_free) factor_free_block(H);
 
   BoxQpResult& res = result_;
   res.status = BoxQpStatus::iteration_limit;
@@ -345,7 +345,7 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
   bool gradient_current = false;
   while (iteration < options_.max_iterations) {
     ++iteration;
-    if (!gradient_current) gradient(H_, g, x_, r_);
+    if (!gradient_current) gradient(H, g, x_, r_);
     // (1): H_FF p = −r_F by the two triangular solves L y = −r_F, Lᵀ p = y.
     const int k = k_;
     for (int a = 0; a < k; ++a) p_(a) = -r_(free_[a]);
@@ -387,7 +387,7 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
     }
 
     // Full step: x is the subspace minimiser. Multipliers λ_i = r_i (lower), μ_i = −r_i (upper) at the new x.
-    gradient(H_, g, x_, r_);
+    gradient(H, g, x_, r_);
     gradient_current = true;
     const double scale = 1.0 + h_norm * x_.lpNorm<Eigen::Infinity>() + g_norm;
     double worst = options_.optimality_tolerance * scale;
@@ -401,11 +401,11 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
       res.status = BoxQpStatus::optimal;
       break;
     }
-    free_variable(leaving);
+    free_variable(H, leaving);
     last_freed = leaving;
   }
 
-  if (!gradient_current) gradient(H_, g, x_, r_);
+  if (!gradient_current) gradient(H, g, x_, r_);
   warm_ = true;
   res.x = x_;
   res.iterations = iteration;

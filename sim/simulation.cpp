@@ -206,6 +206,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
       ++recorded;
     }
     ++tick;
+    if (tp < -1e-12) result.settle_com.push_back(s.com);
     if (tp >= -1e-12) {
       SimulationTick row;
       row.t = tp;

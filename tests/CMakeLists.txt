@@ -31,6 +31,7 @@ walkrun_add_test(verify LIBS walkrun::verify)
 walkrun_add_test(robot_model LIBS walkrun::sim)
 walkrun_add_test(qp_solver LIBS walkrun::sim walkrun::verify)
 walkrun_add_test(render LIBS walkrun::sim PNG::PNG)
+walkrun_add_test(simulation LIBS walkrun::sim walkrun::verify walkrun::io)
 walkrun_add_test(report LIBS walkrun::reports PNG::PNG)
 walkrun_add_test(dcm_tracking LIBS walkrun::core walkrun::io)
 walkrun_add_test(scenario_yaml LIBS walkrun::io)
@@ -57,6 +58,10 @@ if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
             $<TARGET_FILE:walkrun> verify --sweep 40 --seed 1000 --out ${PROJECT_BINARY_DIR}/verify-out/sweep-mpi)
   set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(40/40 passed.*2 processes\\)")
 endif()
+
+# walkrun simulate through the CLI: the walk with the URDF torque limits enforced (exit 0 = did not fall).
+add_test(NAME simulate_walk COMMAND walkrun simulate ${PROJECT_SOURCE_DIR}/scenarios/walk.yaml --torque-limits
+                                    --out ${PROJECT_BINARY_DIR}/sim-out/walk)
 
 # An installed walkrun is found with find_package(walkrun) and links.
 add_test(NAME install_consumer

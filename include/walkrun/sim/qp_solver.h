@@ -92,18 +92,18 @@ class BoxQpSolver {
  private:
   enum class Bound : signed char { free, lower, upper, fixed };  // fixed: lower_i = upper_i
 
-  void factor_free_block();
-  void free_variable(int i);
+  void factor_free_block(const Eigen::MatrixXd& H);
+  void free_variable(const Eigen::MatrixXd& H, int i);
   void fix_variable(int position);
 
   int n_;
   BoxQpOptions options_;
-  Eigen::MatrixXd H_;    // n×n: H made symmetric from its lower triangle
   Eigen::MatrixXd L_;    // n×n; its leading k×k lower triangle is the Cholesky factor of H_FF in free_ order
   Eigen::VectorXd x_;    // n: iterate; between solves the previous solution
   Eigen::VectorXd r_;    // n: gradient Hx + g
   Eigen::VectorXd p_;    // n: step on the free variables (free_ order)
   Eigen::VectorXd w_;    // n: work vector of the factor updates
+  Eigen::VectorXd sums_; // n: work vector of ‖H‖∞ (absolute column sums)
   std::vector<int> free_;       // n: free variables in factor order (first k_ entries used)
   std::vector<int> position_;   // n: position of each variable in free_, −1 when held on a bound
   std::vector<Bound> state_;    // n: working set; between solves the previous solve's

@@ -73,6 +73,7 @@ struct SimulationResult {
   int qp_failures = 0;
   std::vector<RecordedQp> qps;
   double standing_com_height = 0.0;  ///< initial CoM height above the soles (m)
+  std::vector<Eigen::Vector3d> settle_com;  ///< CoM at each tick while settling (plan time < 0) (m)
   [[nodiscard]] double realtime_factor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0.0; }
 };
 

@@ -1,0 +1,144 @@
+// The whole-body simulation (thesis ch. 7–8): contact wrench map, standing, walking with the torque limits,
+// the thesis walk–run–walk scenario against the thesis' tracking errors, QPs recorded from the simulation against
+// Ipopt, and what happens when the robot cannot follow.
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "walkrun/core/planner.h"
+#include "walkrun/io/scenario_yaml.h"
+#include "walkrun/sim/qp_solver.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/sim_output.h"
+#include "walkrun/sim/simulation.h"
+#include "walkrun/sim/whole_body_controller.h"
+#include "walkrun/verify/ipopt_qp.h"
+
+using namespace walkrun;
+
+namespace {
+
+Scenario scenario(const std::string& name) { return load_scenario(std::string(WALKRUN_SCENARIO_DIR) + "/" + name); }
+
+// Thesis ch. 8 RMS tracking errors (mm, x/y/z): the targets of issue 8.
+const Eigen::Vector3d kThesisDcm(6.3, 2.9, 12.1), kThesisCom(4.8, 2.1, 10.0), kThesisVrp(12.6, 5.8, 24.1);
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(contact_wrench_map_hand_computed) {
+  // A sole rotated 90° about z at p_f = (1, 2, 0): corner (a, c, 0) of the sole frame is at p_f + (−c, a, 0) in
+  // the world. Generator 0 of point 0 with μ = 0.75: n = (0.75, 0, 1)/1.25 = (0.6, 0, 0.8). Its moment about p_f is
+  // r × n with r = (−0.05, 0.11, 0): (0.11·0.8 − 0, 0 − (−0.05)·0.8, −0.05·0 − 0.11·0.6) = (0.088, 0.04, −0.066).
+  Eigen::Isometry3d foot = Eigen::Isometry3d::Identity();
+  foot.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  foot.translation() = Eigen::Vector3d(1, 2, 0);
+  const auto corners = sole_corners(0.22, 0.10);
+  const Eigen::Matrix<double, 6, 16> A = contact_wrench_map(foot, corners, 0.75);
+  const Eigen::Vector3d moment = A.block<3, 1>(0, 0), force = A.block<3, 1>(3, 0);
+  // Rounding: a handful of products of O(1) numbers.
+  BOOST_TEST((force - Eigen::Vector3d(0.6, 0, 0.8)).norm() < 1e-15);
+  BOOST_TEST((moment - Eigen::Vector3d(0.088, 0.04, -0.066)).norm() < 1e-15);
+  // Equal weights on all 16 generators give a pure normal force through the sole centre (symmetry).
+  const Vector6d w = A * Eigen::Matrix<double, 16, 1>::Ones();
+  BOOST_TEST(w.head<3>().norm() < 1e-14);
+  BOOST_TEST(std::abs(w(5) - 16 * 0.8) < 1e-13);
+  BOOST_TEST(w.segment<2>(3).norm() < 1e-14);
+}
+
+BOOST_AUTO_TEST_CASE(standing_three_seconds_drifts_less_than_a_millimetre) {
+  const Scenario s = scenario("walk.yaml");
+  const Plan plan = make_plan(s);
+  SimulationOptions o;
+  o.settle = 3.5;  // 0.5 s to load the contacts (sphere compression ≈ 0.5 mm), then 3 s of standing measured
+  o.stop_time = 0.0;
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  BOOST_TEST(!r.fell);
+  BOOST_REQUIRE(r.settle_com.size() > 3000);
+  const Eigen::Vector3d c0 = r.settle_com[500];  // t = 0.5 s at 1 kHz
+  double drift = 0.0;
+  for (std::size_t i = 500; i < r.settle_com.size(); ++i) drift = std::max(drift, (r.settle_com[i] - c0).norm());
+  BOOST_TEST_MESSAGE("standing CoM drift over 3 s: " << drift * 1e3 << " mm");
+  BOOST_TEST(drift < 1e-3);  // issue 8's bound
+}
+
+BOOST_AUTO_TEST_CASE(walk_with_torque_limits_tracks_and_records_qps_that_match_ipopt) {
+  const Scenario s = scenario("walk.yaml");
+  const Plan plan = make_plan(s);
+  SimulationOptions o;
+  o.controller.torque_limit_scale = 1.0;  // the URDF limits enforced
+  o.record_qp_every = 250;
+  o.record_qp_limit = 24;
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  BOOST_TEST(!r.fell, r.fall_reason);
+  BOOST_TEST(r.qp_failures == 0);
+  const SimulationSummary sum = summarize(r);
+  BOOST_TEST_MESSAGE("walk RMS DCM " << sum.rms_dcm_mm.transpose() << " CoM " << sum.rms_com_mm.transpose()
+                                     << " VRP " << sum.rms_vrp_mm.transpose() << " mm");
+  // Walking alone must do at least as well as the thesis did over its whole walk–run–walk scenario.
+  for (int i = 0; i < 3; ++i) {
+    BOOST_TEST(sum.rms_dcm_mm(i) <= kThesisDcm(i));
+    BOOST_TEST(sum.rms_com_mm(i) <= kThesisCom(i));
+    BOOST_TEST(sum.rms_vrp_mm(i) <= kThesisVrp(i));
+  }
+  for (std::size_t j = 0; j < r.joint_names.size(); ++j) BOOST_TEST(sum.peak_torque[j] <= r.torque_limits[j] + 1e-9);
+  // The QPs of the simulation: the production solver is exact to its optimality conditions and agrees with Ipopt.
+  BOOST_REQUIRE(r.qps.size() >= 20);
+  for (const RecordedQp& q : r.qps) {
+    BoxQpSolver solver(static_cast<int>(q.gradient.size()));
+    const BoxQpResult mine = solver.solve(q.hessian, q.gradient, q.lower, q.upper);
+    BOOST_TEST((mine.status == BoxQpStatus::optimal));
+    BOOST_TEST(box_qp_kkt_residual(q.hessian, q.gradient, q.lower, q.upper, mine.x) <= 1e-10);  // issue 8's bound
+    const auto ref = solve_box_qp_ipopt(q.hessian, q.gradient, q.lower, q.upper, 1e-12);
+    const double f = 0.5 * mine.x.dot(q.hessian * mine.x) + q.gradient.dot(mine.x);
+    // Issue 8's bound: objectives within 1e-9 relative (Ipopt at tol 1e-12 on a problem with cond(H) ≤ 1e10).
+    BOOST_TEST(std::abs(f - ref.objective) <= 1e-9 * std::max(1.0, std::abs(ref.objective)));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(thesis_scenario_from_standing_to_standing_within_the_thesis_errors) {
+  const Scenario s = scenario("thesis.yaml");
+  const Plan plan = make_plan(s);
+  SimulationOptions o;  // torque limits off as in the thesis (ch. 8)
+  o.controller.torque_limit_scale = std::numeric_limits<double>::infinity();
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  BOOST_TEST(!r.fell, r.fall_reason);
+  BOOST_TEST(r.ticks.back().t >= plan.duration());
+  const SimulationSummary sum = summarize(r);
+  BOOST_TEST_MESSAGE("thesis RMS DCM " << sum.rms_dcm_mm.transpose() << " CoM " << sum.rms_com_mm.transpose()
+                                       << " VRP " << sum.rms_vrp_mm.transpose() << " mm");
+  for (int i = 0; i < 3; ++i) {
+    BOOST_TEST(sum.rms_dcm_mm(i) <= kThesisDcm(i));
+    BOOST_TEST(sum.rms_com_mm(i) <= kThesisCom(i));
+    BOOST_TEST(sum.rms_vrp_mm(i) <= kThesisVrp(i));
+  }
+  // The CSV has the issue's exact header and one row per tick.
+  std::ostringstream csv;
+  write_simulation_csv(csv, r);
+  const std::string text = csv.str();
+  BOOST_TEST(text.rfind("t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,"
+                        "ref_dcm_z,sim_dcm_x,sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,"
+                        "des_vrp_z,lfoot_fx,lfoot_fy,lfoot_fz,rfoot_fx,rfoot_fy,rfoot_fz,tau_",
+                        0) == 0);
+  for (const std::string& j : r.joint_names) BOOST_TEST(text.substr(0, text.find('\n')).find(",tau_" + j) != std::string::npos);
+  BOOST_TEST(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) == r.ticks.size() + 1);
+}
+
+BOOST_AUTO_TEST_CASE(a_plan_the_robot_cannot_follow_is_a_fall_not_a_crash) {
+  const Scenario s = scenario("walk.yaml");
+  const Plan plan = make_plan(s);
+  SimulationOptions o;
+  o.controller.torque_limit_scale = 0.05;  // 5 % of the URDF limits: the knees cannot carry the body
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  BOOST_TEST(r.fell);
+  BOOST_TEST(!r.fall_reason.empty());
+  BOOST_TEST(r.fell_at < plan.duration());
+}
+
+BOOST_AUTO_TEST_CASE(bad_options_are_rejected) {
+  const Scenario s = scenario("walk.yaml");
+  const Plan plan = make_plan(s);
+  SimulationOptions o;
+  o.control_period = 0.0;
+  BOOST_CHECK_THROW((void)simulate(load_robot_model(toro_urdf_path()), plan, s, o), std::invalid_argument);
+}
