@@ -166,25 +166,30 @@ BOOST_AUTO_TEST_CASE(random_instances_meet_kkt_and_agree_with_ipopt) {
       const double dx_star = max_abs_difference(r.x, p.x_star) / (1.0 + p.x_star.lpNorm<Eigen::Infinity>());
       BOOST_TEST_MESSAGE("κ " << kappa << " seed " << seed << ": active " << p.active << ", iterations "
                               << r.iterations << ", kkt " << kkt << " (Ipopt " << kkt_ref << ", " << ref.status
-                              << " in " << ref.iterations << "), Δf/|f| " << std::abs(f - f_ref) / std::abs(f_ref)
+                              << " in " << ref.iterations << "), f " << f << ", f − f_Ipopt " << f - f_ref
                               << ", Δx(Ipopt) " << dx_ref << ", Δx(x*) " << dx_star);
       BOOST_TEST(r.status == BoxQpStatus::optimal);
-      // (a) The production bar: a backward-stable solve leaves r_F ~ 10ε‖H‖‖x‖, i.e. ~1e-15 scaled; 1e-10 is the
-      // controller's acceptance threshold, five orders above that and far below any physically relevant error.
+      // (a) The production bar: a backward-stable solve leaves r_F ≲ nε‖H‖‖x‖, i.e. ≲ 1e-14 scaled (observed
+      // ~1e-17); 1e-10 is the acceptance threshold, four orders above that and far below any physical error.
       BOOST_TEST(kkt <= 1e-10);
       BOOST_TEST(r.kkt_residual == kkt);  // the reported residual is the public definition, bit for bit
       // A primal active-set method keeps the bounds exactly (no tolerance).
       BOOST_TEST(within_bounds(r.x, p.lower, p.upper));
-      // Strict complementarity is planted (|ν_i| ≥ 0.01 vs multiplier noise ≲ κε‖H‖‖x‖ ≤ 1e-7), so the active set
+      // Strict complementarity is planted (|ν_i| ≥ 0.01 vs multiplier noise ≲ κε‖H‖‖x‖ ≲ 1e-6), so the active set
       // is identified exactly.
       BOOST_TEST(r.active_bounds == p.active);
-      // (b) Ipopt at tol 1e-12 reaches the objective to ~n·μ_final ≈ 1e-11 absolute; |f| is O(0.1–10) here, so
-      // 1e-9 relative leaves a margin of 10–100 for its interior-point offset from the bounds.
+      // (b) Ipopt at tol 1e-12 stops ~μ/ν inside each active bound, which costs f ≈ μ per active bound (observed
+      // f_Ipopt − f ≈ 5e-13 per active bound, ≤ 1e-11 in all); |f| is 2–22 here, so 1e-9 relative (the brief's bar)
+      // holds with a margin of ≥ 1e3, while a wrong working set costs far more (holding a variable whose multiplier
+      // is −ν < 0 costs ≥ ν²/(2H_ii), a one-coordinate Newton step).
       BOOST_TEST(ref.success);
       BOOST_TEST(std::abs(f - f_ref) <= 1e-9 * std::max(1.0, std::abs(f_ref)));
-      // The production solution is the exact minimiser of the feasible set Ipopt also stays in: not worse than
-      // Ipopt's beyond the rounding of evaluating f (~ε·n·‖H‖‖x‖² ≈ 1e-13 here; 1e-12 with margin).
-      BOOST_TEST(f <= f_ref + 1e-12 * std::max(1.0, std::abs(f_ref)));
+      // The production solution is the exact minimiser over the box Ipopt also stays in: not worse than Ipopt's
+      // beyond the rounding of evaluating f twice, each ≤ γ_n φ with γ_n ≈ nε ≤ 64ε and
+      // φ = ½|x|ᵀ|H||x| + |g|ᵀ|x| (the standard bound for a sum of products).
+      const Eigen::VectorXd ax = r.x.cwiseAbs();
+      const double phi = 0.5 * ax.dot(p.H.cwiseAbs() * ax) + p.g.cwiseAbs().dot(ax);
+      BOOST_TEST(f <= f_ref + 2.0 * 64.0 * std::numeric_limits<double>::epsilon() * phi);
       if (kappa <= 1e4) {
         // x itself, in the well-conditioned cases: Ipopt's x is off by ≲ κ·(its final dual infeasibility and
         // complementarity, ~1e-12 here; observed Δx ≈ κ·3e-12), so κ·1e-10 relative to (1 + ‖x‖∞) with a margin of
@@ -236,8 +241,8 @@ BOOST_AUTO_TEST_CASE(warm_start_follows_a_smooth_active_set_change) {
       int released = -1, added = -1;
       for (int i = 0; i < kN; ++i) {
         if (released < 0 && d.side[i] != 0) released = i;
-        if (d.side[i] == 0 && !d.low_inf[i] && (added < 0 || d.gap_low(i) / d.scale(i) < d.gap_low(added) / d.scale(added)))
-          added = i;
+        const bool nearer = added < 0 || d.gap_low(i) / d.scale(i) < d.gap_low(added) / d.scale(added);
+        if (d.side[i] == 0 && !d.low_inf[i] && nearer) added = i;
       }
       const double step = 1e-3 * d.scale(released);
       d.x_star(released) += d.side[released] * step;

@@ -15,6 +15,7 @@
 #include "walkrun/sim/robot_model.h"
 #include "walkrun/sim/sim_output.h"
 #include "walkrun/sim/simulation.h"
+#include "walkrun/sim/snapshots.h"
 
 namespace walkrun::cli {
 
@@ -24,6 +25,7 @@ struct Args {
   std::string scenario, out, robot;
   bool report = false;
   bool torque_limits = false;
+  bool render = true;
   double stop = -1.0;
 };
 
@@ -64,7 +66,15 @@ int run(const Args& a) {
   const SimulationSummary s = summarize(r);
   make_output_dir(a.out);
   const std::filesystem::path dir(a.out);
-  const nlohmann::json j = simulation_json(r, s, a.scenario, robot_file, {}, "");
+  SnapshotFiles shots;
+  if (a.render) {
+    try {
+      shots = write_snapshots(r, robot, plan, dir);
+    } catch (const std::exception& e) {  // rendering is an extra: say so, keep the numbers
+      std::cerr << "walkrun simulate: no snapshots (" << e.what() << ")\n";
+    }
+  }
+  const nlohmann::json j = simulation_json(r, s, a.scenario, robot_file, shots.strips, shots.animation);
   write_files_atomically({{dir / "sim.csv", [&](std::ostream& os) { write_simulation_csv(os, r); }},
                           {dir / "sim.json", [&](std::ostream& os) { os << j.dump(2) << '\n'; }}});
   std::cout << fmt::format(
@@ -90,6 +100,7 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--robot", args->robot, "URDF of the robot (default: the shipped toro.urdf)");
   sub->add_option("--stop", args->stop, "Stop at this plan time (s) instead of the plan end + 0.5 s");
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
+  sub->add_flag("!--no-render", args->render, "Skip the OSMesa snapshots and the animation");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

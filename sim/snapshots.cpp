@@ -1,0 +1,141 @@
+// Snapshots and animation of a simulation run (snapshots.h).
+#include "walkrun/sim/snapshots.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace walkrun {
+
+namespace {
+
+/// Plan time of the first walk→run (or last run→walk) gait change; NaN when there is none.
+double gait_change(const Plan& plan, bool walk_to_run) {
+  double t = std::nan("");
+  const auto& ph = plan.phases();
+  for (std::size_t i = 1; i < ph.size(); ++i) {
+    const bool w2r = ph[i - 1].gait == Gait::walk && ph[i].gait == Gait::run;
+    const bool r2w = ph[i - 1].gait == Gait::run && ph[i].gait == Gait::walk;
+    if (walk_to_run && w2r) return ph[i].t0;
+    if (!walk_to_run && r2w) t = ph[i].t0;
+  }
+  return t;
+}
+
+const PoseFrame* frame_at(const SimulationResult& r, double t) {
+  const PoseFrame* best = nullptr;
+  for (const PoseFrame& f : r.frames)
+    if (!best || std::abs(f.t - t) < std::abs(best->t - t)) best = &f;
+  return best;
+}
+
+/// The simulated CoM between two plan times.
+std::vector<Eigen::Vector3d> com_path(const SimulationResult& r, double t0, double t1) {
+  std::vector<Eigen::Vector3d> p;
+  for (const SimulationTick& k : r.ticks)
+    if (k.t >= t0 && k.t <= t1 && (p.empty() || (k.sim_com - p.back()).norm() > 0.005)) p.push_back(k.sim_com);
+  return p;
+}
+
+RenderCamera side_camera(const Eigen::Vector3d& look_at) {
+  RenderCamera c;
+  c.target = Eigen::Vector3d(look_at.x(), look_at.y(), 0.75);
+  c.eye = c.target + Eigen::Vector3d(0.0, -3.2, 0.35);  // the robot's left side faces −y: view from its right
+  c.vertical_fov_deg = 38.0;
+  return c;
+}
+
+}  // namespace
+
+std::vector<RenderShape> robot_shapes(const RobotModel& model, const std::vector<Eigen::Isometry3d>& poses) {
+  std::vector<RenderShape> shapes;
+  const Eigen::Vector3f body(0.62f, 0.66f, 0.72f), joint(0.25f, 0.28f, 0.33f), foot(0.15f, 0.35f, 0.65f);
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    const RobotLink& l = model.links[i];
+    // Box of equal mass and central inertia: I_xx = m(b² + c²)/12 … ⇒ a² = 6(I_yy + I_zz − I_xx)/m, etc. (principal
+    // axes from the inertia's eigenvectors).
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(l.inertia);
+    const Eigen::Vector3d I = es.eigenvalues();
+    Eigen::Vector3d d;
+    for (int k = 0; k < 3; ++k)
+      d(k) = std::sqrt(std::max(0.0, 6.0 * (I.sum() - 2.0 * I(k)) / l.mass));
+    if (d.maxCoeff() < 0.02) continue;  // tiny joint housings: the cylinders show them
+    RenderShape s;
+    s.kind = RenderShape::Kind::box;
+    s.pose = poses[i] * Eigen::Translation3d(l.com) * Eigen::Isometry3d(es.eigenvectors());
+    s.size = d.cwiseMax(0.02);
+    s.color = l.name.find("foot") != std::string::npos ? foot : body;
+    shapes.push_back(s);
+  }
+  for (std::size_t j = 0; j < model.joints.size(); ++j) {
+    const Eigen::Vector3d a = poses[&model.link(model.joints[j].parent) - model.links.data()].translation();
+    const Eigen::Vector3d b = poses[j + 1].translation();
+    RenderShape sph;
+    sph.kind = RenderShape::Kind::sphere;
+    sph.pose = Eigen::Isometry3d(Eigen::Translation3d(b));
+    sph.size = Eigen::Vector3d::Constant(0.035);
+    sph.color = joint;
+    shapes.push_back(sph);
+    if ((b - a).norm() < 1e-6) continue;
+    RenderShape c;
+    c.kind = RenderShape::Kind::cylinder;
+    c.pose = Eigen::Translation3d(0.5 * (a + b)) *
+             Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), (b - a).normalized());
+    c.size = Eigen::Vector3d(0.025, 0.025, (b - a).norm());
+    c.color = joint;
+    shapes.push_back(c);
+  }
+  return shapes;
+}
+
+SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model, const Plan& plan,
+                              const std::filesystem::path& dir, const SnapshotOptions& o) {
+  SnapshotFiles out;
+  if (r.frames.empty()) return out;
+  std::filesystem::create_directories(dir / "snapshots");
+  {
+    OffscreenRenderer renderer(o.strip_width, o.strip_height);
+    for (const bool w2r : {true, false}) {
+      const double tc = gait_change(plan, w2r);
+      if (std::isnan(tc)) continue;
+      // Figs. 8.4/8.5: panels every 0.2 s from just before the gait change; the CoM path over the whole strip.
+      const double t0 = std::max(0.0, tc - o.strip_interval);
+      const double t1 = t0 + o.strip_interval * (o.strip_panels - 1);
+      if (r.ticks.empty() || r.ticks.back().t < t0) continue;
+      std::vector<Image> panels;
+      const std::vector<Eigen::Vector3d> path = com_path(r, t0, t1);
+      for (int k = 0; k < o.strip_panels; ++k) {
+        const PoseFrame* f = frame_at(r, t0 + k * o.strip_interval);
+        RenderScene scene;
+        scene.shapes = robot_shapes(model, f->links);
+        scene.polylines = {path};
+        scene.polyline_color = Eigen::Vector3f(0.1f, 0.3f, 0.9f);
+        scene.floor_z = r.floor_z;
+        panels.push_back(renderer.render(scene, side_camera(f->links.front().translation())));
+      }
+      const std::string name = w2r ? "snapshots/walk_to_run.png" : "snapshots/run_to_walk.png";
+      write_png(hstack(panels), dir / name);
+      out.strips.push_back(name);
+    }
+  }
+  std::filesystem::create_directories(dir / "frames");
+  OffscreenRenderer renderer(o.frame_width, o.frame_height);
+  double next = r.frames.front().t;
+  std::vector<Eigen::Vector3d> path;
+  for (const PoseFrame& f : r.frames) {
+    if (f.t < next - 1e-9) continue;
+    next += 1.0 / o.fps;
+    RenderScene scene;
+    scene.shapes = robot_shapes(model, f.links);
+    scene.floor_z = r.floor_z;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", out.frames++);
+    write_png(renderer.render(scene, side_camera(f.links.front().translation())), dir / "frames" / name);
+  }
+  if (out.frames > 0 && encode_mp4((dir / "frames" / "frame_%04d.png").string(), o.fps, dir / "side.mp4"))
+    out.animation = "side.mp4";
+  return out;
+}
+
+}  // namespace walkrun
