@@ -176,7 +176,6 @@ BoxQpSolver::BoxQpSolver(int n, BoxQpOptions options) : n_(n), options_(options)
   p_.setZero(n);
   w_.setZero(n);
   free_.assign(static_cast<std::size_t>(n), 0);
-  position_.assign(static_cast<std::size_t>(n), -1);
   state_.assign(static_cast<std::size_t>(n), Bound::free);
   refused_.assign(static_cast<std::size_t>(n), 0);
   result_.x.setZero(n);
@@ -223,7 +222,6 @@ void BoxQpSolver::free_variable(const Eigen::MatrixXd& H, int i) {
   const double eta = H(i, i);
   const double delta2 = eta - w_.head(k).squaredNorm();
   free_[k] = i;
-  position_[i] = k;
   state_[i] = Bound::free;
   k_ = k + 1;
   if (eta > 0.0 && delta2 > n_ * std::numeric_limits<double>::epsilon() * eta) {
@@ -265,11 +263,7 @@ void BoxQpSolver::fix_variable(int q) {
       rest = cs * rest - sn * column;
     }
   }
-  position_[free_[q]] = -1;
-  for (int a = q; a < k - 1; ++a) {
-    free_[a] = free_[a + 1];
-    position_[free_[a]] = a;
-  }
+  std::copy(free_.begin() + q + 1, free_.begin() + k, free_.begin() + q);
   k_ = k - 1;
 }
 
@@ -292,11 +286,9 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
       state_[i] = Bound::free;
       if (lower(i) == upper(i)) {
         x_(i) = lower(i);
-        position_[i] = -1;
       } else {
         x_(i) = 0.0;
-        free_[k_] = i;
-        position_[i] = k_++;
+        free_[k_++] = i;
       }
     }
     factor_free_block(H);
@@ -328,12 +320,7 @@ const BoxQpResult& BoxQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::Vec
     if (s == Bound::fixed) x_(i) = l;
     state_[i] = s;
     refused_[i] = 0;
-    if (s == Bound::free) {
-      free_[k_] = i;
-      position_[i] = k_++;
-    } else {
-      position_[i] = -1;
-    }
+    if (s == Bound::free) free_[k_++] = i;
   }
   // (If the clipping held nothing, free_ is the cold start's, in the same order, and so is its factor.)
   if (k_ != cold_free) factor_free_block(H);

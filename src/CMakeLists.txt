@@ -21,7 +21,9 @@ target_include_directories(walkrun PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
 target_compile_definitions(walkrun PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
                                            WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")
-target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify walkrun::sim walkrun::reports CLI11::CLI11 fmt::fmt)
+target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify walkrun::sim walkrun::reports
+                                      CLI11::CLI11 fmt::fmt)
+walkrun_sundials_before_simbody(walkrun)
 # Optional: `mpirun -np P walkrun verify --sweep N` shards a sweep over MPI ranks (Open MPI comes with
 # libsundials-dev's dependencies; scripts/install-deps.sh names it too).
 find_package(MPI COMPONENTS CXX QUIET)

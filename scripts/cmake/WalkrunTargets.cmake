@@ -24,6 +24,16 @@ function(walkrun_add_library part)
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
+# For an executable that links both walkrun::verify (SUNDIALS) and walkrun::sim (Simbody): libSimTKmath exports its
+# bundled, older N_Vector functions (N_VNew_Serial, N_VConst, …) under SUNDIALS' names, and the dynamic linker binds
+# each name to the first library in DT_NEEDED order that defines it. So SUNDIALS' libraries go first — as link
+# options, which come before the objects and every library on the link line (without this, walkrun verify failed
+# with "CVodeSetLinearSolver: LS must be non-NULL"; the verify_* CLI tests catch it).
+function(walkrun_sundials_before_simbody target)
+  target_link_options(${target} PRIVATE "LINKER:--no-as-needed"
+    -lsundials_nvecserial -lsundials_cvode)
+endfunction()
+
 # Installs the headers, the export set and walkrunConfig.cmake.
 function(walkrun_install_package)
   include(CMakePackageConfigHelpers)

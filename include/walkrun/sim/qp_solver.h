@@ -105,7 +105,6 @@ class BoxQpSolver {
   Eigen::VectorXd w_;    // n: work vector of the factor updates
   Eigen::VectorXd sums_; // n: work vector of ‖H‖∞ (absolute column sums)
   std::vector<int> free_;       // n: free variables in factor order (first k_ entries used)
-  std::vector<int> position_;   // n: position of each variable in free_, −1 when held on a bound
   std::vector<Bound> state_;    // n: working set; between solves the previous solve's
   std::vector<char> refused_;   // n: variables not to be freed again in this solve (anti-cycling)
   int k_ = 0;                   // number of free variables
