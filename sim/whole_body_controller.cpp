@@ -182,7 +182,7 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
   w.upper.segment(nj + 16, 16).setConstant(std::clamp(ref.right_contact, 0.0, 1.0) * o.max_point_force);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const BoxQpResult sol = w.qp.solve(w.H, w.g, w.lower, w.upper);
+  const BoxQpResult& sol = w.qp.solve(w.H, w.g, w.lower, w.upper);  // a reference: no allocation
   cmd.qp_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   cmd.qp_status = sol.status;
   cmd.qp_iterations = sol.iterations;

@@ -405,8 +405,8 @@ BOOST_AUTO_TEST_CASE(fixed_variables_and_a_box_excluding_the_origin) {
   BOOST_TEST(max_abs_difference(r.x, p.x_star) / (1.0 + p.x_star.lpNorm<Eigen::Infinity>()) <=
              100.0 * 1e4 * std::numeric_limits<double>::epsilon());
 
-  // A box strictly above the origin, x ≥ 1, with the unconstrained minimiser 0.5·1 below it: the cold start clip(0)
-  // holds every variable (an empty free block) and frees them one by one.
+  // A box strictly above the origin, x ≥ 1, with the unconstrained minimiser 0.5·1 below it: the cold start (that
+  // minimiser clipped) holds every variable, an empty free block, and frees them one by one.
   const Eigen::VectorXd one = Eigen::VectorXd::Ones(kN);
   BoxQpSolver above(kN);
   const BoxQpResult a = above.solve(p.H, p.H * (-0.5 * one), one, Eigen::VectorXd::Constant(kN, kInf));

@@ -9,6 +9,11 @@
 #include "walkrun/core/running.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/verify/verify.h"
+#include "walkrun/sim/qp_solver.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/sim_output.h"
+#include "walkrun/sim/simulation.h"
+#include <limits>
 
 namespace {
 
@@ -124,6 +129,51 @@ void sweep_100(benchmark::State& state) {
   state.counters["scenarios/s"] = benchmark::Counter(100.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(sweep_100)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
+/// `walkrun simulate thesis.yaml` without output or renderings (10.3 s simulated: settle, plan, hold; torque limits
+/// off as in the thesis). Counters: real-time factor (target ≥ 2), QP and whole-tick (dynamics + controller)
+/// medians measured inside the run (targets ≤ 20 µs and ≤ 200 µs).
+void simulate_thesis(benchmark::State& state) {
+  const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
+  const walkrun::RobotModel robot = walkrun::load_robot_model(walkrun::toro_urdf_path());
+  walkrun::SimulationOptions o;
+  o.controller.torque_limit_scale = std::numeric_limits<double>::infinity();
+  o.frame_period = 0.0;
+  double rtf = 0, qp = 0, tick = 0;
+  for (auto _ : state) {
+    const walkrun::SimulationResult r = walkrun::simulate(robot, plan, thesis_scenario(), o);
+    const walkrun::SimulationSummary sum = walkrun::summarize(r);
+    rtf = r.realtime_factor();
+    qp = sum.qp_median_us;
+    tick = sum.tick_median_us;
+  }
+  state.counters["realtime_factor"] = rtf;
+  state.counters["qp_median_us"] = qp;
+  state.counters["tick_median_us"] = tick;
+}
+BENCHMARK(simulate_thesis)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
+/// The production QP solver on QPs recorded from a walk simulation (57 variables), cold and warm-started from the
+/// previous tick's QP (state.range(0) = 1: warm). Target median ≤ 20 µs.
+void qp_recorded(benchmark::State& state) {
+  static const std::vector<walkrun::RecordedQp> qps = [] {
+    walkrun::SimulationOptions o;
+    o.record_qp_every = 1;
+    o.record_qp_limit = 400;
+    o.stop_time = 1.0;
+    o.frame_period = 0.0;
+    return walkrun::simulate(walkrun::load_robot_model(walkrun::toro_urdf_path()), walkrun::make_plan(walk_scenario()),
+                             walk_scenario(), o).qps;
+  }();
+  walkrun::BoxQpSolver solver(static_cast<int>(qps.front().gradient.size()));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (state.range(0) == 0) solver.reset();
+    const walkrun::RecordedQp& q = qps[i++ % qps.size()];
+    benchmark::DoNotOptimize(solver.solve(q.hessian, q.gradient, q.lower, q.upper));
+  }
+}
+BENCHMARK(qp_recorded)->DenseRange(0, 1)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
