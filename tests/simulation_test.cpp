@@ -24,6 +24,15 @@ Scenario scenario(const std::string& name) { return load_scenario(std::string(WA
 // Thesis ch. 8 RMS tracking errors (mm, x/y/z): the targets of issue 8.
 const Eigen::Vector3d kThesisDcm(6.3, 2.9, 12.1), kThesisCom(4.8, 2.1, 10.0), kThesisVrp(12.6, 5.8, 24.1);
 
+/// Every RMS error (mm, per axis) at most the thesis' ch. 8 value.
+void check_within_thesis_errors(const SimulationSummary& sum) {
+  for (int i = 0; i < 3; ++i) {
+    BOOST_TEST(sum.rms_dcm_mm(i) <= kThesisDcm(i));
+    BOOST_TEST(sum.rms_com_mm(i) <= kThesisCom(i));
+    BOOST_TEST(sum.rms_vrp_mm(i) <= kThesisVrp(i));
+  }
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(contact_wrench_map_hand_computed) {
@@ -76,11 +85,7 @@ BOOST_AUTO_TEST_CASE(walk_with_torque_limits_tracks_and_records_qps_that_match_i
   BOOST_TEST_MESSAGE("walk RMS DCM " << sum.rms_dcm_mm.transpose() << " CoM " << sum.rms_com_mm.transpose()
                                      << " VRP " << sum.rms_vrp_mm.transpose() << " mm");
   // Walking alone must do at least as well as the thesis did over its whole walk–run–walk scenario.
-  for (int i = 0; i < 3; ++i) {
-    BOOST_TEST(sum.rms_dcm_mm(i) <= kThesisDcm(i));
-    BOOST_TEST(sum.rms_com_mm(i) <= kThesisCom(i));
-    BOOST_TEST(sum.rms_vrp_mm(i) <= kThesisVrp(i));
-  }
+  check_within_thesis_errors(sum);
   for (std::size_t j = 0; j < r.joint_names.size(); ++j) BOOST_TEST(sum.peak_torque[j] <= r.torque_limits[j] + 1e-9);
   // The QPs of the simulation: the production solver is exact to its optimality conditions and agrees with Ipopt.
   BOOST_REQUIRE(r.qps.size() >= 20);
@@ -107,11 +112,7 @@ BOOST_AUTO_TEST_CASE(thesis_scenario_from_standing_to_standing_within_the_thesis
   const SimulationSummary sum = summarize(r);
   BOOST_TEST_MESSAGE("thesis RMS DCM " << sum.rms_dcm_mm.transpose() << " CoM " << sum.rms_com_mm.transpose()
                                        << " VRP " << sum.rms_vrp_mm.transpose() << " mm");
-  for (int i = 0; i < 3; ++i) {
-    BOOST_TEST(sum.rms_dcm_mm(i) <= kThesisDcm(i));
-    BOOST_TEST(sum.rms_com_mm(i) <= kThesisCom(i));
-    BOOST_TEST(sum.rms_vrp_mm(i) <= kThesisVrp(i));
-  }
+  check_within_thesis_errors(sum);
   // The CSV has the issue's exact header and one row per tick.
   std::ostringstream csv;
   write_simulation_csv(csv, r);
