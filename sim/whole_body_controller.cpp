@@ -54,7 +54,8 @@ struct WholeBodyController::Workspace {
   int nj = 0, nv = 0, nu = 0;
   Eigen::LLT<Eigen::MatrixXd> llt;
   Eigen::MatrixXd B, Q, D, H;
-  Eigen::VectorXd d, w, acc_free, g, lower, upper;
+  Eigen::MatrixXd Ds;
+  Eigen::VectorXd d, w, sqrt_w, ds, acc_free, g, lower, upper;
   BoxQpSolver qp;
   Workspace(int joints) : nj(joints), nv(6 + joints), nu(joints + 32), qp(joints + 32) {}
 };
@@ -168,9 +169,14 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
   r += nj;
 
   // (7.21): H = Σ Dᵢᵀ Wᵢ Dᵢ + regularisation, g = −Σ Dᵢᵀ Wᵢ dᵢ.
-  const Eigen::MatrixXd WD = w.w.asDiagonal() * w.D;
-  w.H.noalias() = w.D.transpose() * WD;
-  w.g.noalias() = -(WD.transpose() * w.d);
+  // With D̃ = W^{1/2} D, d̃ = W^{1/2} d: H = D̃ᵀD̃ and g = −D̃ᵀd̃. The solver reads only H's lower triangle, so the
+  // symmetric rank update fills only that half (half the flops of the full product).
+  w.sqrt_w = w.w.cwiseSqrt();
+  w.Ds.noalias() = w.sqrt_w.asDiagonal() * w.D;
+  w.ds = w.sqrt_w.cwiseProduct(w.d);
+  w.H.setZero(w.nu, w.nu);
+  w.H.selfadjointView<Eigen::Lower>().rankUpdate(w.Ds.transpose());
+  w.g.noalias() = -(w.Ds.transpose() * w.ds);
   w.H.diagonal().head(nj).array() += o.weight_torque;
   w.H.diagonal().tail(32).array() += o.weight_contact;
 
@@ -193,6 +199,10 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
   return cmd;
 }
 
-RecordedQp WholeBodyController::last_qp() const { return {ws_->H, ws_->g, ws_->lower, ws_->upper}; }
+RecordedQp WholeBodyController::last_qp() const {
+  RecordedQp q{ws_->H, ws_->g, ws_->lower, ws_->upper};
+  q.hessian.triangularView<Eigen::StrictlyUpper>() = q.hessian.transpose();  // the full symmetric H
+  return q;
+}
 
 }  // namespace walkrun

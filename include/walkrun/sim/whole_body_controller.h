@@ -79,7 +79,7 @@ struct ControllerCommand {
   double qp_seconds = 0.0;   ///< wall time of the QP solve alone (s)
 };
 
-/// One QP as built at one tick, recorded for tests (7.21): min ½ uᵀHu + gᵀu, l ≤ u ≤ u_max.
+/// One QP as built at one tick, recorded for tests (7.21): min ½ uᵀHu + gᵀu, l ≤ u ≤ u_max (H full and symmetric).
 struct RecordedQp {
   Eigen::MatrixXd hessian;
   Eigen::VectorXd gradient, lower, upper;
