@@ -23,6 +23,57 @@ Eigen::Isometry3d iso(const SimTK::Transform& X) {
 
 }  // namespace
 
+/// Sole-corner contact with the tops of the stepping stones (Simbody 3.7 has no sphere–brick contact): the same
+/// Hertz + Hunt–Crossley normal force as the compliant floor contact, F_n = 4/3 (E/2) √R δ^{3/2} (1 + 3/2 c δ̇) for a
+/// corner sphere of radius R pressed δ into a stone top, and regularised Coulomb friction
+/// F_t = −μ(|v_t|) F_n v_t/|v_t| with μ rising linearly to μ_s at the transition velocity v_t and decaying towards μ_d
+/// above it. Only the tops act (the sides are never reached: the swing clears them by the swing height).
+struct StoneContact {
+  const std::vector<GroundBox>* stones = nullptr;
+  ContactParameters p;
+  /// Top height of the stone under (x, y), or NaN.
+  double top_at(double x, double y) const {
+    double z = std::nan("");
+    for (const GroundBox& b : *stones)
+      if (std::abs(x - b.center.x()) <= b.half_extents.x() && std::abs(y - b.center.y()) <= b.half_extents.y()) {
+        const double top = b.center.z() + b.half_extents.z();
+        if (!(z >= top)) z = top;
+      }
+    return z;
+  }
+  /// Force on a corner sphere whose lowest point is at `p_low` moving with `v` (world), zero when not in contact.
+  Eigen::Vector3d force(const Eigen::Vector3d& low, const Eigen::Vector3d& v) const {
+    const double top = top_at(low.x(), low.y());
+    if (std::isnan(top)) return Eigen::Vector3d::Zero();
+    const double depth = top - low.z();
+    if (depth <= 0.0 || depth > 0.05) return Eigen::Vector3d::Zero();  // not touching, or below the stone's top layer
+    const double fn = std::max(0.0, 4.0 / 3.0 * 0.5 * p.stiffness * std::sqrt(p.sphere_radius) * std::pow(depth, 1.5) *
+                                        (1.0 - 1.5 * p.dissipation * v.z()));
+    const Eigen::Vector2d vt = v.head<2>();
+    const double speed = vt.norm();
+    Eigen::Vector3d f(0, 0, fn);
+    if (speed > 1e-12) {
+      const double vr = p.transition_velocity;
+      const double mu = speed <= vr ? p.static_friction * speed / vr
+                                    : p.dynamic_friction + (p.static_friction - p.dynamic_friction) * vr / speed;
+      f.head<2>() = -mu * fn * vt / speed;
+    }
+    return f;
+  }
+};
+
+/// The stone contact as a Simbody force element.
+class StoneForce : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit StoneForce(const SimbodyWorld::Impl& world) : world_(world) {}
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector&) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimbodyWorld::Impl& world_;
+};
+
 /// Calls the controller every period and writes its torques into Force::DiscreteForces (held until the next tick).
 class ControlHandler : public SimTK::PeriodicEventHandler {
  public:
@@ -52,6 +103,8 @@ struct SimbodyWorld::Impl {
   SimTK::State state;
   int nu = 0;
   ControlCallback control;
+  StoneContact stone_contact;
+  std::vector<Eigen::Vector3d> corner_stations;  // sphere centres in the foot frame
 
   Impl(const RobotModel& m, const WorldSetup& s) : model(m), setup(s) {
     const ContactParameters& c = s.contact;
@@ -64,10 +117,11 @@ struct SimbodyWorld::Impl {
         SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material));
     // Corner spheres on both soles, their lowest points on the sole plane; one clique so feet never collide.
     const SimTK::ContactCliqueId clique = SimTK::ContactSurface::createNewContactClique();
+    for (const Eigen::Vector3d& corner : s.corners)
+      corner_stations.push_back(s.sole_center + corner + Eigen::Vector3d(0, 0, c.sphere_radius));
     robot = simbody::build_robot(m, matter, [&](const RobotLink& l, SimTK::Body::Rigid& body) {
       if (l.name != "left_foot" && l.name != "right_foot") return;
-      for (const Eigen::Vector3d& corner : s.corners) {
-        const Eigen::Vector3d p = s.sole_center + corner + Eigen::Vector3d(0, 0, c.sphere_radius);
+      for (const Eigen::Vector3d& p : corner_stations) {
         SimTK::ContactSurface surface(SimTK::ContactGeometry::Sphere(c.sphere_radius), material);
         surface.joinClique(clique);
         body.addContactSurface(SimTK::Transform(simbody::v3(p)), surface);
@@ -81,6 +135,9 @@ struct SimbodyWorld::Impl {
     torso = t->second;
     for (const RobotLink& l : m.links) links.push_back(robot.bodies.at(l.name));
     system.addEventHandler(new ControlHandler(*this, s.control_period));  // the system owns it
+    stone_contact.stones = &setup.stones;
+    stone_contact.p = c;
+    if (!setup.stones.empty()) SimTK::Force::Custom(forces, new StoneForce(*this));  // the subsystem owns it
     system.realizeTopology();
     state = system.getDefaultState();
     system.realizeModel(state);
@@ -157,6 +214,29 @@ struct SimbodyWorld::Impl {
     return r;
   }
 
+  /// Stone contact force of each corner sphere in contact: (foot body, force) pairs; state at Stage::Velocity.
+  std::vector<std::pair<SimTK::MobilizedBodyIndex, Eigen::Vector3d>> stone_forces(
+      std::vector<Eigen::Vector3d>* points = nullptr, const SimTK::State* at = nullptr) const {
+    const SimTK::State& st = at ? *at : state;
+    std::vector<std::pair<SimTK::MobilizedBodyIndex, Eigen::Vector3d>> out;
+    if (setup.stones.empty()) return out;
+    for (SimTK::MobilizedBodyIndex b : {left, right}) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      for (const Eigen::Vector3d& station : corner_stations) {
+        const SimTK::Vec3 c = mb.findStationLocationInGround(st, simbody::v3(station));
+        const SimTK::Vec3 v = mb.findStationVelocityInGround(st, simbody::v3(station));
+        const Eigen::Vector3d low = e3(c) - Eigen::Vector3d(0, 0, setup.contact.sphere_radius);
+        const Eigen::Vector3d f = stone_contact.force(low, e3(v));
+        if (f.squaredNorm() == 0.0) continue;
+        out.emplace_back(b, f);
+        // applied at the sphere's lowest point, in the foot frame: station + R_GBᵀ (0, 0, −R)
+        if (points)
+          points->push_back(station + e3(~mb.getBodyRotation(st) * SimTK::Vec3(0, 0, -setup.contact.sphere_radius)));
+      }
+    }
+    return out;
+  }
+
   WorldMeasurements measure() const {
     system.realize(state, SimTK::Stage::Dynamics);
     WorldMeasurements m;
@@ -173,6 +253,7 @@ struct SimbodyWorld::Impl {
       if (b1 == left) m.left_force -= e3(f2);
       if (b1 == right) m.right_force -= e3(f2);
     }
+    for (const auto& [b, f] : stone_forces()) (b == left ? m.left_force : m.right_force) += f;
     m.link_poses.reserve(links.size());
     for (SimTK::MobilizedBodyIndex b : links) m.link_poses.push_back(iso(matter.getMobilizedBody(b).getBodyTransform(state)));
     return m;
@@ -213,6 +294,15 @@ Eigen::Isometry3d SimbodyWorld::sole_pose(bool left) const {
 }
 
 RobotState SimbodyWorld::robot_state() const { return impl_->read(); }
+
+void StoneForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                           SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  std::vector<Eigen::Vector3d> points;
+  const auto forces = world_.stone_forces(&points, &state);
+  for (std::size_t i = 0; i < forces.size(); ++i)
+    world_.matter.getMobilizedBody(forces[i].first)
+        .applyForceToBodyPoint(state, simbody::v3(points[i]), simbody::v3(forces[i].second), body_forces);
+}
 
 void ControlHandler::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const {
   shouldTerminate = !apply(world_, state);

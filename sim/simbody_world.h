@@ -21,6 +21,7 @@ struct WorldSetup {
   ContactParameters contact;
   double gravity = 9.81;                 ///< g (m/s²), along −z
   double floor_z = 0.0;                  ///< floor half-space top (m)
+  std::vector<GroundBox> stones;         ///< stepping stones on the floor (their tops carry the soles)
   Eigen::Vector3d sole_center = Eigen::Vector3d::Zero();  ///< sole centre in the foot link frame (m)
   std::array<Eigen::Vector3d, 4> corners;                 ///< contact points in the sole frame (m)
   double integrator_accuracy = 1e-3;

@@ -145,20 +145,36 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   setup.integrator_accuracy = o.integrator_accuracy;
   setup.control_period = o.control_period;
   setup.torso = o.torso_link;
-  for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()}) {
-    double z = track->final_position().z();
-    for (const FootTrack::Swing& s : track->swings()) z = std::max(std::abs(z), std::abs(s.spec.from.z()));
-    if (std::abs(z) > 1e-9)
-      throw std::invalid_argument("simulate: expected footholds on the floor z = 0, got one at z = " + std::to_string(z) +
-                                  " (stepping stones are not simulated yet)");
+  // Footholds off the floor (thesis Fig. 6.8): every foothold gets a stone, its top at the foothold, its footprint
+  // the sole plus 3 cm on each side; the floor goes 10 cm below the lowest one.
+  std::vector<Eigen::Vector3d> footholds = {scenario.start_left, scenario.start_right};
+  for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()})
+    for (const FootTrack::Swing& sw : track->swings()) footholds.push_back(sw.spec.to);
+  const bool stones = std::any_of(footholds.begin(), footholds.end(), [](const Eigen::Vector3d& p) {
+    return std::abs(p.z()) > 1e-9;
+  });
+  if (stones) {
+    double lowest = footholds.front().z();
+    for (const Eigen::Vector3d& p : footholds) lowest = std::min(lowest, p.z());
+    setup.floor_z = lowest - 0.10;
+    for (const Eigen::Vector3d& p : footholds) {
+      const bool seen = std::any_of(setup.stones.begin(), setup.stones.end(), [&](const GroundBox& b) {
+        return (b.center.head<2>() - p.head<2>()).norm() < 0.01 && std::abs(b.center.z() + b.half_extents.z() - p.z()) < 1e-9;
+      });
+      if (seen) continue;
+      const double h = 0.5 * (p.z() - setup.floor_z);
+      setup.stones.push_back({Eigen::Vector3d(p.x(), p.y(), setup.floor_z + h),
+                              Eigen::Vector3d(0.5 * scenario.robot.foot_length + 0.03, 0.5 * scenario.robot.foot_width + 0.03, h)});
+    }
   }
   detail::SimbodyWorld world(model, setup);
 
   const PlanSample start = plan.evaluate(0.0);
   Eigen::Isometry3d base;
   const Eigen::VectorXd q0 = initial_pose(world, model, start, base);
-  result.standing_com_height = start.com.z() - setup.floor_z;
+  result.standing_com_height = start.com.z() - std::min(start.left_foot.position.z(), start.right_foot.position.z());
   result.floor_z = setup.floor_z;
+  result.stones = setup.stones;
 
   WholeBodyController controller(model, corners, pc, q0, o.controller);
   const std::array<ContactSchedule, 2> schedule = {schedule_of(plan.left_foot()), schedule_of(plan.right_foot())};
@@ -240,7 +256,8 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
       return false;
     };
     if (!s.com.allFinite() || !s.com_velocity.allFinite()) return fall("the state is not finite");
-    if (s.com.z() - setup.floor_z < 0.6 * result.standing_com_height)
+    const double ground = std::min(s.left_foot.pose.translation().z(), s.right_foot.pose.translation().z());
+    if (s.com.z() - std::max(ground, setup.floor_z) < 0.6 * result.standing_com_height)
       return fall("CoM below 60 % of its standing height");
     for (std::size_t i = 0; i < model.links.size(); ++i) {
       const std::string& name = model.links[i].name;

@@ -38,6 +38,18 @@ std::vector<Eigen::Vector3d> com_path(const SimulationResult& r, double t0, doub
   return p;
 }
 
+/// The stepping stones as boxes.
+void add_stones(const SimulationResult& r, RenderScene& scene) {
+  for (const GroundBox& b : r.stones) {
+    RenderShape s;
+    s.kind = RenderShape::Kind::box;
+    s.pose = Eigen::Isometry3d(Eigen::Translation3d(b.center));
+    s.size = 2.0 * b.half_extents;
+    s.color = Eigen::Vector3f(0.55f, 0.45f, 0.35f);
+    scene.shapes.push_back(s);
+  }
+}
+
 RenderCamera side_camera(const Eigen::Vector3d& look_at) {
   RenderCamera c;
   c.target = Eigen::Vector3d(look_at.x(), look_at.y(), 0.75);
@@ -112,6 +124,7 @@ SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model
         scene.polylines = {path};
         scene.polyline_color = Eigen::Vector3f(0.1f, 0.3f, 0.9f);
         scene.floor_z = r.floor_z;
+        add_stones(r, scene);
         panels.push_back(renderer.render(scene, side_camera(f->links.front().translation())));
       }
       const std::string name = w2r ? "snapshots/walk_to_run.png" : "snapshots/run_to_walk.png";
@@ -129,6 +142,7 @@ SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model
     RenderScene scene;
     scene.shapes = robot_shapes(model, f.links);
     scene.floor_z = r.floor_z;
+    add_stones(r, scene);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", out.frames++);
     write_png(renderer.render(scene, side_camera(f.links.front().translation())), dir / "frames" / name);
