@@ -59,9 +59,14 @@ if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(40/40 passed.*2 processes\\)")
 endif()
 
-# walkrun simulate through the CLI: the walk with the URDF torque limits enforced (exit 0 = did not fall).
-add_test(NAME simulate_walk COMMAND walkrun simulate ${PROJECT_SOURCE_DIR}/scenarios/walk.yaml --torque-limits
-                                    --out ${PROJECT_BINARY_DIR}/sim-out/walk)
+# walkrun simulate through the CLI (exit 0 = the robot did not fall): every shipped scenario with the thesis'
+# setting (torque limits off, ch. 8), and the walk with the URDF torque limits enforced.
+foreach(_s ${_scenarios})
+  get_filename_component(_name ${_s} NAME_WE)
+  add_test(NAME simulate_${_name} COMMAND walkrun simulate ${_s} --no-render --out ${PROJECT_BINARY_DIR}/sim-out/${_name})
+endforeach()
+add_test(NAME simulate_walk_torque_limits COMMAND walkrun simulate ${PROJECT_SOURCE_DIR}/scenarios/walk.yaml --torque-limits
+                                          --out ${PROJECT_BINARY_DIR}/sim-out/walk-limits)
 
 # An installed walkrun is found with find_package(walkrun) and links.
 add_test(NAME install_consumer
