@@ -4,7 +4,8 @@ function(walkrun_add_test name)
   add_executable(${name}_test ${name}_test.cpp)
   target_compile_options(${name}_test PRIVATE ${WALKRUN_WARNINGS})
   target_compile_definitions(${name}_test PRIVATE BOOST_TEST_DYN_LINK BOOST_TEST_MODULE=${name}
-    WALKRUN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios" WALKRUN_CLI="$<TARGET_FILE:walkrun>")
+    WALKRUN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios" WALKRUN_CLI="$<TARGET_FILE:walkrun>"
+    WALKRUN_SIM_MODEL_DIR="${PROJECT_SOURCE_DIR}/sim/models")
   target_include_directories(${name}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name}_test PRIVATE ${ARG_LIBS} Boost::unit_test_framework)
   add_test(NAME ${name} COMMAND ${name}_test)

@@ -240,4 +240,29 @@ BOOST_AUTO_TEST_CASE(version_and_help) {
   BOOST_TEST(r.status == 0);
 }
 
+BOOST_AUTO_TEST_CASE(simulate_rejects_a_robot_without_two_feet_and_writes_nothing) {
+  // The shipped model with its right foot renamed: the robot has no link right_foot.
+  std::ifstream in(std::string(WALKRUN_SIM_MODEL_DIR) + "/toro.urdf");
+  std::stringstream urdf;
+  urdf << in.rdbuf();
+  std::string text = urdf.str();
+  for (std::size_t at = text.find("\"right_foot\""); at != std::string::npos; at = text.find("\"right_foot\"", at))
+    text.replace(at, 12, "\"right_shoe\"");
+  const fs::path robot = work_dir() / "one-foot.urdf";
+  std::ofstream(robot) << text;
+  const fs::path scenario = work_dir() / "walk2.yaml";
+  std::ofstream(scenario) << kValid;
+  const fs::path out = work_dir() / "out-sim";
+  const Result r = run("simulate " + scenario.string() + " --robot " + robot.string() + " --out " + out.string());
+  BOOST_TEST(r.status == 2, r.err);
+  BOOST_TEST(r.err.find(robot.string()) != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("right_foot") != std::string::npos, r.err);
+  BOOST_TEST(!fs::exists(out));
+  // A scenario that does not parse is bad input too.
+  const fs::path bad = work_dir() / "bad-sim.yaml";
+  std::ofstream(bad) << replace(kValid, "mass: 79.2", "mass: -1");
+  BOOST_TEST(run("simulate " + bad.string() + " --out " + out.string()).status == 2);
+  BOOST_TEST(!fs::exists(out));
+}
+
 BOOST_AUTO_TEST_CASE(cleanup) { fs::remove_all(work_dir()); }

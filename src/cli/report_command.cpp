@@ -21,7 +21,7 @@ int run_report(const std::string& dir, const std::string& scenario) {
     throw BadInput{e.what()};
   }
   std::cout << fmt::format("walkrun report: {}{} figures, {} tables, {} PDF pages in {:.2f} s -> {}, {}\n",
-                           r.has_verification ? (r.passed ? "PASS, " : "FAIL, ") : "", r.figures.size(),
+                           r.has_verification || r.has_simulation ? (r.passed ? "PASS, " : "FAIL, ") : "", r.figures.size(),
                            r.tables.size(), r.pdf_pages, r.seconds, r.html.string(), r.pdf.string());
   return 0;
 }
