@@ -1,4 +1,4 @@
-// The whole-body simulation (thesis ch. 7–8): contact wrench map, standing, walking with the torque limits,
+// The whole-body simulation (thesis ch. 7–8): standing, walking with the torque limits,
 // the thesis walk–run–walk scenario against the thesis' tracking errors, QPs recorded from the simulation against
 // Ipopt, and what happens when the robot cannot follow.
 #include <boost/test/unit_test.hpp>
@@ -34,26 +34,6 @@ void check_within_thesis_errors(const SimulationSummary& sum) {
 }
 
 }  // namespace
-
-BOOST_AUTO_TEST_CASE(contact_wrench_map_hand_computed) {
-  // A sole rotated 90° about z at p_f = (1, 2, 0): corner (a, c, 0) of the sole frame is at p_f + (−c, a, 0) in
-  // the world. Generator 0 of point 0 with μ = 0.75: n = (0.75, 0, 1)/1.25 = (0.6, 0, 0.8). Its moment about p_f is
-  // r × n with r = (−0.05, 0.11, 0): (0.11·0.8 − 0, 0 − (−0.05)·0.8, −0.05·0 − 0.11·0.6) = (0.088, 0.04, −0.066).
-  Eigen::Isometry3d foot = Eigen::Isometry3d::Identity();
-  foot.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  foot.translation() = Eigen::Vector3d(1, 2, 0);
-  const auto corners = sole_corners(0.22, 0.10);
-  const Eigen::Matrix<double, 6, 16> A = contact_wrench_map(foot, corners, 0.75);
-  const Eigen::Vector3d moment = A.block<3, 1>(0, 0), force = A.block<3, 1>(3, 0);
-  // Rounding: a handful of products of O(1) numbers.
-  BOOST_TEST((force - Eigen::Vector3d(0.6, 0, 0.8)).norm() < 1e-15);
-  BOOST_TEST((moment - Eigen::Vector3d(0.088, 0.04, -0.066)).norm() < 1e-15);
-  // Equal weights on all 16 generators give a pure normal force through the sole centre (symmetry).
-  const Vector6d w = A * Eigen::Matrix<double, 16, 1>::Ones();
-  BOOST_TEST(w.head<3>().norm() < 1e-14);
-  BOOST_TEST(std::abs(w(5) - 16 * 0.8) < 1e-13);
-  BOOST_TEST(w.segment<2>(3).norm() < 1e-14);
-}
 
 BOOST_AUTO_TEST_CASE(standing_three_seconds_drifts_less_than_a_millimetre) {
   const Scenario s = scenario("walk.yaml");

@@ -1,0 +1,85 @@
+// Simulation statistics and writers: RMS/max against hand-computed values on a synthetic run, the CSV header and
+// row count, the JSON keys of issue 8.
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "walkrun/sim/sim_output.h"
+
+using namespace walkrun;
+
+namespace {
+
+/// Four ticks with DCM x errors 1, −1, 3, −3 mm (RMS √5), CoM y errors 2 mm, one failed QP (NaN VRP).
+SimulationResult synthetic() {
+  SimulationResult r;
+  r.joint_names = {"a", "b"};
+  r.torque_limits = {10.0, 20.0};
+  const double ex[4] = {1e-3, -1e-3, 3e-3, -3e-3};
+  for (int k = 0; k < 4; ++k) {
+    SimulationTick t;
+    t.t = 0.001 * k;
+    t.ref_com = t.ref_dcm = t.ref_vrp = Eigen::Vector3d(1, 2, 3);
+    t.sim_com = t.ref_com + Eigen::Vector3d(0, 2e-3, 0);
+    t.sim_dcm = t.ref_dcm + Eigen::Vector3d(ex[k], 0, 0);
+    t.des_vrp = k == 3 ? Eigen::Vector3d::Constant(std::nan("")) : Eigen::Vector3d(t.ref_vrp + Eigen::Vector3d(0, 0, 4e-3));
+    t.left_force = Eigen::Vector3d(0, 0, 100);
+    t.right_force = Eigen::Vector3d::Zero();
+    t.torques = Eigen::Vector2d(k - 2.0, 5.0 * k);
+    r.ticks.push_back(t);
+    r.qp_seconds.push_back(1e-6 * (k + 1));
+    r.tick_seconds.push_back(1e-4 * (k + 1));
+  }
+  r.simulated_seconds = 4e-3;
+  r.wall_seconds = 2e-3;
+  return r;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(summary_matches_hand_computed_statistics) {
+  const SimulationSummary s = summarize(synthetic());
+  // Rounding only: sums of four squares of O(1) numbers in mm.
+  BOOST_TEST(std::abs(s.rms_dcm_mm.x() - std::sqrt(5.0)) < 1e-12);
+  BOOST_TEST(std::abs(s.max_dcm_mm.x() - 3.0) < 1e-12);
+  BOOST_TEST(std::abs(s.rms_com_mm.y() - 2.0) < 1e-12);
+  BOOST_TEST(s.rms_dcm_mm.y() == 0.0);
+  // The NaN tick is left out of the VRP statistics: 4 mm on the other three.
+  BOOST_TEST(std::abs(s.rms_vrp_mm.z() - 4.0) < 1e-12);
+  BOOST_TEST(s.peak_torque[0] == 2.0);
+  BOOST_TEST(s.peak_torque[1] == 15.0);
+  // Nearest-rank quantiles of {1, 2, 3, 4} µs: median 2, p99 4, max 4.
+  BOOST_TEST(std::abs(s.qp_median_us - 2.0) < 1e-9);
+  BOOST_TEST(std::abs(s.qp_p99_us - 4.0) < 1e-9);
+  BOOST_TEST(std::abs(s.qp_max_us - 4.0) < 1e-9);
+  BOOST_TEST(s.ticks == 4);
+}
+
+BOOST_AUTO_TEST_CASE(csv_and_json_have_the_issue_formats) {
+  const SimulationResult r = synthetic();
+  std::ostringstream os;
+  write_simulation_csv(os, r);
+  const std::string csv = os.str();
+  BOOST_TEST(csv.substr(0, csv.find('\n')) ==
+             "t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,ref_dcm_z,sim_dcm_x,"
+             "sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,des_vrp_z,lfoot_fx,lfoot_fy,"
+             "lfoot_fz,rfoot_fx,rfoot_fy,rfoot_fz,tau_a,tau_b");
+  BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 5);
+  const nlohmann::json j = simulation_json(r, summarize(r), "s.yaml", "r.urdf", {"snapshots/walk_to_run.png"}, "");
+  for (const char* key : {"rms_mm", "max_mm", "peak_torque", "fell", "realtime_factor", "qp", "snapshots"})
+    BOOST_TEST(j.contains(key), key);
+  for (const char* key : {"dcm", "com", "vrp"}) BOOST_TEST(j["rms_mm"][key].size() == 3u);
+  for (const char* key : {"median_us", "p99_us", "max_us", "failures"}) BOOST_TEST(j["qp"].contains(key), key);
+  BOOST_TEST(j["realtime_factor"].get<double>() == 2.0);
+  BOOST_TEST(j["animation"].is_null());
+  BOOST_TEST(j["fell_at"].is_null());
+}
+
+BOOST_AUTO_TEST_CASE(a_run_without_ticks_summarizes_to_zero) {
+  SimulationResult r;
+  r.joint_names = {"a"};
+  r.torque_limits = {1.0};
+  const SimulationSummary s = summarize(r);
+  BOOST_TEST(s.ticks == 0);
+  BOOST_TEST(s.rms_dcm_mm.norm() == 0.0);
+}

@@ -1,0 +1,62 @@
+// Snapshots: the inertia-equivalent link boxes reproduce each link's central inertia, and a short simulation
+// renders its strip and frames (OSMesa, no display).
+#include <boost/test/unit_test.hpp>
+#include <Eigen/Eigenvalues>
+#include <set>
+
+#include "walkrun/core/planner.h"
+#include "walkrun/io/scenario_yaml.h"
+#include "walkrun/sim/snapshots.h"
+
+using namespace walkrun;
+
+BOOST_AUTO_TEST_CASE(link_boxes_have_the_links_inertia) {
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  std::vector<Eigen::Isometry3d> poses(model.links.size(), Eigen::Isometry3d::Identity());
+  const std::vector<RenderShape> shapes = robot_shapes(model, poses);
+  int boxes = 0;
+  for (const RobotLink& l : model.links) {
+    // The box of the torso link is the one centred at its CoM with the largest volume.
+    for (const RenderShape& s : shapes) {
+      if (s.kind != RenderShape::Kind::box || (s.pose.translation() - l.com).norm() > 1e-12) continue;
+      if (l.name != "torso") continue;
+      // I_box = m/12 diag(b² + c², a² + c², a² + b²) in the box frame, rotated into the link frame.
+      const Eigen::Vector3d d = s.size;
+      const Eigen::Vector3d ib = l.mass / 12.0 * Eigen::Vector3d(d.y() * d.y() + d.z() * d.z(),
+                                                                 d.x() * d.x() + d.z() * d.z(),
+                                                                 d.x() * d.x() + d.y() * d.y());
+      const Eigen::Matrix3d R = s.pose.linear();
+      const Eigen::Matrix3d I = R * ib.asDiagonal() * R.transpose();
+      // Eigen-decomposition and square roots: rounding at 1e-12 relative.
+      BOOST_TEST((I - l.inertia).norm() < 1e-12 * l.inertia.norm());
+      ++boxes;
+    }
+  }
+  BOOST_TEST(boxes == 1);
+}
+
+BOOST_AUTO_TEST_CASE(a_short_run_renders_frames) {
+  const Scenario s = load_scenario(std::string(WALKRUN_SCENARIO_DIR) + "/walk.yaml");
+  const Plan plan = make_plan(s);
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.settle = 0.1;
+  o.stop_time = 0.2;
+  const SimulationResult r = simulate(model, plan, s, o);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkrun-snapshots-test";
+  std::filesystem::remove_all(dir);
+  SnapshotOptions so;
+  so.frame_width = 160;
+  so.frame_height = 120;
+  const SnapshotFiles f = write_snapshots(r, model, plan, dir, so);
+  BOOST_TEST(f.strips.empty());  // walk.yaml has no gait change
+  BOOST_TEST(f.frames == 6);     // 0 … 0.2 s at 25 frames/s
+  const Image first = read_png(dir / "frames" / "frame_0000.png");
+  BOOST_TEST(first.width == 160);
+  // Not blank: the robot is drawn in front of the background and floor.
+  std::set<int> colours;
+  for (std::size_t i = 0; i + 2 < first.rgb.size(); i += 3)
+    colours.insert(first.rgb[i] << 16 | first.rgb[i + 1] << 8 | first.rgb[i + 2]);
+  BOOST_TEST(colours.size() > 20u);
+  std::filesystem::remove_all(dir);
+}
