@@ -62,6 +62,15 @@ RobotModel parse_robot_model(const std::string& xml) {
     link.mass = in.mass;
     link.com = vec(in.origin.position);
     link.inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    auto take_box = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin) {
+      if (link.box || !g || g->type != urdf::Geometry::BOX || has_rotation(origin)) return;
+      const auto& b = static_cast<const urdf::Box&>(*g);
+      link.box = std::make_pair(vec(origin.position), vec(b.dim));
+    };
+    for (const urdf::CollisionSharedPtr& c : l->collision_array) take_box(c->geometry, c->origin);
+    if (l->collision && l->collision_array.empty()) take_box(l->collision->geometry, l->collision->origin);
+    for (const urdf::VisualSharedPtr& v : l->visual_array) take_box(v->geometry, v->origin);
+    if (l->visual && l->visual_array.empty()) take_box(l->visual->geometry, l->visual->origin);
     m.links.push_back(link);
     for (const urdf::JointSharedPtr& j : l->child_joints) {
       RobotJoint joint;
@@ -115,7 +124,11 @@ std::string robot_model_urdf(const RobotModel& m) {
     const Eigen::Matrix3d& I = l.inertia;
     s += "  <link name=\"" + l.name + "\"><inertial><origin xyz=\"" + v17(l.com) + "\" rpy=\"0 0 0\"/><mass value=\"" +
          format_number(l.mass) + "\"/><inertia ixx=\"" + format_number(I(0, 0)) + "\" ixy=\"" + format_number(I(0, 1)) + "\" ixz=\"" + format_number(I(0, 2)) +
-         "\" iyy=\"" + format_number(I(1, 1)) + "\" iyz=\"" + format_number(I(1, 2)) + "\" izz=\"" + format_number(I(2, 2)) + "\"/></inertial></link>\n";
+         "\" iyy=\"" + format_number(I(1, 1)) + "\" iyz=\"" + format_number(I(1, 2)) + "\" izz=\"" + format_number(I(2, 2)) + "\"/></inertial>";
+    if (l.box)
+      s += "<collision><origin xyz=\"" + v17(l.box->first) + "\" rpy=\"0 0 0\"/><geometry><box size=\"" +
+           v17(l.box->second) + "\"/></geometry></collision>";
+    s += "</link>\n";
   }
   for (const RobotJoint& j : m.joints) {
     const bool rev = j.type == RobotJoint::Type::revolute;

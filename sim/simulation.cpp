@@ -121,6 +121,24 @@ Eigen::VectorXd initial_pose(detail::SimbodyWorld& world, const RobotModel& mode
   return q;
 }
 
+/// The bottom-face centre of the feet's box geometry (the same for both feet).
+Eigen::Vector3d sole_from_urdf(const RobotModel& model) {
+  std::array<Eigen::Vector3d, 2> sole;
+  int k = 0;
+  for (const char* foot : {"left_foot", "right_foot"}) {
+    const RobotLink& l = model.link(foot);
+    if (!l.box)
+      throw std::invalid_argument(std::string("simulate: expected a box collision or visual geometry on ") + foot +
+                                  " (its bottom face is the sole), got none");
+    sole[static_cast<std::size_t>(k++)] = l.box->first - Eigen::Vector3d(0, 0, 0.5 * l.box->second.z());
+  }
+  if ((sole[0] - sole[1]).norm() > 1e-9)
+    throw std::invalid_argument("simulate: expected the same sole centre in both foot frames, got left " +
+                                std::to_string(sole[0].x()) + " " + std::to_string(sole[0].z()) + " and right " +
+                                std::to_string(sole[1].x()) + " " + std::to_string(sole[1].z()));
+  return sole[0];
+}
+
 }  // namespace
 
 SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
@@ -140,7 +158,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   setup.contact = o.contact;
   setup.gravity = pc.gravity;
   setup.floor_z = 0.0;
-  setup.sole_center = o.sole_center;
+  setup.sole_center = o.sole_center ? *o.sole_center : sole_from_urdf(model);
   setup.corners = corners;
   setup.integrator_accuracy = o.integrator_accuracy;
   setup.control_period = o.control_period;

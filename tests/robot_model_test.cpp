@@ -26,6 +26,18 @@ BOOST_AUTO_TEST_CASE(toro_urdf_has_the_published_structure_and_mass) {
     if (j.name.find("knee") != std::string::npos) BOOST_TEST(j.effort == 180.0);
 }
 
+BOOST_AUTO_TEST_CASE(feet_boxes_give_the_soles) {
+  // toro.urdf: each foot's visual box 0.22 × 0.10 × 0.05 m centred at (0.02, 0, −0.075) — its bottom face, the
+  // sole, is 0.10 m below the ankle.
+  const RobotModel m = load_robot_model(toro_urdf_path());
+  for (const char* foot : {"left_foot", "right_foot"}) {
+    const RobotLink& l = m.link(foot);
+    BOOST_REQUIRE(l.box.has_value());
+    BOOST_TEST((l.box->first - Eigen::Vector3d(0.02, 0, -0.075)).norm() < 1e-15);
+    BOOST_TEST((l.box->second - Eigen::Vector3d(0.22, 0.10, 0.05)).norm() < 1e-15);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(urdf_round_trip_keeps_every_number) {
   const RobotModel a = load_robot_model(toro_urdf_path());
   const RobotModel b = parse_robot_model(robot_model_urdf(a));
@@ -36,6 +48,11 @@ BOOST_AUTO_TEST_CASE(urdf_round_trip_keeps_every_number) {
     BOOST_TEST(b.links[i].mass == a.links[i].mass);  // 17 digits: exact
     BOOST_TEST((b.links[i].com - a.links[i].com).norm() == 0.0);
     BOOST_TEST((b.links[i].inertia - a.links[i].inertia).norm() == 0.0);
+    BOOST_TEST(b.links[i].box.has_value() == a.links[i].box.has_value());
+    if (a.links[i].box) {
+      BOOST_TEST((b.links[i].box->first - a.links[i].box->first).norm() == 0.0);
+      BOOST_TEST((b.links[i].box->second - a.links[i].box->second).norm() == 0.0);
+    }
   }
   for (std::size_t i = 0; i < a.joints.size(); ++i) {
     BOOST_TEST(b.joints[i].name == a.joints[i].name);

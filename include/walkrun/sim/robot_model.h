@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,9 @@ struct RobotLink {
   double mass = 0.0;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre of mass, link-frame axes
+  /// The first rotation-free box among the link's collision, else visual, geometries: its centre and full size
+  /// in the link frame (m). For a foot, its bottom face is the sole (simulation.h).
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;
 };
 
 /// A joint between two links. Origins and axes in the parent link frame (m); revolute limits in rad, N m, rad/s.

@@ -30,9 +30,10 @@ struct SimulationOptions {
   double contact_fade = 0.01;   ///< linear fade-in/out of a foot's contact force bound around touchdown/lift-off (s)
   ContactParameters contact;
   WholeBodyControllerOptions controller;
-  /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to;
-  /// the shipped toro.urdf has its ankle 0.02 m behind and 0.10 m above it.
-  Eigen::Vector3d sole_center{0.02, 0.0, -0.10};
+  /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to.
+  /// Unset: the bottom-face centre of the feet's box geometry in the URDF (collision, else visual), the same for
+  /// both feet; the shipped toro.urdf gives (0.02, 0, −0.10), its ankle 0.02 m behind and 0.10 m above the sole.
+  std::optional<Eigen::Vector3d> sole_center;
   std::string torso_link = "torso";   ///< the link whose orientation is held upright
   double frame_period = 0.02;   ///< link poses recorded for rendering every … (s); 0 = none
   double max_wall_seconds = 1800.0;  ///< watchdog: abort (reported as a fall) after this wall time (s)
@@ -84,7 +85,8 @@ struct SimulationResult {
 /// @param model the robot (needs links left_foot and right_foot)
 /// @param plan the reference
 /// @param scenario the scenario the plan came from (foot size; footholds above/below the floor become stones)
-/// @throws std::invalid_argument for inconsistent options or a start state the legs cannot reach
+/// @throws std::invalid_argument for inconsistent options, feet without a sole (no box geometry and no
+///         sole_center) or a start state the legs cannot reach
 [[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
                                         const SimulationOptions& options = {});
 
