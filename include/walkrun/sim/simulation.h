@@ -22,7 +22,9 @@ namespace walkrun {
 /// Options of a simulation run (plain struct, defaults are the shipped settings).
 struct SimulationOptions {
   double control_period = 1e-3;        ///< controller tick (s), zero-order hold of the torques
-  double integrator_accuracy = 1e-3;   ///< SemiExplicitEuler2Integrator accuracy
+  /// SemiExplicitEuler2Integrator accuracy: 3e-3 runs 7 % faster than 1e-3 (real-time factor 2.20 vs 2.05 on
+  /// thesis.yaml) and changes the RMS tracking errors by ≤ 0.3 mm (docs/performance.md).
+  double integrator_accuracy = 3e-3;
   double settle = 0.5;   ///< standing in the plan's start state before plan time 0 (s)
   double hold = 0.5;     ///< standing in the plan's end state after its end (s)
   /// Stop at this plan time instead of the plan end + hold (s); e.g. a standing test on the start state.
