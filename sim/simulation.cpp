@@ -93,12 +93,12 @@ Eigen::VectorXd initial_pose(detail::SimbodyWorld& world, const RobotModel& mode
         const Eigen::VectorXd dq = J.completeOrthogonalDecomposition().solve(e);
         for (std::size_t c = 0; c < chain.size(); ++c) q(chain[c]) += dq(static_cast<Eigen::Index>(c));
       }
-      if (err < 1e-12) break;
+      if (err < 1e-12) break;  // Gauss–Newton converges quadratically: 1e-12 (m, rad) is reached in a few steps
     }
     world.set_configuration(base, q);
     const Eigen::Vector3d dc = start.com - world.center_of_mass();
     base.translation() += dc;
-    if (dc.norm() < 1e-12) break;
+    if (dc.norm() < 1e-12) break;  // the CoM moves with the base one to one: a contraction, 1e-12 m to rounding
   }
   world.set_configuration(base, q);
   // Reachability: the soles must be where the plan puts them (1 µm) — otherwise the legs are too short/long.
@@ -169,7 +169,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()})
     for (const FootTrack::Swing& sw : track->swings()) footholds.push_back(sw.spec.to);
   const bool stones = std::any_of(footholds.begin(), footholds.end(), [](const Eigen::Vector3d& p) {
-    return std::abs(p.z()) > 1e-9;
+    return std::abs(p.z()) > 1e-9;  // footholds are given to mm in scenarios: 1e-9 m separates 0 from any of them
   });
   if (stones) {
     double lowest = footholds.front().z();

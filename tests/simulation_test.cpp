@@ -66,6 +66,8 @@ BOOST_AUTO_TEST_CASE(walk_with_torque_limits_tracks_and_records_qps_that_match_i
                                      << " VRP " << sum.rms_vrp_mm.transpose() << " mm");
   // Walking alone must do at least as well as the thesis did over its whole walk–run–walk scenario.
   check_within_thesis_errors(sum);
+  // The active-set QP keeps every iterate inside its bounds exactly; 1e-9 N m is margin for the rounding of the
+  // bound itself (scale · limit).
   for (std::size_t j = 0; j < r.joint_names.size(); ++j) BOOST_TEST(sum.peak_torque[j] <= r.torque_limits[j] + 1e-9);
   // The QPs of the simulation: the production solver is exact to its optimality conditions and agrees with Ipopt.
   BOOST_REQUIRE(r.qps.size() >= 20);
