@@ -231,6 +231,24 @@ BOOST_AUTO_TEST_CASE(warm_start_from_perturbed_problem_gives_the_same_answer_in_
     }
 }
 
+/// Solves p1 warm-started from p0 and cold: the warm solve is optimal with p1's active set, takes fewer
+/// iterations, and agrees with the cold one to 100 κ ε (relative), as in the cold-start comparisons above.
+void check_warm_start(const Instance& p0, const Instance& p1, double kappa, const char* what, unsigned seed) {
+  BoxQpSolver warm(kN);
+  (void)warm.solve(p0.H, p0.g, p0.lower, p0.upper);
+  const BoxQpResult r1 = warm.solve(p1.H, p1.g, p1.lower, p1.upper);
+  BoxQpSolver cold(kN);
+  const BoxQpResult c1 = cold.solve(p1.H, p1.g, p1.lower, p1.upper);
+  BOOST_TEST_MESSAGE(what << ", κ " << kappa << " seed " << seed << ": cold " << c1.iterations << ", warm "
+                          << r1.iterations);
+  BOOST_TEST(r1.status == BoxQpStatus::optimal);
+  BOOST_TEST(r1.kkt_residual <= 1e-10);  // as in the cold case
+  BOOST_TEST(r1.active_bounds == p1.active);
+  BOOST_TEST(r1.iterations < c1.iterations);
+  BOOST_TEST(max_abs_difference(r1.x, c1.x) / (1.0 + c1.x.lpNorm<Eigen::Infinity>()) <=
+             100.0 * kappa * std::numeric_limits<double>::epsilon());  // as in the cold-start comparisons
+}
+
 BOOST_AUTO_TEST_CASE(warm_start_follows_a_smooth_active_set_change) {
   for (const double kappa : kConditions)
     for (unsigned seed = 25; seed < 29; ++seed) {
@@ -254,19 +272,7 @@ BOOST_AUTO_TEST_CASE(warm_start_follows_a_smooth_active_set_change) {
       d.side[added] = 1;
       d.multiplier(added) = 1e-3;
       const Instance p1 = build(perturbed(d, seed + 3000, 1e-3));
-      BoxQpSolver warm(kN);
-      (void)warm.solve(p0.H, p0.g, p0.lower, p0.upper);
-      const BoxQpResult r1 = warm.solve(p1.H, p1.g, p1.lower, p1.upper);
-      BoxQpSolver cold(kN);
-      const BoxQpResult c1 = cold.solve(p1.H, p1.g, p1.lower, p1.upper);
-      BOOST_TEST_MESSAGE("smooth change, κ " << kappa << " seed " << seed << ": cold " << c1.iterations << ", warm "
-                                            << r1.iterations);
-      BOOST_TEST(r1.status == BoxQpStatus::optimal);
-      BOOST_TEST(r1.kkt_residual <= 1e-10);  // as in the cold case
-      BOOST_TEST(r1.active_bounds == p1.active);
-      BOOST_TEST(r1.iterations < c1.iterations);
-      BOOST_TEST(max_abs_difference(r1.x, c1.x) / (1.0 + c1.x.lpNorm<Eigen::Infinity>()) <=
-                 100.0 * kappa * std::numeric_limits<double>::epsilon());  // as above
+      check_warm_start(p0, p1, kappa, "smooth change", seed);
     }
 }
 
@@ -288,19 +294,7 @@ BOOST_AUTO_TEST_CASE(warm_start_follows_an_active_set_jump) {
       d.side[released] = 0;
       d.side[added] = 1;
       const Instance p1 = build(perturbed(d, seed + 2000, 1e-3));
-      BoxQpSolver warm(kN);
-      (void)warm.solve(p0.H, p0.g, p0.lower, p0.upper);
-      const BoxQpResult r1 = warm.solve(p1.H, p1.g, p1.lower, p1.upper);
-      BoxQpSolver cold(kN);
-      const BoxQpResult c1 = cold.solve(p1.H, p1.g, p1.lower, p1.upper);
-      BOOST_TEST_MESSAGE("jump, κ " << kappa << " seed " << seed << ": cold " << c1.iterations << ", warm "
-                                    << r1.iterations);
-      BOOST_TEST(r1.status == BoxQpStatus::optimal);
-      BOOST_TEST(r1.kkt_residual <= 1e-10);  // as in the cold case
-      BOOST_TEST(r1.active_bounds == p1.active);
-      BOOST_TEST(r1.iterations < c1.iterations);
-      BOOST_TEST(max_abs_difference(r1.x, c1.x) / (1.0 + c1.x.lpNorm<Eigen::Infinity>()) <=
-                 100.0 * kappa * std::numeric_limits<double>::epsilon());  // as above
+      check_warm_start(p0, p1, kappa, "jump", seed);
     }
 }
 
