@@ -23,11 +23,13 @@ Eigen::Isometry3d iso(const SimTK::Transform& X) {
 
 }  // namespace
 
-/// Sole-corner contact with the tops of the stepping stones (Simbody 3.7 has no sphere–brick contact): the same
-/// Hertz + Hunt–Crossley normal force as the compliant floor contact, F_n = 4/3 (E/2) √R δ^{3/2} (1 + 3/2 c δ̇) for a
-/// corner sphere of radius R pressed δ into a stone top, and regularised Coulomb friction
-/// F_t = −μ(|v_t|) F_n v_t/|v_t| with μ rising linearly to μ_s at the transition velocity v_t and decaying towards μ_d
-/// above it. Only the tops act (the sides are never reached: the swing clears them by the swing height).
+/// Sole-corner contact with the tops of the stepping stones (Simbody 3.7 has no sphere–brick contact), with the
+/// law Simbody's compliant contact applies to the floor (HuntCrossleyForce.h), for two equal materials (sphere and
+/// stone): s₁ = E^{2/3}/(E^{2/3} + E^{2/3}) = ½, so E_eff = (s₁ E^{2/3})^{3/2} = E/(2√2), c_eff = c, μ_eff = μ; a
+/// sphere of radius R on a plane: k = 4/3 √R E_eff and f_n = k δ^{3/2} (1 + 3/2 c δ̇) at penetration δ; Hollars'
+/// friction f_t = −f_n μ(v) v̂ with μ(v) = min(v/v_t, 1)(μ_d + 2(μ_s − μ_d)/(1 + (v/v_t)²)) + μ_v v for the slip
+/// speed v. Only the tops act (the swing clears the sides by the swing height). `tests/simulation_test.cpp`
+/// checks that soles sink into a stone exactly as far as into the floor.
 struct StoneContact {
   const std::vector<GroundBox>* stones = nullptr;
   ContactParameters p;
@@ -41,21 +43,22 @@ struct StoneContact {
       }
     return z;
   }
-  /// Force on a corner sphere whose lowest point is at `p_low` moving with `v` (world), zero when not in contact.
+  /// Force on a corner sphere whose lowest point is at `low` moving with `v` (world), zero when not in contact.
   Eigen::Vector3d force(const Eigen::Vector3d& low, const Eigen::Vector3d& v) const {
     const double top = top_at(low.x(), low.y());
     if (std::isnan(top)) return Eigen::Vector3d::Zero();
     const double depth = top - low.z();
     if (depth <= 0.0 || depth > 0.05) return Eigen::Vector3d::Zero();  // not touching, or below the stone's top layer
-    const double fn = std::max(0.0, 4.0 / 3.0 * 0.5 * p.stiffness * std::sqrt(p.sphere_radius) * std::pow(depth, 1.5) *
-                                        (1.0 - 1.5 * p.dissipation * v.z()));
+    const double k = 4.0 / 3.0 * std::sqrt(p.sphere_radius) * p.stiffness / (2.0 * std::sqrt(2.0));
+    const double fn = std::max(0.0, k * depth * std::sqrt(depth) * (1.0 - 1.5 * p.dissipation * v.z()));  // δ̇ = −v_z
     const Eigen::Vector2d vt = v.head<2>();
     const double speed = vt.norm();
     Eigen::Vector3d f(0, 0, fn);
-    if (speed > 1e-12) {
-      const double vr = p.transition_velocity;
-      const double mu = speed <= vr ? p.static_friction * speed / vr
-                                    : p.dynamic_friction + (p.static_friction - p.dynamic_friction) * vr / speed;
+    if (speed > 0.0) {
+      const double r = speed / p.transition_velocity;
+      const double mu = std::min(r, 1.0) * (p.dynamic_friction + 2.0 * (p.static_friction - p.dynamic_friction) /
+                                                                      (1.0 + r * r)) +
+                        p.viscous_friction * speed;
       f.head<2>() = -mu * fn * vt / speed;
     }
     return f;

@@ -118,6 +118,29 @@ BOOST_AUTO_TEST_CASE(a_plan_the_robot_cannot_follow_is_a_fall_not_a_crash) {
   BOOST_TEST(r.fell_at < plan.duration());
 }
 
+BOOST_AUTO_TEST_CASE(stone_tops_carry_the_soles_like_the_floor) {
+  // Both scenarios start standing at (0, ±0.1, 0) with the CoM at 0.85 m: on the floor half-space (walk.yaml) and
+  // on stones (stepping-stones.yaml, whose footholds are off the floor). After 0.5 s of settling the soles must have
+  // sunk equally far, which holds only if the stone contact uses Simbody's Hertz law with the same effective
+  // stiffness (a √2 stiffer law sinks 0.1 mm less).
+  const RobotModel robot = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 0.01;  // the first recorded frame is at plan time 0
+  std::array<double, 2> foot_z{};
+  int k = 0;
+  for (const char* name : {"walk.yaml", "stepping-stones.yaml"}) {
+    const Scenario s = scenario(name);
+    const SimulationResult r = simulate(robot, make_plan(s), s, o);
+    BOOST_REQUIRE(!r.frames.empty());
+    BOOST_TEST(r.stones.empty() == (k == 0));
+    foot_z[static_cast<std::size_t>(k++)] = r.frames.front().links[static_cast<std::size_t>(
+        &robot.link("left_foot") - robot.links.data())].translation().z();
+  }
+  BOOST_TEST_MESSAGE("left foot link height: floor " << foot_z[0] << " m, stone " << foot_z[1] << " m");
+  // 1 µm: the settled sinking is ≈ 0.5 mm; the two runs differ only in the contact law and the lowered floor.
+  BOOST_TEST(std::abs(foot_z[0] - foot_z[1]) < 1e-6);
+}
+
 BOOST_AUTO_TEST_CASE(bad_options_are_rejected) {
   const Scenario s = scenario("walk.yaml");
   const Plan plan = make_plan(s);

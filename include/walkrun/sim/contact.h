@@ -9,9 +9,10 @@ namespace walkrun {
 /// Contact between the soles and the ground, in one place (Simbody CompliantContactSubsystem, Hertz +
 /// Hunt–Crossley): four spheres per sole (at the corners), against the floor half-space and stepping-stone bricks.
 struct ContactParameters {
-  /// Material stiffness E (Pa) of spheres and ground; Hertz sphere–plane: F = 4/3 E_eff √R δ^{3/2} with
-  /// E_eff = E/2 for two equal materials. 2e8 Pa and R = 1 cm give ≈ 0.9 mm compression for a quarter of a
-  /// 79.2 kg robot's weight per corner (standing on one foot) and ≈ 2 mm at 3 body weights in running.
+  /// Material stiffness E (Pa, plane-strain modulus) of spheres and ground; Hertz sphere–plane:
+  /// F = 4/3 E_eff √R δ^{3/2} with E_eff = (½ E^{2/3})^{3/2} = E/(2√2) for two equal materials (Simbody's
+  /// HuntCrossleyForce.h). 2e8 Pa and R = 1 cm give 0.75 mm compression for a quarter of a 79.2 kg robot's weight
+  /// per corner (standing on one foot) and 1.6 mm at 3 body weights in running.
   double stiffness = 2e8;
   double dissipation = 1.0;        ///< Hunt–Crossley c (s/m): ≈ critically damped impacts at 1 m/s
   double static_friction = 1.0;    ///< μ_s (rubber sole on floor); the controller plans with μ = 0.5
