@@ -185,17 +185,9 @@ struct SimbodyWorld::Impl {
     r.mass_matrix.resize(nu, nu);
     for (int i = 0; i < nu; ++i)
       for (int j = 0; j < nu; ++j) r.mass_matrix(i, j) = M(i, j);
-    // h = C(q, ν) − g(q): the residual of the equations of motion with ν̇ = 0 and gravity as the only applied
-    // force (7.8). Force::Gravity's body forces are available from Stage::Position … but Force evaluation is at
-    // Dynamics, so build them here: m g at each body's mass centre, as a spatial force at the body origin.
-    SimTK::Vector_<SimTK::SpatialVec> body_forces(matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
-    for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
-      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
-      const SimTK::MassProperties& mp = mb.getBodyMassProperties(state);
-      const SimTK::Vec3 F(0, 0, -setup.gravity * mp.getMass());
-      const SimTK::Vec3 r_com = mb.getBodyRotation(state) * mp.getMassCenter();
-      body_forces[b] = SimTK::SpatialVec(r_com % F, F);
-    }
+    // h = C(q, ν) − g(q) (7.8): the residual of the equations of motion with ν̇ = 0 and gravity as the only applied
+    // force — Force::Gravity's own body forces (m g at each mass centre, as spatial forces at the body origins).
+    const SimTK::Vector_<SimTK::SpatialVec>& body_forces = gravity.getBodyForces(state);
     SimTK::Vector residual;
     matter.calcResidualForceIgnoringConstraints(state, SimTK::Vector(nu, 0.0), body_forces, SimTK::Vector(nu, 0.0),
                                                 residual);
@@ -217,27 +209,23 @@ struct SimbodyWorld::Impl {
     return r;
   }
 
-  /// Stone contact force of each corner sphere in contact: (foot body, force) pairs; state at Stage::Velocity.
-  std::vector<std::pair<SimTK::MobilizedBodyIndex, Eigen::Vector3d>> stone_forces(
-      std::vector<Eigen::Vector3d>* points = nullptr, const SimTK::State* at = nullptr) const {
-    const SimTK::State& st = at ? *at : state;
-    std::vector<std::pair<SimTK::MobilizedBodyIndex, Eigen::Vector3d>> out;
-    if (setup.stones.empty()) return out;
+  /// Calls f(foot body, point in the foot frame, force in the world) for each corner sphere pressing on a stone;
+  /// `st` realized to Stage::Velocity.
+  template <class F>
+  void for_each_stone_force(const SimTK::State& st, F&& f) const {
+    if (setup.stones.empty()) return;
     for (SimTK::MobilizedBodyIndex b : {left, right}) {
       const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
       for (const Eigen::Vector3d& station : corner_stations) {
         const SimTK::Vec3 c = mb.findStationLocationInGround(st, simbody::v3(station));
         const SimTK::Vec3 v = mb.findStationVelocityInGround(st, simbody::v3(station));
         const Eigen::Vector3d low = e3(c) - Eigen::Vector3d(0, 0, setup.contact.sphere_radius);
-        const Eigen::Vector3d f = stone_contact.force(low, e3(v));
-        if (f.squaredNorm() == 0.0) continue;
-        out.emplace_back(b, f);
+        const Eigen::Vector3d force = stone_contact.force(low, e3(v));
+        if (force.squaredNorm() == 0.0) continue;
         // applied at the sphere's lowest point, in the foot frame: station + R_GBᵀ (0, 0, −R)
-        if (points)
-          points->push_back(station + e3(~mb.getBodyRotation(st) * SimTK::Vec3(0, 0, -setup.contact.sphere_radius)));
+        f(b, station + e3(~mb.getBodyRotation(st) * SimTK::Vec3(0, 0, -setup.contact.sphere_radius)), force);
       }
     }
-    return out;
   }
 
   WorldMeasurements measure() const {
@@ -256,7 +244,9 @@ struct SimbodyWorld::Impl {
       if (b1 == left) m.left_force -= e3(f2);
       if (b1 == right) m.right_force -= e3(f2);
     }
-    for (const auto& [b, f] : stone_forces()) (b == left ? m.left_force : m.right_force) += f;
+    for_each_stone_force(state, [&](SimTK::MobilizedBodyIndex b, const Eigen::Vector3d&, const Eigen::Vector3d& f) {
+      (b == left ? m.left_force : m.right_force) += f;
+    });
     m.link_poses.reserve(links.size());
     for (SimTK::MobilizedBodyIndex b : links) m.link_poses.push_back(iso(matter.getMobilizedBody(b).getBodyTransform(state)));
     return m;
@@ -300,11 +290,10 @@ RobotState SimbodyWorld::robot_state() const { return impl_->read(); }
 
 void StoneForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                            SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
-  std::vector<Eigen::Vector3d> points;
-  const auto forces = world_.stone_forces(&points, &state);
-  for (std::size_t i = 0; i < forces.size(); ++i)
-    world_.matter.getMobilizedBody(forces[i].first)
-        .applyForceToBodyPoint(state, simbody::v3(points[i]), simbody::v3(forces[i].second), body_forces);
+  world_.for_each_stone_force(state, [&](SimTK::MobilizedBodyIndex b, const Eigen::Vector3d& point,
+                                          const Eigen::Vector3d& f) {
+    world_.matter.getMobilizedBody(b).applyForceToBodyPoint(state, simbody::v3(point), simbody::v3(f), body_forces);
+  });
 }
 
 void ControlHandler::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const {
