@@ -24,6 +24,13 @@ int RobotModel::actuated_joints() const {
   return n;
 }
 
+std::vector<const RobotJoint*> RobotModel::actuated() const {
+  std::vector<const RobotJoint*> a;
+  for (const RobotJoint& j : joints)
+    if (j.type == RobotJoint::Type::revolute) a.push_back(&j);
+  return a;
+}
+
 const RobotLink& RobotModel::link(const std::string& n) const {
   for (const RobotLink& l : links)
     if (l.name == n) return l;

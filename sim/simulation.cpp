@@ -13,20 +13,17 @@ namespace walkrun {
 
 namespace {
 
-/// Revolute-joint indices (0 … n_j − 1) on the path from the root to `link`, root side first.
-std::vector<int> chain_to(const RobotModel& model, const std::string& link) {
-  std::vector<int> revolute_index(model.joints.size(), -1);
-  int k = 0;
-  for (std::size_t j = 0; j < model.joints.size(); ++j)
-    if (model.joints[j].type == RobotJoint::Type::revolute) revolute_index[j] = k++;
+/// Actuated-joint indices (0 … n_j − 1, RobotModel::actuated()) on the path from the root to `link`, root side first.
+std::vector<int> chain_to(const RobotModel& model, const std::vector<const RobotJoint*>& actuated,
+                          const std::string& link) {
   std::vector<int> chain;
   std::string at = link;
   while (at != model.root) {
     const auto it = std::find_if(model.joints.begin(), model.joints.end(),
                                  [&](const RobotJoint& j) { return j.child == at; });
     if (it == model.joints.end()) throw std::invalid_argument("simulate: expected link " + at + " in the tree, got none");
-    const int r = revolute_index[static_cast<std::size_t>(it - model.joints.begin())];
-    if (r >= 0) chain.push_back(r);
+    const auto a = std::find(actuated.begin(), actuated.end(), &*it);
+    if (a != actuated.end()) chain.push_back(static_cast<int>(a - actuated.begin()));
     at = it->parent;
   }
   std::reverse(chain.begin(), chain.end());
@@ -35,14 +32,18 @@ std::vector<int> chain_to(const RobotModel& model, const std::string& link) {
 
 /// Contact intervals of one foot from its track: the complement of its swings.
 struct ContactSchedule {
-  std::vector<std::pair<double, double>> swings;  ///< [lift-off, touchdown] (plan time, s)
+  std::vector<std::pair<double, double>> swings;  ///< [lift-off, touchdown] (plan time, s), in time order
   /// The fade of ch. 8: 1 in contact, 0 in swing, linear over `fade` after a touchdown and before a lift-off.
+  /// Only the swings around t matter: the first lifting off after t and the last one before it (binary search).
   [[nodiscard]] double scale(double t, double fade) const {
+    const auto next = std::upper_bound(swings.begin(), swings.end(), t,
+                                       [](double x, const std::pair<double, double>& s) { return x < s.first; });
     double s = 1.0;
-    for (const auto& [t_lo, t_td] : swings) {
-      if (t >= t_lo && t < t_td) return 0.0;
-      if (t < t_lo) s = std::min(s, (t_lo - t) / fade);   // fade-out before lift-off
-      if (t >= t_td) s = std::min(s, (t - t_td) / fade);  // fade-in after touchdown
+    if (next != swings.end()) s = std::min(s, (next->first - t) / fade);  // fade-out before lift-off
+    if (next != swings.begin()) {
+      const double touchdown = std::prev(next)->second;
+      if (t < touchdown) return 0.0;                                      // in the swing
+      s = std::min(s, (t - touchdown) / fade);                            // fade-in after touchdown
     }
     return std::clamp(s, 0.0, 1.0);
   }
@@ -59,16 +60,16 @@ ContactSchedule schedule_of(const FootTrack& track) {
 /// (translating the base moves the CoM one to one).
 Eigen::VectorXd initial_pose(detail::SimbodyWorld& world, const RobotModel& model, const PlanSample& start,
                              Eigen::Isometry3d& base) {
-  const int nj = model.actuated_joints();
+  const std::vector<const RobotJoint*> actuated = model.actuated();
+  const int nj = static_cast<int>(actuated.size());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nj);
-  const std::array<std::vector<int>, 2> chains = {chain_to(model, "left_foot"), chain_to(model, "right_foot")};
+  const std::array<std::vector<int>, 2> chains = {chain_to(model, actuated, "left_foot"),
+                                                  chain_to(model, actuated, "right_foot")};
   const std::array<Eigen::Vector3d, 2> targets = {start.left_foot.position, start.right_foot.position};
   // A slightly bent knee as the start guess keeps Gauss–Newton away from the stretched-leg singularity.
-  int k = 0;
-  for (const RobotJoint& j : model.joints) {
-    if (j.type != RobotJoint::Type::revolute) continue;
-    if (j.name.find("knee") != std::string::npos) q(k) = std::clamp(0.4, j.lower, j.upper);
-    ++k;
+  for (int j = 0; j < nj; ++j) {
+    const RobotJoint& joint = *actuated[static_cast<std::size_t>(j)];
+    if (joint.name.find("knee") != std::string::npos) q(j) = std::clamp(0.4, joint.lower, joint.upper);
   }
   base = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d root_to_com = [&] {
@@ -110,13 +111,11 @@ Eigen::VectorXd initial_pose(detail::SimbodyWorld& world, const RobotModel& mode
                                   std::to_string((T.translation() - targets[static_cast<std::size_t>(side)]).norm()) +
                                   " m from its foothold with the CoM at height " + std::to_string(start.com.z()));
   }
-  int j = 0;
-  for (const RobotJoint& joint : model.joints) {
-    if (joint.type != RobotJoint::Type::revolute) continue;
+  for (int j = 0; j < nj; ++j) {
+    const RobotJoint& joint = *actuated[static_cast<std::size_t>(j)];
     if (q(j) < joint.lower || q(j) > joint.upper)
       throw std::invalid_argument("simulate: expected the start pose within the joint limits, got " + joint.name +
                                   " = " + std::to_string(q(j)) + " rad");
-    ++j;
   }
   return q;
 }
@@ -146,11 +145,10 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   if (!(o.control_period > 0.0) || !(o.settle >= 0.0) || !(o.hold >= 0.0) || !(o.contact_fade > 0.0))
     throw std::invalid_argument("simulate: expected a positive control period and fade, non-negative settle/hold");
   SimulationResult result;
-  for (const RobotJoint& j : model.joints)
-    if (j.type == RobotJoint::Type::revolute) {
-      result.joint_names.push_back(j.name);
-      result.torque_limits.push_back(j.effort);
-    }
+  for (const RobotJoint* j : model.actuated()) {
+    result.joint_names.push_back(j->name);
+    result.torque_limits.push_back(j->effort);
+  }
   const PlanConstants& pc = plan.constants();
   const std::array<Eigen::Vector3d, 4> corners = sole_corners(scenario.robot.foot_length, scenario.robot.foot_width);
 
@@ -199,13 +197,10 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   const double plan_end = o.stop_time ? *o.stop_time : plan.duration() + o.hold;
   const double t_end = o.settle + plan_end;
   const auto wall0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> non_feet = [&] {
-    std::vector<std::string> n;
-    for (const RobotLink& link : model.links)
-      if (link.name.find("foot") == std::string::npos && link.name.find("ankle") == std::string::npos)
-        n.push_back(link.name);
-    return n;
-  }();
+  std::vector<std::size_t> non_feet;  // links that must never reach the floor (indices into model.links)
+  for (std::size_t i = 0; i < model.links.size(); ++i)
+    if (model.links[i].name.find("foot") == std::string::npos && model.links[i].name.find("ankle") == std::string::npos)
+      non_feet.push_back(i);
   long tick = 0;
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
@@ -247,7 +242,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
       row.ref_com = ref.plan.com;
       row.sim_com = s.com;
       row.ref_dcm = ref.plan.dcm;
-      row.sim_dcm = s.com + pc.b * s.com_velocity;
+      row.sim_dcm = s.com + pc.b * s.com_velocity;  // (3.1)
       row.ref_vrp = ref.plan.vrp;
       row.des_vrp = qp_ok ? cmd.dcm.vrp : Eigen::Vector3d::Constant(std::nan(""));
       row.left_force = m.left_force;
@@ -277,11 +272,9 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
     const double ground = std::min(s.left_foot.pose.translation().z(), s.right_foot.pose.translation().z());
     if (s.com.z() - std::max(ground, setup.floor_z) < 0.6 * result.standing_com_height)
       return fall("CoM below 60 % of its standing height");
-    for (std::size_t i = 0; i < model.links.size(); ++i) {
-      const std::string& name = model.links[i].name;
-      if (std::find(non_feet.begin(), non_feet.end(), name) == non_feet.end()) continue;
-      if (m.link_poses[i].translation().z() < setup.floor_z + 0.05) return fall("link " + name + " touched the ground");
-    }
+    for (const std::size_t i : non_feet)
+      if (m.link_poses[i].translation().z() < setup.floor_z + 0.05)
+        return fall("link " + model.links[i].name + " touched the ground");
     if ((s.com - ref.plan.com).norm() > 0.5) return fall("CoM more than 0.5 m from its reference");
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > o.max_wall_seconds)
       return fall("watchdog: wall time above " + std::to_string(o.max_wall_seconds) + " s");

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -73,9 +74,8 @@ WholeBodyController::WholeBodyController(const RobotModel& model, std::array<Eig
     if (!(gain > 0.0) || !std::isfinite(gain))
       throw std::invalid_argument("WholeBodyController: expected positive gains, got " + std::to_string(gain));
   effort_.resize(nj);
-  int j = 0;
-  for (const RobotJoint& joint : model.joints)
-    if (joint.type == RobotJoint::Type::revolute) effort_(j++) = joint.effort;
+  const std::vector<const RobotJoint*> actuated = model.actuated();
+  for (int j = 0; j < nj; ++j) effort_(j) = actuated[static_cast<std::size_t>(j)]->effort;
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);
   Workspace& w = *ws_;
@@ -181,8 +181,13 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
   w.H.diagonal().tail(32).array() += o.weight_contact;
 
   // Bounds: |τ| ≤ τ_max; 0 ≤ ρ ≤ s ρ_max with the contact scale s (fade-in/out, ch. 8; s = 0 in swing).
-  w.lower.head(nj) = -o.torque_limit_scale * effort_;
-  w.upper.head(nj) = o.torque_limit_scale * effort_;
+  if (std::isinf(o.torque_limit_scale)) {  // limits off (not ∞ · τ_max: a URDF effort of 0 would give NaN)
+    w.lower.head(nj).setConstant(-std::numeric_limits<double>::infinity());
+    w.upper.head(nj).setConstant(std::numeric_limits<double>::infinity());
+  } else {
+    w.lower.head(nj) = -o.torque_limit_scale * effort_;
+    w.upper.head(nj) = o.torque_limit_scale * effort_;
+  }
   w.lower.tail(32).setZero();
   w.upper.segment(nj, 16).setConstant(std::clamp(ref.left_contact, 0.0, 1.0) * o.max_point_force);
   w.upper.segment(nj + 16, 16).setConstant(std::clamp(ref.right_contact, 0.0, 1.0) * o.max_point_force);

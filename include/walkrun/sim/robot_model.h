@@ -42,6 +42,8 @@ struct RobotModel {
   std::vector<RobotJoint> joints; ///< joints[i] has links[i + 1] as its child
   [[nodiscard]] double total_mass() const;
   [[nodiscard]] int actuated_joints() const;  ///< revolute joints
+  /// The revolute joints in tree order: entry j is actuated joint j (q_j, τ_j of the simulation and controller).
+  [[nodiscard]] std::vector<const RobotJoint*> actuated() const;
   [[nodiscard]] const RobotLink& link(const std::string& name) const;
 };
 
