@@ -3,7 +3,6 @@
 // Ipopt, and what happens when the robot cannot follow.
 #include <boost/test/unit_test.hpp>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "walkrun/core/planner.h"
@@ -86,8 +85,7 @@ BOOST_AUTO_TEST_CASE(walk_with_torque_limits_tracks_and_records_qps_that_match_i
 BOOST_AUTO_TEST_CASE(thesis_scenario_from_standing_to_standing_within_the_thesis_errors) {
   const Scenario s = scenario("thesis.yaml");
   const Plan plan = make_plan(s);
-  SimulationOptions o;  // torque limits off as in the thesis (ch. 8)
-  o.controller.torque_limit_scale = std::numeric_limits<double>::infinity();
+  const SimulationOptions o;  // the defaults: torque limits off as in the thesis (ch. 8)
   const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
   BOOST_TEST(!r.fell, r.fall_reason);
   BOOST_TEST(r.ticks.back().t >= plan.duration());

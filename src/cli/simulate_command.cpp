@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <limits>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -54,9 +53,9 @@ int run(const Args& a) {
   SimulationOptions o;
   o.progress = progress_bar();
   if (a.stop >= 0.0) o.stop_time = a.stop;
-  // The thesis disabled the torque limits in its simulation (ch. 8: running loads exceed them); so does the
-  // default here, and sim.json reports the peaks against the URDF limits. --torque-limits enforces them.
-  o.controller.torque_limit_scale = a.torque_limits ? 1.0 : std::numeric_limits<double>::infinity();
+  // Off by default as in the thesis (WholeBodyControllerOptions::torque_limit_scale); sim.json reports the peaks
+  // against the URDF limits either way.
+  if (a.torque_limits) o.controller.torque_limit_scale = 1.0;
   SimulationResult r;
   try {
     r = simulate(robot, plan, scenario, o);

@@ -13,7 +13,6 @@
 #include "walkrun/sim/robot_model.h"
 #include "walkrun/sim/sim_output.h"
 #include "walkrun/sim/simulation.h"
-#include <limits>
 
 namespace {
 
@@ -137,7 +136,6 @@ void simulate_thesis(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
   const walkrun::RobotModel robot = walkrun::load_robot_model(walkrun::toro_urdf_path());
   walkrun::SimulationOptions o;
-  o.controller.torque_limit_scale = std::numeric_limits<double>::infinity();
   o.frame_period = 0.0;
   double rtf = 0, qp = 0, tick = 0;
   for (auto _ : state) {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -54,8 +55,9 @@ struct WholeBodyControllerOptions {
   double weight_posture = 0.05;
   double weight_torque = 1e-7;          ///< regularisation of τ (per (N m)²)
   double weight_contact = 1e-8;         ///< regularisation of ρ (per N²)
-  /// Bounds |τ| ≤ scale · τ_max from the URDF; the thesis disabled the limits for running (ch. 8): use infinity.
-  double torque_limit_scale = 1.0;
+  /// Bounds |τ| ≤ scale · τ_max from the URDF. Default ∞ (no bounds): the thesis disabled the limits in its
+  /// simulation because running loads exceed them (ch. 8); 1 enforces the URDF limits (`--torque-limits`).
+  double torque_limit_scale = std::numeric_limits<double>::infinity();
   BoxQpOptions qp;
 };
 
