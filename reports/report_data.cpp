@@ -10,6 +10,7 @@
 #include "walkrun/io/plan_writer.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/reports/report.h"
+#include "walkrun/sim/sim_csv.h"
 
 namespace walkrun::report {
 
@@ -62,38 +63,79 @@ std::string fmt_column(std::size_t i, const std::string& expected, const std::st
   return "expected column " + std::to_string(i + 1) + " to be " + expected + ", got " + got;
 }
 
-double to_double(std::string_view s, const fs::path& file, std::size_t line) {
-  double v = 0.0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
-    throw ReportInputError(file.string() + ": line " + std::to_string(line) + ": expected a number (got '" +
-                           std::string(s) + "')");
-  return v;
+std::string shown(std::string_view s, std::size_t n = 60) {
+  std::string o(s.substr(0, n));
+  if (s.size() > n) o += "…";
+  return "'" + o + "'";
 }
 
+/// A CSV input read line by line: the header, then each non-empty row split at commas (a trailing CR dropped).
+/// Errors read "FILE: WHERE: expected …, got …".
+class CsvFile {
+ public:
+  explicit CsvFile(const fs::path& p) : path_(p), in_(p, std::ios::binary) {
+    if (!in_) throw ReportInputError(p.string() + ": cannot open file");
+    has_header_ = read_line(header_);
+    split(header_, columns_);
+  }
+  [[nodiscard]] bool has_header() const { return has_header_; }
+  [[nodiscard]] const std::string& header() const { return header_; }
+  [[nodiscard]] const std::vector<std::string_view>& columns() const { return columns_; }
+  /// The next non-empty row, false at the end; `fields` view it until the next call.
+  bool next(std::vector<std::string_view>& fields) {
+    while (read_line(line_))
+      if (!line_.empty()) {
+        split(line_, fields);
+        return true;
+      }
+    return false;
+  }
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw ReportInputError(path_.string() + ": " + where + ": " + what);
+  }
+  /// "line N" of the row last read.
+  [[nodiscard]] std::string where() const { return "line " + std::to_string(line_number_); }
+  /// A field as a number; `column` names it in the error.
+  [[nodiscard]] double number(std::string_view field, std::string_view column = {}) const {
+    double v = 0.0;
+    const auto r = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (r.ec != std::errc() || r.ptr != field.data() + field.size())
+      fail(where() + (column.empty() ? std::string() : ", column " + std::string(column)),
+           "expected a number, got " + shown(field));
+    return v;
+  }
+
+ private:
+  bool read_line(std::string& l) {
+    if (!std::getline(in_, l)) return false;
+    ++line_number_;
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    return true;
+  }
+  fs::path path_;
+  std::ifstream in_;
+  std::string header_, line_;
+  std::vector<std::string_view> columns_;
+  bool has_header_ = false;
+  std::size_t line_number_ = 0;
+};
+
 Series read_trajectory(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw ReportInputError(p.string() + ": cannot open file");
-  std::string line;
-  std::getline(in, line);
-  if (line != trajectory_csv_header())
+  CsvFile csv(p);
+  if (csv.header() != trajectory_csv_header())
     throw ReportInputError(p.string() + ": expected the trajectory.csv header of docs/formats.md");
   Series s;
   std::vector<std::string_view> f;
-  std::size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    split(line, f);
-    if (f.size() != 30) throw ReportInputError(p.string() + ": line " + std::to_string(n) + ": expected 30 fields");
-    s.t.push_back(to_double(f[0], p, n));
+  while (csv.next(f)) {
+    if (f.size() != 30) csv.fail(csv.where(), "expected 30 fields, got " + std::to_string(f.size()));
+    s.t.push_back(csv.number(f[0]));
     s.gait.push_back(parse_gait(std::string(f[1]), p));
     s.phase.push_back(parse_kind(std::string(f[2]), p));
     std::array<std::vector<double>, 3>* groups[] = {&s.com, nullptr, nullptr, &s.dcm, &s.vrp, &s.ecmp, &s.force,
                                                     &s.lfoot, &s.rfoot};
     for (int g = 0; g < 9; ++g)
       for (int a = 0; a < 3; ++a) {
-        const double v = to_double(f[static_cast<std::size_t>(3 + 3 * g + a)], p, n);
+        const double v = csv.number(f[static_cast<std::size_t>(3 + 3 * g + a)]);
         if (groups[g] != nullptr) (*groups[g])[static_cast<std::size_t>(a)].push_back(v);
       }
   }
@@ -123,13 +165,8 @@ Series sample_plan(const Plan& plan) {
 }
 
 std::vector<ScalingRow> read_scaling_csv(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw ReportInputError(p.string() + ": cannot open file");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string_view> head;
-  const std::string header = line;
-  split(header, head);
+  CsvFile csv(p);
+  const std::vector<std::string_view>& head = csv.columns();
   auto col = [&](const char* name) -> std::size_t {
     for (std::size_t i = 0; i < head.size(); ++i)
       if (head[i] == name) return i;
@@ -139,15 +176,12 @@ std::vector<ScalingRow> read_scaling_csv(const fs::path& p) {
                     c_total = col("total_s"), c_mem = col("memory_bytes"), c_res = col("residual");
   std::vector<ScalingRow> rows;
   std::vector<std::string_view> f;
-  std::size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    split(line, f);
-    if (f.size() < head.size()) throw ReportInputError(p.string() + ": line " + std::to_string(n) + ": too few fields");
+  while (csv.next(f)) {
+    if (f.size() < head.size())
+      csv.fail(csv.where(), "expected " + std::to_string(head.size()) + " fields, got " + std::to_string(f.size()));
     if (f[c_status] != "ok") continue;
-    rows.push_back({std::string(f[c_method]), to_double(f[c_wp], p, n), to_double(f[c_total], p, n),
-                    to_double(f[c_mem], p, n), f[c_res].empty() ? 0.0 : to_double(f[c_res], p, n)});
+    rows.push_back({std::string(f[c_method]), csv.number(f[c_wp], "waypoints"), csv.number(f[c_total], "total_s"),
+                    csv.number(f[c_mem], "memory_bytes"), f[c_res].empty() ? 0.0 : csv.number(f[c_res], "residual")});
   }
   return rows;
 }
@@ -155,67 +189,39 @@ std::vector<ScalingRow> read_scaling_csv(const fs::path& p) {
 // ---------------------------------------------------------------------------------------------------------
 // sim.csv and sim.json (walkrun simulate)
 
-constexpr const char* kSimColumns[] = {
-    "t",         "ref_com_x", "ref_com_y", "ref_com_z", "sim_com_x", "sim_com_y", "sim_com_z", "ref_dcm_x", "ref_dcm_y",
-    "ref_dcm_z", "sim_dcm_x", "sim_dcm_y", "sim_dcm_z", "ref_vrp_x", "ref_vrp_y", "ref_vrp_z", "des_vrp_x", "des_vrp_y",
-    "des_vrp_z", "lfoot_fx",  "lfoot_fy",  "lfoot_fz",  "rfoot_fx",  "rfoot_fy",  "rfoot_fz"};
-constexpr std::size_t kSimFixed = sizeof kSimColumns / sizeof kSimColumns[0];
-
-std::string shown(std::string_view s, std::size_t n = 60) {
-  std::string o(s.substr(0, n));
-  if (s.size() > n) o += "…";
-  return "'" + o + "'";
-}
+constexpr std::size_t kSimFixed = kSimulationCsvColumns.size();
 
 SimRun read_sim_csv(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw ReportInputError(p.string() + ": cannot open file");
-  auto fail = [&](const std::string& where, const std::string& what) {
-    throw ReportInputError(p.string() + ": " + where + ": " + what);
-  };
-  std::string line;
-  if (!std::getline(in, line)) fail("header", "expected the sim.csv header of docs/formats.md, got an empty file");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const std::string header = line;  // head views it while `line` takes the rows
-  std::vector<std::string_view> head;
-  split(header, head);
+  CsvFile csv(p);
+  if (!csv.has_header()) csv.fail("header", "expected the sim.csv header of docs/formats.md, got an empty file");
+  const std::vector<std::string_view>& head = csv.columns();
   SimRun s;
   for (std::size_t i = 0; i < kSimFixed; ++i)
-    if (i >= head.size() || head[i] != kSimColumns[i])
-      fail("header", fmt_column(i, kSimColumns[i], i < head.size() ? shown(head[i]) : std::string("the end of the header")));
+    if (i >= head.size() || head[i] != kSimulationCsvColumns[i])
+      csv.fail("header", fmt_column(i, std::string(kSimulationCsvColumns[i]),
+                                    i < head.size() ? shown(head[i]) : std::string("the end of the header")));
   for (std::size_t i = kSimFixed; i < head.size(); ++i) {
     if (head[i].size() <= 4 || head[i].substr(0, 4) != "tau_")
-      fail("header", fmt_column(i, "tau_<joint name>", shown(head[i])));
+      csv.fail("header", fmt_column(i, "tau_<joint name>", shown(head[i])));
     std::string name(head[i].substr(4));
     if (std::find(s.joints.begin(), s.joints.end(), name) != s.joints.end())
-      fail("header", fmt_column(i, "a joint not named before", shown(head[i])));
+      csv.fail("header", fmt_column(i, "a joint not named before", shown(head[i])));
     s.joints.push_back(std::move(name));
   }
   s.tau.resize(s.joints.size());
   std::array<std::vector<double>, 3>* groups[] = {&s.ref_com, &s.sim_com, &s.ref_dcm, &s.sim_dcm,
                                                   &s.ref_vrp, &s.des_vrp, &s.lforce,  &s.rforce};
   std::vector<std::string_view> f;
-  std::size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    split(line, f);
-    const std::string where = "line " + std::to_string(n);
+  while (csv.next(f)) {
     if (f.size() != head.size())
-      fail(where, "expected " + std::to_string(head.size()) + " fields (as the header), got " + std::to_string(f.size()));
-    auto number = [&](std::size_t c) {
-      double v = 0.0;
-      const auto r = std::from_chars(f[c].data(), f[c].data() + f[c].size(), v);
-      if (r.ec != std::errc() || r.ptr != f[c].data() + f[c].size() || f[c].empty())
-        fail(where + ", column " + std::string(head[c]), "expected a number, got " + shown(f[c]));
-      return v;
-    };
+      csv.fail(csv.where(),
+               "expected " + std::to_string(head.size()) + " fields (as the header), got " + std::to_string(f.size()));
+    auto number = [&](std::size_t c) { return csv.number(f[c], head[c]); };
     const double t = number(0);
     if (!std::isfinite(t) || (!s.t.empty() && t < s.t.back()))
-      fail(where + ", column t",
-           "expected a finite time" + (s.t.empty() ? std::string() : " not before " + std::to_string(s.t.back())) +
-               ", got " + shown(f[0]));
+      csv.fail(csv.where() + ", column t",
+               "expected a finite time" + (s.t.empty() ? std::string() : " not before " + std::to_string(s.t.back())) +
+                   ", got " + shown(f[0]));
     s.t.push_back(t);
     for (std::size_t g = 0; g < 8; ++g)
       for (std::size_t a = 0; a < 3; ++a) (*groups[g])[a].push_back(number(1 + 3 * g + a));

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "walkrun/core/scenario.h"
+#include "walkrun/sim/sim_csv.h"
 
 namespace walkrun {
 
@@ -63,9 +64,7 @@ SimulationSummary summarize(const SimulationResult& r) {
 }
 
 void write_simulation_csv(std::ostream& out, const SimulationResult& r) {
-  out << "t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,ref_dcm_z,sim_dcm_x,"
-         "sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,des_vrp_z,lfoot_fx,lfoot_fy,lfoot_fz,"
-         "rfoot_fx,rfoot_fy,rfoot_fz";
+  for (std::size_t i = 0; i < kSimulationCsvColumns.size(); ++i) out << (i ? "," : "") << kSimulationCsvColumns[i];
   for (const std::string& j : r.joint_names) out << ",tau_" << j;
   out << '\n';
   std::string line;
