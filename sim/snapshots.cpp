@@ -38,8 +38,11 @@ std::vector<Eigen::Vector3d> com_path(const SimulationResult& r, double t0, doub
   return p;
 }
 
-/// The stepping stones as boxes.
-void add_stones(const SimulationResult& r, RenderScene& scene) {
+/// The robot of one frame on the floor among the stepping stones.
+RenderScene scene_of(const SimulationResult& r, const RobotModel& model, const PoseFrame& f) {
+  RenderScene scene;
+  scene.shapes = robot_shapes(model, f.links);
+  scene.floor_z = r.floor_z;
   for (const GroundBox& b : r.stones) {
     RenderShape s;
     s.kind = RenderShape::Kind::box;
@@ -48,6 +51,7 @@ void add_stones(const SimulationResult& r, RenderScene& scene) {
     s.color = Eigen::Vector3f(0.55f, 0.45f, 0.35f);
     scene.shapes.push_back(s);
   }
+  return scene;
 }
 
 RenderCamera side_camera(const Eigen::Vector3d& look_at) {
@@ -119,12 +123,9 @@ SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model
       const std::vector<Eigen::Vector3d> path = com_path(r, t0, t1);
       for (int k = 0; k < o.strip_panels; ++k) {
         const PoseFrame* f = frame_at(r, t0 + k * o.strip_interval);
-        RenderScene scene;
-        scene.shapes = robot_shapes(model, f->links);
+        RenderScene scene = scene_of(r, model, *f);
         scene.polylines = {path};
         scene.polyline_color = Eigen::Vector3f(0.1f, 0.3f, 0.9f);
-        scene.floor_z = r.floor_z;
-        add_stones(r, scene);
         panels.push_back(renderer.render(scene, side_camera(f->links.front().translation())));
       }
       const std::string name = w2r ? "snapshots/walk_to_run.png" : "snapshots/run_to_walk.png";
@@ -135,17 +136,13 @@ SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model
   std::filesystem::create_directories(dir / "frames");
   OffscreenRenderer renderer(o.frame_width, o.frame_height);
   double next = r.frames.front().t;
-  std::vector<Eigen::Vector3d> path;
   for (const PoseFrame& f : r.frames) {
-    if (f.t < next - 1e-9) continue;
+    if (f.t < next - 1e-9) continue;  // 1e-9 s: frame times are sums of 1 ms ticks, exact to ~1e-12 s
     next += 1.0 / o.fps;
-    RenderScene scene;
-    scene.shapes = robot_shapes(model, f.links);
-    scene.floor_z = r.floor_z;
-    add_stones(r, scene);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", out.frames++);
-    write_png(renderer.render(scene, side_camera(f.links.front().translation())), dir / "frames" / name);
+    write_png(renderer.render(scene_of(r, model, f), side_camera(f.links.front().translation())),
+              dir / "frames" / name);
   }
   if (out.frames > 0 && encode_mp4((dir / "frames" / "frame_%04d.png").string(), o.fps, dir / "side.mp4"))
     out.animation = "side.mp4";
