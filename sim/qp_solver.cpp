@@ -49,10 +49,11 @@
 
 #include "walkrun/sim/qp_solver.h"
 
+#include "walkrun/core/scenario.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -70,13 +71,6 @@ inline double lower_entry(const Eigen::MatrixXd& H, int i, int j) { return i >= 
 
 [[noreturn]] void invalid(const std::string& what) { throw std::invalid_argument("BoxQp: " + what); }
 
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 // Sizes and finiteness of (H, g, lower, upper) for n variables.
 void check_problem(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lower,
                    const Eigen::VectorXd& upper, Eigen::Index n) {
@@ -92,7 +86,7 @@ void check_problem(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eig
     const double l = lower(i), u = upper(i);
     if (!(l <= u) || l == kInf || u == -kInf)
       invalid("expected lower ≤ upper with lower < +inf and upper > −inf at index " + std::to_string(i) +
-              ", got lower = " + number(l) + ", upper = " + number(u));
+              ", got lower = " + format_number(l) + ", upper = " + format_number(u));
   }
 }
 
@@ -168,7 +162,7 @@ BoxQpSolver::BoxQpSolver(int n, BoxQpOptions options) : n_(n), options_(options)
   if (options.max_iterations < 1)
     invalid("expected max_iterations ≥ 1, got " + std::to_string(options.max_iterations));
   if (!(options.optimality_tolerance >= 0.0) || !std::isfinite(options.optimality_tolerance))
-    invalid("expected a finite optimality_tolerance ≥ 0, got " + number(options.optimality_tolerance));
+    invalid("expected a finite optimality_tolerance ≥ 0, got " + format_number(options.optimality_tolerance));
   L_.setZero(n, n);
   sums_.setZero(n);
   x_.setZero(n);

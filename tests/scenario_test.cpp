@@ -1,5 +1,9 @@
 #include <boost/test/unit_test.hpp>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
 #include <limits>
 
 #include "walkrun/core/scenario.h"
@@ -92,4 +96,31 @@ BOOST_AUTO_TEST_CASE(names_and_numbers_print_as_documented) {
   BOOST_TEST(std::string(to_string(EcmpPlacement::heel_to_toe)) == "heel_to_toe");
   BOOST_TEST(format_number(0.1) == "0.1");
   BOOST_TEST(format_number(1.0 / 3.0) == "0.3333333333333333");  // shortest round-trip form
+}
+
+BOOST_AUTO_TEST_CASE(format_number_is_the_shortest_round_trip_g_form) {
+  // The definition, by search: %.{p}g with the smallest p = 1 … 17 that strtod reads back exactly.
+  auto by_search = [](double v) {
+    char buf[64];
+    for (int p = 1; p <= 17; ++p) {
+      std::snprintf(buf, sizeof buf, "%.*g", p, v);
+      if (std::strtod(buf, nullptr) == v) return std::string(buf);
+    }
+    return std::string("unreachable");
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> mantissa(-10.0, 10.0);
+  std::uniform_int_distribution<int> exponent(-30, 30), digits(1, 17);
+  for (int i = 0; i < 100000; ++i) {
+    double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    if (i % 2 == 0) {  // also numbers with few digits, as scenarios and plans print them
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.*g", digits(rng), v);
+      v = std::strtod(buf, nullptr);
+    }
+    BOOST_TEST_REQUIRE(format_number(v) == by_search(v), "v = " << by_search(v));
+  }
+  for (double v : {0.0, -0.0, 1.0, -1.0, 1e300, 5e-324, std::numeric_limits<double>::max()})
+    BOOST_TEST(format_number(v) == by_search(v));
+  BOOST_TEST(format_number(std::numeric_limits<double>::infinity()) == "inf");
 }

@@ -141,12 +141,7 @@ matrix jacobian(const std::vector<ex>& conditions, const std::vector<symbol>& un
   return J;
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v); }
 
 // ---------------------------------------------------------------- error measures (see the file comment)
 
