@@ -1,7 +1,9 @@
 # Cross-checks and certificates of the planner (thesis ch. 3–6): SUNDIALS CVODE integration, SuiteSparse and
 # Eigen solves of the global system, GiNaC re-derivations, adaptive quadrature, continuity/boundary/feasibility
 # certificates, property sweeps, and the sparse-solve scaling study. Depends on the core, never the reverse.
-# Every .cpp here is one module (include/walkrun/verify/<name>.h + verify/<name>.cpp + tests/<name>_test.cpp).
+# Every module is include/walkrun/verify/<name>.h + verify/<name>.cpp + tests/<name>_test.cpp; a large module is
+# split into verify/<name>_<part>.cpp files, the helpers they share in a private verify/<name>_internal.h
+# (symbolic, scaling).
 file(GLOB _verify_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM _verify_sources ${CMAKE_CURRENT_SOURCE_DIR}/ipopt_qp.cpp)
 walkrun_add_library(verify
