@@ -3,7 +3,9 @@
 include(${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindUrdfdom.cmake)
 walkrun_add_library(sim
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/robot_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simbody_robot.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/qp_solver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/qp_solver.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_context.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/render_mesh.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_png.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/render_video.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/whole_body_controller.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/simbody_world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_output.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/snapshots.cpp
