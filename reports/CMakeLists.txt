@@ -4,7 +4,10 @@
 include(${PROJECT_SOURCE_DIR}/scripts/cmake/WalkrunFindPLplot.cmake)
 walkrun_add_library(reports
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/report.cpp ${CMAKE_CURRENT_SOURCE_DIR}/report_data.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tables.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures_plplot.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/figures_plan.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures_global_system.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/figures_verification.cpp ${CMAKE_CURRENT_SOURCE_DIR}/figures_scaling.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/figures_simulation.cpp ${CMAKE_CURRENT_SOURCE_DIR}/tables.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/snapshots.cpp
   PUBLIC_DEPS walkrun::core walkrun::verify walkrun::io
   PRIVATE_DEPS PkgConfig::PLPLOT_CXX fmt::fmt PNG::PNG)
