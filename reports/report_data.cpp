@@ -144,22 +144,25 @@ Series read_trajectory(const fs::path& p) {
 }
 
 Series sample_plan(const Plan& plan) {
+  const std::vector<double> times = sample_times(plan.duration(), 0.001);
+  const PlanSamples x = plan.sample(times);
   Series s;
-  for (double t : sample_times(plan.duration(), 0.001)) {
-    const PlanSample x = plan.evaluate(t);
-    s.t.push_back(t);
-    s.gait.push_back(x.gait);
-    s.phase.push_back(x.phase);
-    for (int a = 0; a < 3; ++a) {
-      const auto i = static_cast<std::size_t>(a);
-      s.com[i].push_back(x.com[a]);
-      s.dcm[i].push_back(x.dcm[a]);
-      s.vrp[i].push_back(x.vrp[a]);
-      s.ecmp[i].push_back(x.ecmp[a]);
-      s.force[i].push_back(x.leg_force[a]);
-      s.lfoot[i].push_back(x.left_foot.position[a]);
-      s.rfoot[i].push_back(x.right_foot.position[a]);
-    }
+  s.t = times;
+  s.gait = x.gait;
+  s.phase = x.phase;
+  auto column = [&x](const PlanSamples::Rows3& m, int a) {
+    const Eigen::VectorXd c = m.col(a);
+    return std::vector<double>(c.data(), c.data() + c.size());
+  };
+  for (int a = 0; a < 3; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    s.com[i] = column(x.com, a);
+    s.dcm[i] = column(x.dcm, a);
+    s.vrp[i] = column(x.vrp, a);
+    s.ecmp[i] = column(x.ecmp, a);
+    s.force[i] = column(x.leg_force, a);
+    s.lfoot[i] = column(x.left_foot, a);
+    s.rfoot[i] = column(x.right_foot, a);
   }
   return s;
 }
@@ -474,7 +477,7 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     d.mass = d.scenario->robot.mass;
     d.gravity = d.scenario->robot.gravity;
     d.duration = d.plan->duration();
-    for (const TimelinePhase& p : d.plan->phases()) d.phases.push_back({p.t0, p.t1, p.gait, p.kind, p.support});
+    for (const PlanPhase& p : d.plan->phases()) d.phases.push_back({p.t0, p.t1, p.gait, p.kind, p.support});
   }
   if (!d.has_plan() && !d.verify_json && d.scaling.empty() && !d.sim)
     throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json, scaling.csv or "

@@ -140,8 +140,7 @@ Eigen::Vector3d sole_from_urdf(const RobotModel& model) {
 
 }  // namespace
 
-SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
-                          const SimulationOptions& o) {
+SimulationResult simulate(const RobotModel& model, const Plan& plan, const SimulationOptions& o) {
   if (!(o.control_period > 0.0) || !(o.settle >= 0.0) || !(o.hold >= 0.0) || !(o.contact_fade > 0.0))
     throw std::invalid_argument("simulate: expected a positive control period and fade, non-negative settle/hold");
   SimulationResult result;
@@ -150,7 +149,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
     result.torque_limits.push_back(j->effort);
   }
   const PlanConstants& pc = plan.constants();
-  const std::array<Eigen::Vector3d, 4> corners = sole_corners(scenario.robot.foot_length, scenario.robot.foot_width);
+  const std::array<Eigen::Vector3d, 4> corners = sole_corners(pc.foot_length, pc.foot_width);
 
   detail::WorldSetup setup;
   setup.contact = o.contact;
@@ -163,7 +162,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   setup.torso = o.torso_link;
   // Footholds off the floor (thesis Fig. 6.8): every foothold gets a stone, its top at the foothold, its footprint
   // the sole plus 3 cm on each side; the floor goes 10 cm below the lowest one.
-  std::vector<Eigen::Vector3d> footholds = {scenario.start_left, scenario.start_right};
+  std::vector<Eigen::Vector3d> footholds = {plan.left_foot().start_position(), plan.right_foot().start_position()};
   for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()})
     for (const FootTrack::Swing& sw : track->swings()) footholds.push_back(sw.spec.to);
   const bool stones = std::any_of(footholds.begin(), footholds.end(), [](const Eigen::Vector3d& p) {
@@ -180,7 +179,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
       if (seen) continue;
       const double h = 0.5 * (p.z() - setup.floor_z);
       setup.stones.push_back({Eigen::Vector3d(p.x(), p.y(), setup.floor_z + h),
-                              Eigen::Vector3d(0.5 * scenario.robot.foot_length + 0.03, 0.5 * scenario.robot.foot_width + 0.03, h)});
+                              Eigen::Vector3d(0.5 * pc.foot_length + 0.03, 0.5 * pc.foot_width + 0.03, h)});
     }
   }
   detail::SimbodyWorld world(model, setup);
@@ -201,6 +200,20 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
   for (std::size_t i = 0; i < model.links.size(); ++i)
     if (model.links[i].name.find("foot") == std::string::npos && model.links[i].name.find("ankle") == std::string::npos)
       non_feet.push_back(i);
+  // The reference at every controller tick, sampled once (Plan::sample): tick k at s.time = k·period reads row k.
+  // The integrator's event times are k·period up to rounding, so a tick whose time is not exactly the row's falls
+  // back to Plan::evaluate at its own time (the same arithmetic: the reference is bit-identical either way).
+  const auto reference_ticks = static_cast<std::size_t>(std::ceil(t_end / o.control_period)) + 2;
+  std::vector<double> reference_times(reference_ticks);
+  for (std::size_t k = 0; k < reference_ticks; ++k)
+    reference_times[k] = std::clamp(static_cast<double>(k) * o.control_period - o.settle, 0.0, plan.duration());
+  const PlanSamples reference = plan.sample(reference_times);
+  auto reference_at = [&](double time) {
+    const double tp = std::clamp(time - o.settle, 0.0, plan.duration());
+    const long long k = std::llround(time / o.control_period);
+    if (k >= 0 && k < reference.size() && reference.times(k) == tp) return reference.row(k);
+    return plan.evaluate(tp);
+  };
   long tick = 0;
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
@@ -211,7 +224,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scena
     const auto c0 = std::chrono::steady_clock::now();
     const double tp = s.time - o.settle;  // plan time
     ControllerReference ref;
-    ref.plan = plan.evaluate(std::clamp(tp, 0.0, plan.duration()));
+    ref.plan = reference_at(s.time);
     ref.left_contact = tp < 0.0 ? 1.0 : schedule[0].scale(tp, o.contact_fade);
     ref.right_contact = tp < 0.0 ? 1.0 : schedule[1].scale(tp, o.contact_fade);
     ControllerCommand cmd;

@@ -3,6 +3,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "test_support.h"
+#include "walkrun/core/planner.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/verify/certificates.h"
 
@@ -14,7 +15,7 @@ BOOST_AUTO_TEST_CASE(shipped_scenarios_are_certified) {
       const Scenario s = load_scenario(file);
       const PlanStages st = plan_stages(s);
       const Plan plan = build_plan(st);
-      const Certificates c = certify(s, st, plan);
+      const Certificates c = certify(plan);
       BOOST_TEST(c.passed());
       BOOST_TEST(c.jumps.size() == 7 * (plan.phases().size() - 1));
       // 8 conditions per run, an apex per flight, a focus per stance, 4 rest figures at each end.
@@ -35,16 +36,30 @@ BOOST_AUTO_TEST_CASE(a_perturbed_waypoint_breaks_continuity_where_it_sits) {
   // ends δ_x,T·1 µm off (3.21), and phase 5 starts from the unperturbed x_5: CoM jumps at boundaries 3 and 4 only.
   const GlobalLayout::Walk& w = st.system.layout.walks.front();
   st.solution.waypoints(w.com(4), 0) += 1e-6;
-  const Certificates c = certify(s, st, build_plan(st));
+  const Certificates c = certify(build_plan(st));
   BOOST_TEST(!c.passed());
   std::vector<std::string> failing;
-  for (const Figure& f : c.jumps)
+  for (const CertifiedValue& f : c.jumps)
     if (f.name == "com" && !f.passed()) {
       failing.push_back(f.where.substr(0, f.where.find(" (")));
       // The perturbation itself; both sides are O(1) m values, so rounding is ≪ 1e-12 m.
       if (failing.size() == 1) BOOST_TEST(std::abs(f.value - 1e-6) <= 1e-12);
     }
   BOOST_TEST((failing == std::vector<std::string>{"boundary 3", "boundary 4"}));
+}
+
+BOOST_AUTO_TEST_CASE(certificates_read_the_robot_from_the_plan) {
+  // A plan carries the sole it was planned for: the same trajectory with a sole half as long puts the heel-to-toe
+  // eCMP (±4 cm on a 22 cm sole) nearer the edge of the smaller support polygon — the certificate sees it.
+  const Scenario s = load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis-heel-to-toe.yaml");
+  const Plan plan = make_plan(s);
+  PlanConstants small = plan.constants();
+  small.foot_length *= 0.5;
+  const Plan shrunk(small, plan.phases(), plan.segments(), plan.left_foot(), plan.right_foot());
+  const double full = certify(plan).feasibility.min_ecmp_margin, half = certify(shrunk).feasibility.min_ecmp_margin;
+  // Halving the length moves every sole edge 0.25·0.22 = 0.055 m in along x: the margin drops by at most that.
+  BOOST_TEST(half < full);
+  BOOST_TEST(full - half <= 0.25 * plan.constants().foot_length + 1e-12);
 }
 
 BOOST_AUTO_TEST_CASE(support_polygons_and_signed_distances) {

@@ -50,7 +50,7 @@ BOOST_AUTO_TEST_CASE(evaluation_is_thread_safe) {
 
 BOOST_AUTO_TEST_CASE(rejects_inconsistent_phases) {
   const Plan plan = walk_plan();
-  std::vector<TimelinePhase> phases = plan.phases();
+  std::vector<PlanPhase> phases = plan.phases();
   phases[1].t0 += 0.01;
   BOOST_CHECK_THROW(Plan(plan.constants(), phases, plan.segments(), plan.left_foot(), plan.right_foot()),
                     std::invalid_argument);

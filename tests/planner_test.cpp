@@ -61,7 +61,7 @@ constexpr double kJump = 1e-9;
 /// The invariants of a walk–run–walk plan; returns the number of gait changes checked.
 int check_walk_run_plan(const PlanStages& st, const Plan& plan) {
   const double b = plan.constants().b, g = plan.constants().gravity;
-  const std::vector<TimelinePhase>& ph = plan.phases();
+  const std::vector<PlanPhase>& ph = plan.phases();
   for (std::size_t i = 0; i + 1 < ph.size(); ++i) {
     BOOST_TEST_CONTEXT("boundary after phase " << i << " (" << to_string(ph[i].kind) << " → " << to_string(ph[i + 1].kind)
                                                << ")") {

@@ -1,9 +1,11 @@
-// Running planner (thesis ch. 4): flights, vertical and horizontal stance splines, focusing, multi-step solve.
+// Running planner (thesis ch. 4): flights, vertical and horizontal stance splines, focusing, and the multi-step
+// sequence (4.25)–(4.32) as part of the global system of a walk–run–walk scenario.
 #include <boost/test/unit_test.hpp>
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
 
+#include "walkrun/core/planner.h"
 #include "walkrun/core/quadrature.h"
 #include "walkrun/core/running.h"
 
@@ -13,16 +15,43 @@ namespace {
 
 constexpr double g = 9.81;
 
-/// A 6-stance run: 0.4 m steps, feet ±0.1 m, landing from an apex 0.04 m above touchdown.
-RunningSequenceInput default_input(int stances = 6) {
-  RunningSequenceInput in;
-  in.params = RunningParams{};  // T_s 0.12, apex 0.90, touchdown 0.86, min drop 0.01, focus 0
-  in.gravity = g;
-  for (int i = 0; i < stances; ++i) in.feet.emplace_back(0.05 + 0.4 * i, i % 2 == 0 ? 0.1 : -0.1, 0.0);
-  in.first_touchdown = {0.0, 0.05, 0.86};
-  in.first_touchdown_vz = -std::sqrt(2 * g * 0.04);
-  in.final_takeoff_velocity = {1.3, 0.0};
-  return in;
+/// Walk (3 footsteps) → run (m footsteps: m + 2 stances) → walk (2 footsteps) with the thesis' parameters: 0.25 m
+/// walking and 0.4 m running steps, feet ±0.1 m. A run is always planned between two walks, in the global system.
+Scenario walk_run_walk(int run_footsteps, const std::vector<double>& stance_floors = {}, double focus_depth = 0.0) {
+  Scenario s;
+  s.running = RunningParams{};  // T_s 0.12, apex 0.90, touchdown 0.86, min drop 0.01
+  s.running->focus_depth = focus_depth;
+  Foot f = Foot::right;
+  double x = 0.0;
+  auto step = [&](Sequence& q, double dx, double z) {
+    x += dx;
+    q.footsteps.push_back({f, Eigen::Vector3d(x, f == Foot::left ? 0.1 : -0.1, z)});
+    f = f == Foot::left ? Foot::right : Foot::left;
+  };
+  Sequence w1{Gait::walk, {}}, r{Gait::run, {}}, w2{Gait::walk, {}};
+  for (int k = 0; k < 3; ++k) step(w1, 0.25, 0.0);
+  // Stance i + 2 of the run (i = 0 … m − 1) lands on running footstep i; its floor is stance_floors[i + 1].
+  for (int k = 0; k < run_footsteps; ++k)
+    step(r, 0.4, stance_floors.empty() ? 0.0 : stance_floors[static_cast<std::size_t>(k) + 1]);
+  step(w2, 0.4, 0.0);
+  step(w2, 0.25, 0.0);
+  s.sequences = {w1, r, w2};
+  return s;
+}
+
+/// Coefficients P_χ (6×2) of every stance of run 0, its stance durations, flights and focus points.
+struct SolvedRun {
+  PlanStages st;
+  Plan plan;
+  const RunningStances& rs() const { return st.timeline.runs[0]; }
+  const GlobalLayout::Run& layout() const { return st.system.layout.runs[0]; }
+  Eigen::Matrix<double, 6, 2> P(std::size_t i) const { return stance_coefficients(st.system, st.solution, 0, i); }
+  Eigen::RowVector2d waypoint(Eigen::Index row) const { return st.solution.waypoints.row(row); }
+};
+SolvedRun solve(const Scenario& s) {
+  PlanStages st = plan_stages(s);
+  Plan plan = build_plan(st);
+  return {std::move(st), std::move(plan)};
 }
 
 template <int N>
@@ -72,7 +101,7 @@ BOOST_AUTO_TEST_CASE(flight_reaches_touchdown_and_apex) {
   BOOST_TEST(touchdown_height_above_floor(x0.z(), v0.z(), 0.0, 10.0, 0.01, g) == apex - 0.01,
              boost::test_tools::tolerance(1e-14));
   BOOST_TEST(touchdown_height_above_floor(x0.z(), v0.z(), 0.0, 0.5, 0.01, g) == 0.5);
-  BOOST_CHECK_THROW((void)time_to_touchdown(0.5, 0.0, 0.86, g), std::invalid_argument);
+  BOOST_CHECK_THROW((void)time_to_touchdown(0.5, 0.0, 0.86, g), PlanningError);
 }
 
 BOOST_AUTO_TEST_CASE(vertical_stance_meets_4_9_and_the_apex) {
@@ -113,7 +142,7 @@ BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) 
   try {
     (void)vertical_stance(0.86, -2.0, -g, 0.12, 0.70, g, 4);
     BOOST_FAIL("accepted an unreachable apex");
-  } catch (const std::invalid_argument& e) {
+  } catch (const PlanningError& e) {
     const std::string m = e.what();
     BOOST_TEST(m.find("stance 4") != std::string::npos, m);
     BOOST_TEST(m.find("0.7 m") != std::string::npos, m);
@@ -124,172 +153,199 @@ BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) 
   BOOST_CHECK_THROW((void)vertical_stance(0.86, std::nan(""), -g, 0.12, 0.9, g, 1), std::invalid_argument);
 }
 
-/// The default run over stepping stones of different heights (floors per stance, (4.10)).
-RunningSequenceInput stones_input() {
-  RunningSequenceInput in = default_input(7);
-  const double heights[] = {0.0, 0.05, 0.12, 0.06, -0.04, 0.0, 0.02};
-  for (int i = 0; i < 7; ++i) in.feet[i].z() = heights[i];
-  in.params.focus_depth = 0.3;
-  return in;
-}
+/// A 7-stance run over stepping stones of different heights (floors per stance, (4.10)) with a focus 0.3 m deep.
+Scenario stones_scenario() { return walk_run_walk(5, {0.0, 0.05, 0.12, 0.06, -0.04, 0.0, 0.0}, 0.3); }
 
 BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
- for (const RunningSequenceInput& in : {default_input(), stones_input()}) {
-  const RunningSequence seq = plan_running_sequence(in);
-  const int n = static_cast<int>(seq.stances.size());
-  for (int i = 0; i < n; ++i) {
-    const RunningStance& s = seq.stances[i];
-    const double T = s.stance_duration;
+ for (const Scenario& sc : {walk_run_walk(4), stones_scenario()}) {
+  const SolvedRun run = solve(sc);
+  const RunningStances& rs = run.rs();
+  const GlobalLayout::Run& L = run.layout();
+  const RunVertical& rv = run.st.vertical.runs[0];
+  const std::size_t n = rs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double T = rs.params[i].stance;
+    const Vector5d& pz = rv.stances[i].coefficients;
+    const auto ii = static_cast<Eigen::Index>(i);
     for (int a = 0; a < 2; ++a) {
-      const Vector6d P = s.coefficients.col(a);
-      // (4.17): touchdown position, takeoff velocity, zero horizontal force at both ends, next touchdown.
+      const Vector6d P = run.P(i).col(a);
+      // (4.17): touchdown position, takeoff velocity, zero horizontal force at the ballistic ends, next touchdown.
       // P has entries up to ≈ |χ|/T⁵ ≈ 1e5 from a balanced right inverse (relative error ≈ 1e-15), so each
       // condition is met to ≈ 1e-15·Σ|p_k T^k|·(1/T²) ≲ 1e-12 in SI units; 1e-10 is the bound.
-      BOOST_TEST(std::abs(poly<6>(P, 0, 0) - seq.waypoints(2 * i, a)) <= 1e-10);
-      BOOST_TEST(std::abs(poly<6>(P, T, 1) - seq.waypoints(2 * i + 1, a)) <= 1e-10);
-      BOOST_TEST(std::abs(poly<6>(P, 0, 2)) <= 1e-10);
-      BOOST_TEST(std::abs(poly<6>(P, T, 2)) <= 1e-10);
+      BOOST_TEST(std::abs(poly<6>(P, 0, 0) - run.waypoint(L.touchdown(ii))(a)) <= 1e-10);
+      BOOST_TEST(std::abs(poly<6>(P, T, 1) - run.waypoint(L.takeoff_velocity(ii))(a)) <= 1e-10);
+      if (i > 0) BOOST_TEST(std::abs(poly<6>(P, 0, 2)) <= 1e-10);      // stance 1 starts from walking (5.21)
+      if (i + 1 < n) BOOST_TEST(std::abs(poly<6>(P, T, 2)) <= 1e-10);  // stance N ends into walking (5.22)
       if (i + 1 < n)
-        BOOST_TEST(std::abs(poly<6>(P, T, 0) + s.flight_duration * poly<6>(P, T, 1) - seq.waypoints(2 * i + 2, a)) <= 1e-10);
-      // Mean focus intersection equals the foot (independent high-order quadrature of χ_int itself).
-      const GaussLegendre q = gauss_legendre(40, 0.0, T);
+        BOOST_TEST(std::abs(poly<6>(P, T, 0) + rv.flights[i] * poly<6>(P, T, 1) - run.waypoint(L.touchdown(ii + 1))(a)) <=
+                   1e-10);
+      // Mean focus intersection equals the focus point (independent high-order quadrature of χ_int itself).
+      const GaussLegendre q = gauss_legendre(64, 0.0, T);
       double mean = 0;
       for (std::size_t k = 0; k < q.nodes.size(); ++k)
-        mean += q.weights[k] / T * focus_intersection(P, s.vertical.coefficients, s.floor_z - in.params.focus_depth, g, q.nodes[k]);
-      // 40 nodes integrate the degree-5 polynomial χ_int exactly; the rest is rounding (≈ 1e-15 m).
-      BOOST_TEST(std::abs(mean - in.feet[i](a)) <= 1e-10);
+        mean += q.weights[k] / T * focus_intersection(P, pz, rs.focus[i].z(), g, q.nodes[k]);
+      // Middle stances: 64 nodes integrate the degree-5 polynomial χ_int exactly; transition stances: a smooth
+      // rational function whose 32- and 64-node rules agree to 1e-10 relative (transition_stance_maps_… below).
+      BOOST_TEST(std::abs(mean - rs.focus[i](a)) <= 1e-10);
     }
-    // Each flight reaches its apex target (4.10)/(4.11).
-    const double zt = poly<5>(s.vertical.coefficients, T, 0), vt = poly<5>(s.vertical.coefficients, T, 1);
-    BOOST_TEST(std::abs(apex_height(zt, vt, g) - s.apex_target) <= 1e-10);
+    // Each flight reaches its apex target, which follows the next stance's floor (4.10)/(4.11).
+    if (i + 1 < n) {
+      const double zt = poly<5>(pz, T, 0), vt = poly<5>(pz, T, 1);
+      BOOST_TEST(std::abs(apex_height(zt, vt, g) - rv.apex_targets[i]) <= 1e-10);
+      BOOST_TEST(rv.apex_targets[i] == rs.feet[i + 1].z() + rs.params[i].apex_height);
+    }
   }
-  BOOST_TEST(seq.waypoints.row(0).isApprox(in.first_touchdown.head<2>().transpose(), 1e-15));
-  BOOST_TEST((seq.waypoints.row(2 * n - 1) - in.final_takeoff_velocity.transpose()).norm() <= 1e-12);
-  // Apex targets follow the next stance's floor (4.10).
-  for (int i = 0; i + 1 < n; ++i)
-    BOOST_TEST(seq.stances[i].apex_target == in.feet[i + 1].z() + in.params.apex_height);
  }
 }
 
 BOOST_AUTO_TEST_CASE(focusing_matrix_is_psd_converged_and_optimal) {
-  const RunningSequenceInput in = default_input();
-  const RunningSequence seq = plan_running_sequence(in);
-  for (const RunningStance& s : seq.stances) {
-    const HorizontalStanceMap& m = s.horizontal;
+  const SolvedRun run = solve(walk_run_walk(4));
+  const RunningStances& rs = run.rs();
+  for (std::size_t i = 1; i + 1 < rs.size(); ++i) {  // the middle stances (8 nodes; transitions: test below)
+    const HorizontalStanceMap& m = run.st.system.stance_maps[0][i];
+    const Vector5d& pz = run.st.vertical.runs[0].stances[i].coefficients;
+    const double T = rs.params[i].stance, Tf = run.st.vertical.runs[0].flights[i], zf = rs.focus[i].z();
     BOOST_TEST((m.variation - m.variation.transpose()).cwiseAbs().maxCoeff() == 0.0);
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(m.variation);
     // PSD up to rounding of a sum of 8 products of O(‖M‖) terms.
     BOOST_TEST(eig.eigenvalues().minCoeff() >= -1e-14 * eig.eigenvalues().maxCoeff());
     // Doubling the Gauss–Legendre order changes M by < 1e-13 relative (the integrand is a degree-10 polynomial).
-    const HorizontalStanceMap m16 =
-        horizontal_stance_map(s.vertical.coefficients, s.stance_duration, s.flight_duration, s.floor_z, g,
-                              StanceMapOptions{.quadrature_order = 16});
+    const HorizontalStanceMap m16 = horizontal_stance_map(pz, T, Tf, zf, g, StanceMapOptions{.quadrature_order = 16});
     BOOST_TEST((m16.variation - m.variation).norm() <= 1e-13 * m.variation.norm());
     BOOST_TEST((m16.mean - m.mean).norm() <= 1e-13 * m.mean.norm());
     // The focus optimum is a minimum: moving along the nullspace either way raises the variation.
     for (int a = 0; a < 2; ++a) {
-      const Vector6d P = s.coefficients.col(a);
-      const double v0 = variation_of(P, s.vertical.coefficients, s.stance_duration, s.floor_z, 8);
+      const Vector6d P = run.P(i).col(a);
+      const double v0 = variation_of(P, pz, T, zf, 8);
       const double eps = 1e-3 * P.norm() / m.nullspace.norm();
-      BOOST_TEST(variation_of(P + eps * m.nullspace, s.vertical.coefficients, s.stance_duration, s.floor_z, 8) > v0);
-      BOOST_TEST(variation_of(P - eps * m.nullspace, s.vertical.coefficients, s.stance_duration, s.floor_z, 8) > v0);
+      BOOST_TEST(variation_of(P + eps * m.nullspace, pz, T, zf, 8) > v0);
+      BOOST_TEST(variation_of(P - eps * m.nullspace, pz, T, zf, 8) > v0);
     }
   }
 }
 
-BOOST_AUTO_TEST_CASE(sparse_solve_matches_the_dense_form_4_31) {
-  for (int n : {2, 3, 6, 10}) {
-    const RunningSequenceInput in = default_input(n);
-    const RunningSequence seq = plan_running_sequence(in);
-    Eigen::MatrixXd feet(n, 2);
-    for (int i = 0; i < n; ++i) feet.row(i) = in.feet[i].head<2>().transpose();
-    const RunningDenseForm d = running_dense_form(seq, in);
-    // (I − SA) is well conditioned here (banded, unit diagonal, off-diagonals < 2); both solves are
-    // backward stable, so they agree to ≈ κ·ε·‖ω‖ ≪ 1e-12.
-    BOOST_TEST((d.waypoints(feet) - seq.waypoints).cwiseAbs().maxCoeff() <= 1e-12);
-    BOOST_TEST((Eigen::MatrixXd(seq.system) - (Eigen::MatrixXd::Identity(2 * n, 2 * n) - d.S * d.A)).cwiseAbs().maxCoeff() <= 1e-15);
+BOOST_AUTO_TEST_CASE(global_solve_matches_the_dense_form_4_31) {
+  // The thesis' dense form of one run (4.25)/(4.30)/(4.31): ω = (I − S A)⁻¹ (S E X_foot + S C α + χ_I + χ_T) with
+  // ω = [χ_TD,1; χ̇_TO,1; …; χ_TD,N; χ̇_TO,N], the transition stances' free accelerations α = [χ̈_TD,1; χ̈_TO,N]
+  // entering through C (5.24), and the boundary values χ_I = χ_TD,1, χ_T = χ̇_TO,N taken from the global solve.
+  // Built here from the stance maps with dense matrices and an explicit inverse — a different route from the
+  // bordered sparse system KLU solves.
+  for (int m : {1, 2, 4, 8}) {
+    const SolvedRun run = solve(walk_run_walk(m));
+    const GlobalSystem& sys = run.st.system;
+    const GlobalLayout::Run& L = run.layout();
+    const RunVertical& rv = run.st.vertical.runs[0];
+    const auto n = static_cast<Eigen::Index>(run.rs().size());
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2 * n, 6 * n), A = Eigen::MatrixXd::Zero(6 * n, 2 * n),
+                    E = Eigen::MatrixXd::Zero(6 * n, n), C = Eigen::MatrixXd::Zero(6 * n, 2), feet(n, 2), omega(2 * n, 2),
+                    boundary = Eigen::MatrixXd::Zero(2 * n, 2), alpha(2, 2);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const HorizontalStanceMap& mp = sys.stance_maps[0][static_cast<std::size_t>(i)];
+      const double T = run.rs().params[static_cast<std::size_t>(i)].stance;
+      A.block<6, 1>(6 * i, 2 * i) = mp.a_p;
+      A.block<6, 1>(6 * i, 2 * i + 1) = mp.a_v;
+      E.block<6, 1>(6 * i, i) = mp.e_foot;
+      if (i == 0) C.block<6, 1>(0, 0) = mp.a_atd;
+      if (i + 1 == n) C.block<6, 1>(6 * i, 1) = mp.a_ato;
+      feet.row(i) = run.st.solution.targets.row(sys.focus_targets[0][static_cast<std::size_t>(i)]);
+      omega.row(2 * i) = run.waypoint(L.touchdown(i));
+      omega.row(2 * i + 1) = run.waypoint(L.takeoff_velocity(i));
+      if (i + 1 < n) {
+        const double Tf = rv.flights[static_cast<std::size_t>(i)];
+        for (int k = 0; k < 6; ++k) {
+          S(2 * (i + 1), 6 * i + k) = std::pow(T, k) + Tf * k * std::pow(T, k - 1);  // f_i = t_χᵀ(T) + T_f t_χ̇ᵀ(T) (4.28)
+          S(2 * i + 1, 6 * (i + 1) + k) = k == 1 ? 1.0 : 0.0;                        // b_{i+1} = t_χ̇ᵀ(0) (4.29)
+        }
+      }
+    }
+    alpha.row(0) = run.waypoint(L.touchdown_acceleration());
+    alpha.row(1) = run.waypoint(L.takeoff_acceleration());
+    boundary.row(0) = omega.row(0);                  // χ_I (4.26)
+    boundary.row(2 * n - 1) = omega.row(2 * n - 1);  // χ_T (4.27)
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+    const Eigen::MatrixXd dense = (I - S * A).inverse() * (S * E * feet + S * C * alpha + boundary);  // (4.31)
+    // (I − SA) is banded with a unit diagonal and off-diagonals < 2: κ ≲ 10², so the explicit inverse is accurate to
+    // ≈ κ·ε·‖ω‖ ≈ 1e-13; the global solve is refined to O(ε) backward error (sparse_solve.h).
+    BOOST_TEST((dense - omega).cwiseAbs().maxCoeff() <= 1e-11, "m = " << m);
   }
 }
 
-BOOST_AUTO_TEST_CASE(plan_is_c2_with_physical_forces) {
-  const RunningSequenceInput in = default_input();
-  const RunningSequence seq = plan_running_sequence(in);
-  PlanConstants c{79.2, g, 0.85, std::sqrt(0.85 / g)};
-  const Plan plan = running_plan(seq, in, c);
-  BOOST_TEST(plan.phases().size() == 2 * seq.stances.size());
-  for (std::size_t i = 0; i + 1 < plan.phases().size(); ++i) {
-    const PlanSample l = plan.evaluate_in_phase(i, plan.phases()[i].duration());
-    const PlanSample r = plan.evaluate_in_phase(i + 1, 0.0);
-    // CoM C² across touchdown and takeoff: the flight starts from the stance's end state exactly; the
-    // stance starts where (4.28)/(4.6) put it, up to the rounding of the solves (≈ 1e-14).
-    BOOST_TEST((l.com - r.com).cwiseAbs().maxCoeff() <= 1e-9);
-    BOOST_TEST((l.com_velocity - r.com_velocity).cwiseAbs().maxCoeff() <= 1e-9);
-    BOOST_TEST((l.com_acceleration - r.com_acceleration).cwiseAbs().maxCoeff() <= 1e-9);
-    BOOST_TEST((l.dcm - r.dcm).cwiseAbs().maxCoeff() <= 1e-9);
-  }
-  for (std::size_t i = 0; i < plan.phases().size(); ++i) {
-    const double T = plan.phases()[i].duration();
+BOOST_AUTO_TEST_CASE(run_phases_have_physical_forces) {
+  const SolvedRun run = solve(walk_run_walk(4));
+  const Plan& plan = run.plan;
+  const RunningStances& rs = run.rs();
+  for (std::size_t p = rs.first_phase; p < rs.first_phase + 2 * rs.size() - 1; ++p) {
+    const double T = plan.phases()[p].duration();
+    const bool middle_stance = p > rs.first_phase && p + 1 < rs.first_phase + 2 * rs.size() - 1;
     for (int k = 0; k <= 20; ++k) {
-      const PlanSample s = plan.evaluate_in_phase(i, T * k / 20.0);
-      if (plan.phases()[i].kind == PhaseKind::flight) {
+      const PlanSample s = plan.evaluate_in_phase(p, T * k / 20.0);
+      if (plan.phases()[p].kind == PhaseKind::flight) {
         BOOST_TEST(s.leg_force.norm() <= 1e-9);                  // no force in flight
         BOOST_TEST((s.ecmp - s.com).norm() <= 1e-12);           // eCMP = CoM in flight (ch. 6)
       } else {
+        BOOST_TEST((plan.phases()[p].kind == PhaseKind::stance));
         BOOST_TEST(s.leg_force.z() >= -1e-9);                   // vertical force ≥ 0 in stance
-        if (k == 0 || k == 20) BOOST_TEST(s.leg_force.norm() <= 1e-8);  // zero at both ends (4.9)/(4.17)
+        // Zero at both ends of a stance between flights (4.9)/(4.17); m/b²·|x − r_ecmp| rounds at ≈ 1e-12 N.
+        if (middle_stance && (k == 0 || k == 20)) BOOST_TEST(s.leg_force.norm() <= 1e-8);
       }
     }
   }
 }
 
 BOOST_AUTO_TEST_CASE(shift_and_mirror_invariance) {
-  const RunningSequenceInput in = default_input();
-  const RunningSequence base = plan_running_sequence(in);
-  RunningSequenceInput shifted = in, mirrored = in;
+  const Scenario base = walk_run_walk(4);
+  Scenario shifted = base, mirrored = base;
   const Eigen::Vector3d d(1.7, -0.4, 0.3);
-  for (auto& f : shifted.feet) f += d;
-  shifted.first_touchdown += d;
-  for (auto& f : mirrored.feet) f.y() = -f.y();
-  mirrored.first_touchdown.y() = -mirrored.first_touchdown.y();
-  mirrored.final_takeoff_velocity.y() = -mirrored.final_takeoff_velocity.y();
-  const RunningSequence s = plan_running_sequence(shifted), m = plan_running_sequence(mirrored);
-  PlanConstants c{79.2, g, 0.85, std::sqrt(0.85 / g)};
-  const Plan pb = running_plan(base, in, c), ps = running_plan(s, shifted, c), pm = running_plan(m, mirrored, c);
-  for (int k = 0; k <= 200; ++k) {
-    const double t = pb.duration() * k / 200.0;
+  shifted.start_left += d;
+  shifted.start_right += d;
+  for (Sequence& q : shifted.sequences)
+    for (Footstep& f : q.footsteps) f.position += d;
+  // Mirror y: positions mirrored and feet swapped, so the left foot stays on the left.
+  std::swap(mirrored.start_left, mirrored.start_right);
+  mirrored.start_left.y() *= -1;
+  mirrored.start_right.y() *= -1;
+  for (Sequence& q : mirrored.sequences)
+    for (Footstep& f : q.footsteps) {
+      f.position.y() *= -1;
+      f.foot = f.foot == Foot::left ? Foot::right : Foot::left;
+    }
+  const PlanStages sb = plan_stages(base);
+  const Plan pb = build_plan(sb), ps = make_plan(shifted), pm = make_plan(mirrored);
+  BOOST_TEST(ps.duration() == pb.duration());
+  BOOST_TEST(pm.duration() == pb.duration());
+  // The same arithmetic on offset values, through one sparse solve: deviations are rounding, bounded by
+  // κ₁·ε·max|x| with KLU's condition estimate of the global system (its values are O(|d| + 5 m)).
+  const double bound = 10.0 * sb.solution.condest * 2.2e-16 * 10.0;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = pb.duration() * k / 400.0;
     const PlanSample b = pb.evaluate(t), sh = ps.evaluate(t), mi = pm.evaluate(t);
-    // Shift: the same arithmetic on offset values; errors are rounding of O(|d|) ≈ 1e-15 per operation.
-    BOOST_TEST((sh.com - b.com - d).cwiseAbs().maxCoeff() <= 1e-12);
-    BOOST_TEST((mi.com - Eigen::Vector3d(b.com.x(), -b.com.y(), b.com.z())).cwiseAbs().maxCoeff() <= 1e-12);
+    BOOST_TEST((sh.com - b.com - d).cwiseAbs().maxCoeff() <= bound);
+    BOOST_TEST((mi.com - Eigen::Vector3d(b.com.x(), -b.com.y(), b.com.z())).cwiseAbs().maxCoeff() <= bound);
   }
 }
 
-BOOST_AUTO_TEST_CASE(bad_input_names_the_parameter_and_stance) {
-  auto message = [](RunningSequenceInput in) {
-    try {
-      (void)plan_running_sequence(in);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  RunningSequenceInput in = default_input();
-  in.params.stance = 0;
-  BOOST_TEST(message(in).find("running.stance") != std::string::npos);
-  in = default_input();
-  in.params.apex_height = 0.8;
-  BOOST_TEST(message(in).find("running.apex_height") != std::string::npos);
-  in = default_input(1);
-  BOOST_TEST(message(in).find("at least 2 stances") != std::string::npos);
-  in = default_input();
-  in.feet[3].x() = std::nan("");
-  BOOST_TEST(message(in).find("stance 4") != std::string::npos);
-  in = default_input();
-  in.feet[2].z() = -0.5;  // a drop of 0.5 m: the apex target of stance 2 is unreachable
-  BOOST_TEST(message(in).find("stance 2") != std::string::npos, message(in));
-  in = default_input();
-  in.first_touchdown_vz = std::numeric_limits<double>::infinity();
-  BOOST_TEST(!message(in).empty());
+BOOST_AUTO_TEST_CASE(unplannable_runs_name_the_sequence_stance_and_limit) {
+  // A drop of 0.5 m before the second stance: its apex target (4.10) is below the lowest apex reachable.
+  try {
+    (void)plan_stages(walk_run_walk(4, {0.0, -0.5, 0.0, 0.0, 0.0, 0.0}));
+    BOOST_FAIL("expected a PlanningError");
+  } catch (const PlanningError& e) {
+    BOOST_TEST(e.sequence().value() == 1u);
+    BOOST_TEST(e.where() == "stance 1", e.what());
+    BOOST_TEST(e.limit().find("lowest apex reachable") != std::string::npos, e.what());
+    BOOST_TEST(std::string(e.what()).find("sequences[1] (run): stance 1: expected an apex target") == 0, e.what());
+  }
+  // Invalid running parameters are the scenario's errors, caught before planning.
+  Scenario s = walk_run_walk(4);
+  s.running->stance = 0.0;
+  BOOST_CHECK_EXCEPTION((void)plan_stages(s), ScenarioError, [](const ScenarioError& e) { return e.field() == "running.stance"; });
+  s = walk_run_walk(4);
+  s.running->apex_height = 0.8;
+  BOOST_CHECK_EXCEPTION((void)plan_stages(s), ScenarioError, [](const ScenarioError& e) { return e.field() == "running.apex_height"; });
+  s = walk_run_walk(4);
+  s.sequences[1].footsteps[2].position.x() = std::nan("");
+  BOOST_CHECK_EXCEPTION((void)plan_stages(s), ScenarioError,
+                        [](const ScenarioError& e) { return e.field() == "sequences[1].footsteps[2].at"; });
 }
 
 BOOST_AUTO_TEST_CASE(transition_stance_maps_converge_and_keep_their_free_accelerations) {

@@ -40,7 +40,7 @@ BOOST_AUTO_TEST_CASE(standing_three_seconds_drifts_less_than_a_millimetre) {
   SimulationOptions o;
   o.settle = 3.5;  // 0.5 s to load the contacts (sphere compression ≈ 0.5 mm), then 3 s of standing measured
   o.stop_time = 0.0;
-  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, o);
   BOOST_TEST(!r.fell);
   BOOST_REQUIRE(r.settle_com.size() > 3000);
   const Eigen::Vector3d c0 = r.settle_com[500];  // t = 0.5 s at 1 kHz
@@ -57,7 +57,7 @@ BOOST_AUTO_TEST_CASE(walk_with_torque_limits_tracks_and_records_qps_that_match_i
   o.controller.torque_limit_scale = 1.0;  // the URDF limits enforced
   o.record_qp_every = 250;
   o.record_qp_limit = 24;
-  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, o);
   BOOST_TEST(!r.fell, r.fall_reason);
   BOOST_TEST(r.qp_failures == 0);
   const SimulationSummary sum = summarize(r);
@@ -86,7 +86,7 @@ BOOST_AUTO_TEST_CASE(thesis_scenario_from_standing_to_standing_within_the_thesis
   const Scenario s = scenario("thesis.yaml");
   const Plan plan = make_plan(s);
   const SimulationOptions o;  // the defaults: torque limits off as in the thesis (ch. 8)
-  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, o);
   BOOST_TEST(!r.fell, r.fall_reason);
   BOOST_TEST(r.ticks.back().t >= plan.duration());
   const SimulationSummary sum = summarize(r);
@@ -110,7 +110,7 @@ BOOST_AUTO_TEST_CASE(a_plan_the_robot_cannot_follow_is_a_fall_not_a_crash) {
   const Plan plan = make_plan(s);
   SimulationOptions o;
   o.controller.torque_limit_scale = 0.05;  // 5 % of the URDF limits: the knees cannot carry the body
-  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, s, o);
+  const SimulationResult r = simulate(load_robot_model(toro_urdf_path()), plan, o);
   BOOST_TEST(r.fell);
   BOOST_TEST(!r.fall_reason.empty());
   BOOST_TEST(r.fell_at < plan.duration());
@@ -128,7 +128,7 @@ BOOST_AUTO_TEST_CASE(stone_tops_carry_the_soles_like_the_floor) {
   int k = 0;
   for (const char* name : {"walk.yaml", "stepping-stones.yaml"}) {
     const Scenario s = scenario(name);
-    const SimulationResult r = simulate(robot, make_plan(s), s, o);
+    const SimulationResult r = simulate(robot, make_plan(s), o);
     BOOST_REQUIRE(!r.frames.empty());
     BOOST_TEST(r.stones.empty() == (k == 0));
     foot_z[static_cast<std::size_t>(k++)] = r.frames.front().links[static_cast<std::size_t>(
@@ -144,5 +144,5 @@ BOOST_AUTO_TEST_CASE(bad_options_are_rejected) {
   const Plan plan = make_plan(s);
   SimulationOptions o;
   o.control_period = 0.0;
-  BOOST_CHECK_THROW((void)simulate(load_robot_model(toro_urdf_path()), plan, s, o), std::invalid_argument);
+  BOOST_CHECK_THROW((void)simulate(load_robot_model(toro_urdf_path()), plan, o), std::invalid_argument);
 }

@@ -42,7 +42,7 @@ BOOST_AUTO_TEST_CASE(a_short_run_renders_frames) {
   SimulationOptions o;
   o.settle = 0.1;
   o.stop_time = 0.2;
-  const SimulationResult r = simulate(model, plan, s, o);
+  const SimulationResult r = simulate(model, plan, o);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkrun-snapshots-test";
   std::filesystem::remove_all(dir);
   SnapshotOptions so;

@@ -1,5 +1,6 @@
 #include <boost/test/unit_test.hpp>
 
+#include "walkrun/core/planner.h"
 #include "walkrun/core/timeline.h"
 
 using namespace walkrun;
@@ -29,11 +30,11 @@ BOOST_AUTO_TEST_CASE(walk_phases_supports_and_waypoints) {
   for (std::size_t i = 0; i < 9; ++i) {
     BOOST_TEST((tl.phases[i].kind == expected[i]));
     BOOST_TEST(tl.phases[i].support.size() == (expected[i] == PhaseKind::single_support ? 1u : 2u));
-    if (i > 0) BOOST_TEST(tl.phases[i].t0 == tl.phases[i - 1].t1);
+    BOOST_TEST(tl.phases[i].duration.has_value());  // a walk has no flights: every duration is known
   }
-  BOOST_TEST(tl.phases[2].duration() == s.walking.single_support, boost::test_tools::tolerance(1e-15));
-  BOOST_TEST(tl.phases[3].duration() == s.walking.double_support, boost::test_tools::tolerance(1e-15));
-  BOOST_TEST(tl.phases[0].duration() == s.walking.transfer, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(*tl.phases[2].duration == s.walking.single_support);
+  BOOST_TEST(*tl.phases[3].duration == s.walking.double_support);
+  BOOST_TEST(*tl.phases[0].duration == s.walking.transfer);
   // First single support is on the left start foot while the right swings to its first footstep.
   BOOST_TEST((tl.phases[2].support[0] - s.start_left).norm() == 0.0);
   BOOST_TEST((tl.walks[0].ecmp.row(2) - s.start_left.transpose()).norm() == 0.0);
@@ -41,11 +42,13 @@ BOOST_AUTO_TEST_CASE(walk_phases_supports_and_waypoints) {
   // Final standing point between the last two footholds.
   BOOST_TEST((tl.walks[0].ecmp.row(9) - Eigen::RowVector3d(0.625, 0.0, 0.0)).norm() <= 1e-15);
   // Swings: the right foot twice, the left once, each lasting T_SS and starting with its single support.
-  const FootTrack right = build_foot_track(tl.phases, Foot::right, s.start_right, s.swing.height);
-  const FootTrack left = build_foot_track(tl.phases, Foot::left, s.start_left, s.swing.height);
+  const std::vector<PlanPhase> timed = schedule_phases(tl, VerticalPlan{});  // a walk needs no vertical flights
+  for (std::size_t i = 1; i < timed.size(); ++i) BOOST_TEST(timed[i].t0 == timed[i - 1].t1);
+  const FootTrack right = build_foot_track(timed, Foot::right, s.start_right, s.swing.height);
+  const FootTrack left = build_foot_track(timed, Foot::left, s.start_left, s.swing.height);
   BOOST_TEST(right.swings().size() == 2u);
   BOOST_TEST(left.swings().size() == 1u);
-  BOOST_TEST(right.swings()[0].t0 == tl.phases[2].t0);
+  BOOST_TEST(right.swings()[0].t0 == timed[2].t0);
   BOOST_TEST(right.swings()[0].spec.duration == s.walking.single_support, boost::test_tools::tolerance(1e-15));
   BOOST_TEST((right.final_position() - Eigen::Vector3d(0.75, -0.1, 0.0)).norm() == 0.0);
 }
@@ -84,7 +87,7 @@ BOOST_AUTO_TEST_CASE(walk_run_walk_phases_stances_and_focus) {
   // Its last single support (on f_2, the left foot at 0.5) is shortened by T_s (8.1).
   const TimelinePhase& last_ss = tl.phases[tl.walks[0].first_phase + 6];
   BOOST_TEST((last_ss.kind == PhaseKind::single_support));
-  BOOST_TEST(last_ss.duration() == s.walking.single_support - Ts, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(*last_ss.duration == s.walking.single_support - Ts);
   BOOST_TEST((last_ss.support_feet == std::vector<Foot>{Foot::left}));
   // Run: N = 2 + 2 stances; the walk-to-run stance continues on that foot, the run-to-walk stance is on the
   // next walk's first footstep.
@@ -94,12 +97,14 @@ BOOST_AUTO_TEST_CASE(walk_run_walk_phases_stances_and_focus) {
   BOOST_TEST((rs.feet[0] - Eigen::Vector3d(0.5, 0.1, 0)).norm() == 0.0);
   BOOST_TEST((rs.feet[3] - Eigen::Vector3d(1.7, -0.1, 0)).norm() == 0.0);
   BOOST_TEST((rs.sides == std::vector<Foot>{Foot::left, Foot::right, Foot::left, Foot::right}));
-  // Stance, flight, stance, flight, stance, flight, stance: 2N − 1 phases, flights zero until planned.
+  // Stance, flight, stance, flight, stance, flight, stance: 2N − 1 phases; a flight's duration is the vertical
+  // plan's, not the timeline's.
   for (std::size_t i = 0; i < 7; ++i) {
     const TimelinePhase& p = tl.phases[rs.first_phase + i];
     BOOST_TEST((p.kind == (i % 2 == 0 ? PhaseKind::stance : PhaseKind::flight)));
     BOOST_TEST((p.gait == Gait::run));
-    BOOST_TEST(p.duration() == (i % 2 == 0 ? Ts : 0.0), boost::test_tools::tolerance(1e-14));
+    BOOST_TEST(p.duration.has_value() == (i % 2 == 0));
+    if (i % 2 == 0) BOOST_TEST(*p.duration == Ts);
   }
   // Focus: the transition stances on the adjacent walking eCMP waypoints (heel-to-toe: toe of the last, heel of
   // the first support), the middle ones focus_depth below the foot.
@@ -112,39 +117,57 @@ BOOST_AUTO_TEST_CASE(walk_run_walk_phases_stances_and_focus) {
   BOOST_TEST(tl.walks[1].size() == 4);
   BOOST_TEST((tl.walks[1].computed_rows == std::vector<Eigen::Index>{2}));
   const TimelinePhase& first_ss = tl.phases[tl.walks[1].first_phase];
-  BOOST_TEST(first_ss.duration() == s.walking.single_support - Ts, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(*first_ss.duration == s.walking.single_support - Ts);
   BOOST_TEST(tl.walks[1].first_phase == rs.first_phase + 7);
   BOOST_TEST(tl.phases.size() == tl.walks[1].first_phase + 3);
 }
 
-BOOST_AUTO_TEST_CASE(flights_shift_later_phases_and_feet_swing_through_them) {
+BOOST_AUTO_TEST_CASE(timed_phases_take_the_flights_and_feet_swing_through_them) {
   const Scenario s = walk_run_walk();
-  Timeline tl = build_timeline(s);
-  const double before = tl.duration();
-  set_flight_durations(tl, 0, {0.1, 0.2, 0.3});
-  BOOST_TEST(tl.duration() == before + 0.6, boost::test_tools::tolerance(1e-14));
-  for (std::size_t i = 1; i < tl.phases.size(); ++i) BOOST_TEST(tl.phases[i].t0 == tl.phases[i - 1].t1);
-  BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1}), std::invalid_argument);
-  BOOST_CHECK_THROW(set_flight_durations(tl, 0, {0.1, -0.2, 0.3}), std::invalid_argument);
-  BOOST_CHECK_THROW(set_flight_durations(tl, 1, {0.1, 0.2, 0.3}), std::invalid_argument);
-  // The all-runs form gives the same times (one pass instead of one per run).
-  Timeline all = build_timeline(s);
-  set_flight_durations(all, std::vector<std::vector<double>>{{0.1, 0.2, 0.3}});
-  for (std::size_t i = 0; i < tl.phases.size(); ++i) BOOST_TEST(all.phases[i].t1 == tl.phases[i].t1);
-  BOOST_CHECK_THROW(set_flight_durations(all, std::vector<std::vector<double>>{}), std::invalid_argument);
-  // The right foot lifts at the start of walk 1's last single support and lands at stance 2 (after a flight).
-  const FootTrack right = build_foot_track(tl.phases, Foot::right, s.start_right, s.swing.height);
+  const Timeline tl = build_timeline(s);
+  VerticalPlan vp;
+  vp.runs.resize(1);
+  vp.runs[0].flights = {0.1, 0.2, 0.3};
+  vp.runs[0].apex_targets = {0.91, 0.92, 0.93};
+  const std::vector<PlanPhase> timed = schedule_phases(tl, vp);
+  double known = 0.0;
+  for (const TimelinePhase& p : tl.phases) known += p.duration.value_or(0.0);
+  BOOST_TEST(timed.back().t1 == known + 0.6, boost::test_tools::tolerance(1e-14));  // sums of ~20 rounded terms
+  BOOST_TEST(timed.front().t0 == 0.0);
+  for (std::size_t i = 1; i < timed.size(); ++i) BOOST_TEST(timed[i].t0 == timed[i - 1].t1);  // to the bit
   const RunningStances& rs = tl.runs[0];
-  const TimelinePhase& last_ss = tl.phases[rs.first_phase - 1];
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    const PlanPhase& stance = timed[rs.first_phase + 2 * i];
+    BOOST_TEST((stance.focus.value() - rs.focus[i]).norm() == 0.0);
+    BOOST_TEST(!stance.apex_target.has_value());
+    if (i + 1 == rs.size()) break;
+    const PlanPhase& flight = timed[rs.first_phase + 2 * i + 1];
+    BOOST_TEST(flight.duration() == vp.runs[0].flights[i], boost::test_tools::tolerance(1e-14));
+    BOOST_TEST(flight.apex_target.value() == vp.runs[0].apex_targets[i]);
+    BOOST_TEST(!flight.focus.has_value());
+  }
+  // The right foot lifts at the start of walk 1's last single support and lands at stance 2 (after a flight).
+  const FootTrack right = build_foot_track(timed, Foot::right, s.start_right, s.swing.height);
+  const PlanPhase& last_ss = timed[rs.first_phase - 1];
   bool found = false;
   for (const FootTrack::Swing& sw : right.swings())
     if (sw.t0 == last_ss.t0) {
       found = true;
-      BOOST_TEST(sw.t0 + sw.spec.duration == tl.phases[rs.first_phase + 2].t0, boost::test_tools::tolerance(1e-14));
+      BOOST_TEST(sw.t0 + sw.spec.duration == timed[rs.first_phase + 2].t0, boost::test_tools::tolerance(1e-14));
       BOOST_TEST((sw.spec.to - rs.feet[1]).norm() == 0.0);
     }
   BOOST_TEST(found);
   BOOST_TEST((right.final_position() - Eigen::Vector3d(1.7, -0.1, 0)).norm() == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(an_invalid_scenario_is_rejected_not_built) {
+  // A run first and no running parameters: build_timeline validates instead of reading what is not there.
+  Scenario s = walk_run_walk();
+  s.running.reset();
+  BOOST_CHECK_EXCEPTION((void)build_timeline(s), ScenarioError, [](const ScenarioError& e) { return e.field() == "running"; });
+  std::swap(s.sequences[0], s.sequences[1]);
+  BOOST_CHECK_EXCEPTION((void)build_timeline(s), ScenarioError,
+                        [](const ScenarioError& e) { return e.field() == "sequences[0].gait"; });
 }
 
 BOOST_AUTO_TEST_CASE(single_supports_too_short_for_the_gait_changes_are_rejected) {

@@ -64,7 +64,7 @@ BOOST_AUTO_TEST_CASE(run_to_walk_stance_5_14_meets_5_3_and_5_6) {
     VerticalStance v;
     try {
       v = vertical_stance_to_walk(z, vz, T, v_walk, xi_walk, b, g, 5);
-    } catch (const std::invalid_argument&) {
+    } catch (const PlanningError&) {
       continue;  // a pulling force: rejected, see below
     }
     ++accepted;
@@ -78,7 +78,7 @@ BOOST_AUTO_TEST_CASE(run_to_walk_stance_5_14_meets_5_3_and_5_6) {
   }
   BOOST_TEST(accepted >= 150);
   // Reaching a walking height 36 cm below a slow landing within T_s would need the foot to pull the body down.
-  BOOST_CHECK_THROW((void)vertical_stance_to_walk(0.86, -0.1, 0.12, 0.50, 0.50, 0.29, g, 5), std::invalid_argument);
+  BOOST_CHECK_THROW((void)vertical_stance_to_walk(0.86, -0.1, 0.12, 0.50, 0.50, 0.29, g, 5), PlanningError);
 }
 
 BOOST_AUTO_TEST_CASE(coupled_final_stance_brings_the_last_walk_to_rest_in_z) {

@@ -1,6 +1,8 @@
 #include "walkrun/verify/certificates.h"
 
 #include <algorithm>
+#include <array>
+#include <tuple>
 #include <cmath>
 #include <fmt/core.h>
 #include <limits>
@@ -19,7 +21,7 @@ double norm_inf(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff(); }
 /// other quantity and below the rounding of m/b²·(x − r_ecmp).
 constexpr double kJump = 1e-9;
 
-std::string boundary_name(const std::vector<TimelinePhase>& ph, std::size_t i) {
+std::string boundary_name(const std::vector<PlanPhase>& ph, std::size_t i) {
   return fmt::format("boundary {} ({} {} → {} {}, t = {:.6g} s)", i, to_string(ph[i].gait), to_string(ph[i].kind),
                      to_string(ph[i + 1].gait), to_string(ph[i + 1].kind), ph[i].t1);
 }
@@ -27,18 +29,18 @@ std::string boundary_name(const std::vector<TimelinePhase>& ph, std::size_t i) {
 }  // namespace
 
 bool Certificates::passed() const {
-  for (const Figure& f : jumps)
+  for (const CertifiedValue& f : jumps)
     if (!f.passed()) return false;
-  for (const Figure& f : conditions)
+  for (const CertifiedValue& f : conditions)
     if (!f.passed()) return false;
-  for (const Figure& f : feasibility.min_vertical_force)
+  for (const CertifiedValue& f : feasibility.min_vertical_force)
     if (!f.passed()) return false;
   return true;
 }
 
 double Certificates::worst_jump(const std::string& q) const {
   double m = 0.0;
-  for (const Figure& f : jumps)
+  for (const CertifiedValue& f : jumps)
     if (f.name == q) m = std::max(m, f.value);
   return m;
 }
@@ -82,9 +84,9 @@ double signed_distance_to_polygon(const Eigen::Vector2d& p, const std::vector<Ei
   return inside ? dist : -dist;
 }
 
-Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan& plan) {
+Certificates certify(const Plan& plan) {
   Certificates out;
-  const std::vector<TimelinePhase>& ph = plan.phases();
+  const std::vector<PlanPhase>& ph = plan.phases();
   const PlanConstants& c = plan.constants();
   const double b = c.b, g = c.gravity;
 
@@ -106,9 +108,14 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
   }
 
   // ①–⑧ in the thesis' form: the running side against the walking side's expression (Tables 5.1/5.3).
-  for (std::size_t r = 0; r < st.timeline.runs.size(); ++r) {
-    const RunningStances& rs = st.timeline.runs[r];
-    const std::size_t w2r = rs.first_phase, r2w = rs.first_phase + 2 * (rs.size() - 1);
+  // A run is the phases from a walk-to-run boundary to the next run-to-walk boundary.
+  std::vector<std::pair<std::size_t, std::size_t>> runs;  // first and last stance phase
+  for (std::size_t i = 1; i < ph.size(); ++i) {
+    if (ph[i].gait == Gait::run && ph[i - 1].gait == Gait::walk) runs.emplace_back(i, i);
+    if (ph[i].gait == Gait::walk && ph[i - 1].gait == Gait::run) runs.back().second = i - 1;
+  }
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const auto [w2r, r2w] = runs[r];
     const PlanSample walk_end = plan.evaluate_in_phase(w2r - 1, ph[w2r - 1].duration());
     const PlanSample td = plan.evaluate_in_phase(w2r, 0.0);
     const PlanSample to = plan.evaluate_in_phase(r2w, ph[r2w].duration());
@@ -129,17 +136,16 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
     cond("⑧ ẍ_TO = (x_1,w − v_1,w)/b² (5.6)/(5.22)", z,
          to.com_acceleration - (walk_start.com - walk_start.vrp) / (b * b), "m/s²");
     // Apex per flight (4.10)/(4.11) and the mean force-line intersection per stance (4.21)/(4.24).
-    const RunVertical& rv = st.vertical.runs[r];
-    for (std::size_t i = 0; i < rs.size(); ++i) {
-      const std::size_t p = rs.first_phase + 2 * i;
-      if (i + 1 < rs.size()) {
+    for (std::size_t p = w2r, i = 0; p <= r2w; p += 2, ++i) {
+      if (p < r2w) {
         const PlanSample s = plan.evaluate_in_phase(p + 1, 0.0);
         const double apex = apex_height(s.com.z(), s.com_velocity.z(), g);
         out.conditions.push_back({"apex", fmt::format("run {} flight {} (t = {:.6g} s)", r, i + 1, ph[p + 1].t0),
-                                  std::abs(apex - rv.apex_targets[i]), kJump, "m"});
+                                  std::abs(apex - ph[p + 1].apex_target.value()), kJump, "m"});
       }
       const StanceSegment& seg = std::get<StanceSegment>(plan.segments()[p]);
-      const double T = ph[p].duration(), zf = rs.focus[i].z();
+      const Eigen::Vector3d& focus = ph[p].focus.value();
+      const double T = ph[p].duration(), zf = focus.z();
       // 64 Gauss–Legendre nodes: the intersection is smooth inside the stance (bounded at the ends, see (4.21));
       // the planner's rules are 8/32 nodes, so this is an independent evaluation.
       const GaussLegendre q = gauss_legendre(64, 0.0, T);
@@ -148,7 +154,7 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
         mean += q.weights[k] / T *
                 Eigen::Vector2d(focus_intersection(seg.x, seg.z, zf, g, q.nodes[k]), focus_intersection(seg.y, seg.z, zf, g, q.nodes[k]));
       out.conditions.push_back({"focus", fmt::format("run {} stance {} (t = {:.6g} s)", r, i + 1, ph[p].t0),
-                                (mean - rs.focus[i].head<2>()).cwiseAbs().maxCoeff(), kJump, "m"});
+                                (mean - focus.head<2>()).cwiseAbs().maxCoeff(), kJump, "m"});
       out.feasibility.min_vertical_force.push_back(
           {"min_vertical_force", fmt::format("run {} stance {} (t = {:.6g} s)", r, i + 1, ph[p].t0),
            -c.mass * min_vertical_force_per_mass(seg.z, T, g), 1e-9 * c.mass, "N (negated: ≤ bound means ≥ −bound)"});
@@ -171,7 +177,7 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
     if (ph[i].kind == PhaseKind::flight) continue;
     // The support polygon is fixed within a phase: build it once, not per sample.
     const std::vector<Eigen::Vector2d> polygon =
-        support_polygon(ph[i].support, scenario.robot.foot_length, scenario.robot.foot_width);
+        support_polygon(ph[i].support, c.foot_length, c.foot_width);
     for (int k = 0; k <= 200; ++k) {
       const PlanSample s = plan.evaluate_in_phase(i, ph[i].duration() * k / 200.0);
       if (s.leg_force.z() >= 0.05 * weight) {
@@ -190,19 +196,19 @@ Certificates certify(const Scenario& scenario, const PlanStages& st, const Plan&
       }
     }
   }
-  for (std::size_t j = 0; j < st.timeline.walks.size(); ++j) {
-    const WalkingWaypoints& w = st.timeline.walks[j];
-    const GlobalLayout::Walk& gw = st.system.layout.walks[j];
-    for (Eigen::Index row : w.computed_rows) {
-      // The computed waypoint sits between two transfer phases; the support is the standing double support.
-      const std::size_t p = w.first_phase + static_cast<std::size_t>(std::max<Eigen::Index>(row - 1, 0));
-      const Eigen::Vector2d xy = st.solution.targets.row(gw.vrp(row)).transpose();
-      f.computed_waypoints.push_back(
-          {"computed waypoint margin", fmt::format("walk {} waypoint {} at ({:.4f}, {:.4f}) m", j, row, xy.x(), xy.y()),
-           signed_distance_to_polygon(xy, support_polygon(ph[p].support, scenario.robot.foot_length,
-                                                          scenario.robot.foot_width)),
-           0.0, "m (positive = inside the double-support polygon)"});
-    }
+  // The computed stand–walk waypoints of 5.2.5: the VRP between the two transfer phases at the start (waypoint 1
+  // of walk 0) and at the end (waypoint N − 2 of the last walk, whose N − 1 phases are the last ones), each inside
+  // the standing double-support polygon.
+  std::size_t last_walk_phases = 0;
+  while (last_walk_phases < ph.size() && ph[ph.size() - 1 - last_walk_phases].gait == Gait::walk) ++last_walk_phases;
+  const std::array<std::tuple<std::size_t, std::size_t, std::size_t>, 2> computed{
+      {{0, 1, 1}, {runs.size(), last_walk_phases - 1, ph.size() - 1}}};  // walk, waypoint row, phase starting there
+  for (const auto& [walk, row, p] : computed) {
+    const Eigen::Vector2d xy = plan.evaluate_in_phase(p, 0.0).vrp.head<2>();
+    f.computed_waypoints.push_back(
+        {"computed waypoint margin", fmt::format("walk {} waypoint {} at ({:.4f}, {:.4f}) m", walk, row, xy.x(), xy.y()),
+         signed_distance_to_polygon(xy, support_polygon(ph[p].support, c.foot_length, c.foot_width)), 0.0,
+         "m (positive = inside the double-support polygon)"});
   }
   return out;
 }

@@ -104,7 +104,7 @@ class Integrator {
   long steps_ = 0, evals_ = 0;
 };
 
-bool is_walking(const TimelinePhase& p) {
+bool is_walking(const PlanPhase& p) {
   return p.kind == PhaseKind::double_support || p.kind == PhaseKind::single_support;
 }
 
@@ -137,9 +137,9 @@ OdeCheckReport ode_check(const Plan& plan, const OdeCheckOptions& o) {
   const Eigen::Vector3d gravity(0.0, 0.0, -c.gravity);
   OdeCheckReport report;
   Integrator ode(o.rtol, o.atol);
-  const std::vector<TimelinePhase>& phases = plan.phases();
+  const std::vector<PlanPhase>& phases = plan.phases();
   for (std::size_t i = 0; i < phases.size(); ++i) {
-    const TimelinePhase& ph = phases[i];
+    const PlanPhase& ph = phases[i];
     const double T = ph.duration();
     const PlanSample s0 = plan.evaluate_in_phase(i, 0.0);
     const std::string where = "phase " + std::to_string(i) + " (" + to_string(ph.kind) + ")";
@@ -185,7 +185,7 @@ OdeCheckReport ode_check(const Plan& plan, const OdeCheckOptions& o) {
     });
     report.whole_plan_com = 0.0;
     for (std::size_t i = 0; i < phases.size(); ++i) {
-      const TimelinePhase& ph = phases[i];
+      const PlanPhase& ph = phases[i];
       for (int k = 1; k <= o.samples_per_phase; ++k) {
         const double t = k == o.samples_per_phase ? ph.t1 : ph.t0 + ph.duration() * k / o.samples_per_phase;
         const Vector6d y = ode.advance(t, "the whole-plan integration, phase " + std::to_string(i));

@@ -86,7 +86,7 @@ std::vector<QuadratureCheck> quadrature_check(const PlanStages& st) {
     for (std::size_t i = 0; i < rs.size(); ++i) {
       const HorizontalStanceMap& m = st.system.stance_maps[r][i];
       const Vector5d& pz = st.vertical.runs[r].stances[i].coefficients;
-      const double T = st.timeline.phases[rs.first_phase + 2 * i].duration();
+      const double T = st.phases[rs.first_phase + 2 * i].duration();
       const double zf = rs.focus[i].z();
       // L(t) = Wᵀ(t_χ(t) − κ(t) t_χ̈(t))ᵀ, κ = (z − z_f)/(z̈ + g) (4.21); evaluated from the definitions, not the
       // planner's loop.

@@ -5,6 +5,8 @@
 // banded LU scaling_banded.cpp.
 #include "walkrun/verify/scaling.h"
 
+#include "walkrun/core/check.h"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -73,13 +75,7 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
     ScalingSize size;
     size.sequences = sequences;
     const Scenario scenario = scaling_scenario(sequences);
-    validate(scenario);
-    PlanConstants c;
-    c.mass = scenario.robot.mass;
-    c.gravity = scenario.robot.gravity;
-    c.vrp_height = scenario.walking.vrp_height;
-    c.b = std::sqrt(c.vrp_height / c.gravity);
-    const RunningParams* running = scenario.running ? &*scenario.running : nullptr;
+    const PlanConstants c = plan_constants(scenario);  // validates
     progress("scale: " + std::to_string(sequences) + " sequences: planner stages");
     // The planner's stages as plan_stages() runs them, each timed, in two groups with their own repeats; the last
     // repeat's values are kept. Each repeat releases the previous one's values first, so that it reuses their
@@ -93,14 +89,12 @@ ScalingStudy run_scaling_study(const ScalingOptions& options) {
       Timeline tl = build_timeline(scenario);
       const double t_timeline = seconds_since(t0);
       t0 = Clock::now();
-      VerticalPlan vp = plan_vertical(tl, c, running);
+      VerticalPlan vp = plan_vertical(tl, c);
       const double t_vertical = seconds_since(t0);
       t0 = Clock::now();
-      std::vector<std::vector<double>> flights;
-      flights.reserve(vp.runs.size());
-      for (const RunVertical& rv : vp.runs) flights.push_back(rv.flights);
-      set_flight_durations(tl, flights);  // as plan_stages(): one O(phases) pass
+      const std::vector<PlanPhase> phases = schedule_phases(tl, vp);  // as plan_stages(): one O(phases) pass
       const double t_flights = seconds_since(t0);
+      WALKRUN_CHECK(phases.size() == tl.phases.size(), "one timed phase per timeline phase");
       timeline = std::move(tl);
       vertical = std::move(vp);
       return std::array<double, 3>{t_timeline, t_vertical, t_flights};

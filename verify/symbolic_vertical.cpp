@@ -82,7 +82,7 @@ void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTa
   VerticalStance lib;
   try {
     lib = tg.vertical_stance(z, vz, az, T, za, g);
-  } catch (const std::invalid_argument& e) {
+  } catch (const PlanningError& e) {
     r.record(std::numeric_limits<double>::infinity(), std::string("rejected a pushing stance") + where + ": " + e.what());
     r.sample();
     return;
@@ -92,7 +92,7 @@ void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTa
   try {
     (void)tg.vertical_stance(z, vz, az, T, lowest - 1e-6, g);
     r.record(std::numeric_limits<double>::infinity(), "accepted a target 1e-6 m below the lowest apex" + where);
-  } catch (const std::invalid_argument& e) {
+  } catch (const PlanningError& e) {
     const std::string message = e.what(), key = "at least ";
     const std::size_t pos = message.find(key);
     if (pos == std::string::npos)
@@ -185,7 +185,7 @@ SymbolicCheck check_vertical_run_to_walk(int samples, Sampler& s, const Symbolic
     try {
       const VerticalStance lib = tg.vertical_stance_to_walk(zs, vzs, Ts, vs, xis, bs, gs);
       r.record(coefficient_error(lib.coefficients, ref, Ts), "coefficients p_z,N" + where);
-    } catch (const std::invalid_argument& e) {
+    } catch (const PlanningError& e) {
       r.record(std::numeric_limits<double>::infinity(), std::string("rejected a pushing stance") + where + ": " + e.what());
     }
     r.sample();

@@ -1,5 +1,8 @@
 #include "walkrun/verify/verify.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <algorithm>
 #include <chrono>
 #include <fmt/core.h>
@@ -13,19 +16,19 @@ namespace walkrun {
 
 namespace {
 
-nlohmann::json figure_json(const Figure& f) {
+nlohmann::json figure_json(const CertifiedValue& f) {
   return {{"name", f.name}, {"where", f.where}, {"value", f.value}, {"bound", f.bound}, {"unit", f.unit},
           {"passed", f.passed()}};
 }
 
 double worst_condition(const Certificates& c) {
   double m = 0.0;
-  for (const Figure& f : c.conditions) m = std::max(m, f.value);
+  for (const CertifiedValue& f : c.conditions) m = std::max(m, f.value);
   return m;
 }
 double worst_jump(const Certificates& c) {
   double m = 0.0;
-  for (const Figure& f : c.jumps) m = std::max(m, f.value / f.bound * 1e-9);  // normalised to the 1e-9 scale
+  for (const CertifiedValue& f : c.jumps) m = std::max(m, f.value / f.bound * 1e-9);  // normalised to the 1e-9 scale
   return m;
 }
 
@@ -33,11 +36,11 @@ double worst_jump(const Certificates& c) {
 
 std::vector<std::string> VerifyReport::failures() const {
   std::vector<std::string> out;
-  for (const Figure& f : certificates.jumps)
+  for (const CertifiedValue& f : certificates.jumps)
     if (!f.passed()) out.push_back("jump " + f.name + " at " + f.where);
-  for (const Figure& f : certificates.conditions)
+  for (const CertifiedValue& f : certificates.conditions)
     if (!f.passed()) out.push_back(f.name + " at " + f.where);
-  for (const Figure& f : certificates.feasibility.min_vertical_force)
+  for (const CertifiedValue& f : certificates.feasibility.min_vertical_force)
     if (!f.passed()) out.push_back("pulling leg force at " + f.where);
   if (ode) {
     for (const OdePhaseDeviation& p : ode->phases)
@@ -67,7 +70,7 @@ VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& opti
   const PlanStages st = plan_stages(scenario);
   const Plan plan = build_plan(st);
   rep.solution = st.solution;
-  rep.certificates = certify(scenario, st, plan);
+  rep.certificates = certify(plan);
   if (options.ode) rep.ode = ode_check(plan, options.ode_options);
   if (options.solvers) rep.solvers = solver_check(st.system);
   if (options.quadrature) rep.quadrature = quadrature_check(st);
@@ -81,15 +84,15 @@ nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
   j["passed"] = r.passed();
   j["failures"] = r.failures();
   nlohmann::json jumps = nlohmann::json::array(), conds = nlohmann::json::array();
-  for (const Figure& f : r.certificates.jumps) jumps.push_back(figure_json(f));
-  for (const Figure& f : r.certificates.conditions) conds.push_back(figure_json(f));
+  for (const CertifiedValue& f : r.certificates.jumps) jumps.push_back(figure_json(f));
+  for (const CertifiedValue& f : r.certificates.conditions) conds.push_back(figure_json(f));
   j["continuity"] = std::move(jumps);
   j["conditions"] = std::move(conds);
   const Feasibility& fe = r.certificates.feasibility;
   nlohmann::json fz = nlohmann::json::array(), cw = nlohmann::json::array();
-  for (const Figure& f : fe.min_vertical_force)
+  for (const CertifiedValue& f : fe.min_vertical_force)
     fz.push_back({{"where", f.where}, {"min_vertical_force_N", -f.value}, {"bound_N", -f.bound}, {"passed", f.passed()}});
-  for (const Figure& f : fe.computed_waypoints)
+  for (const CertifiedValue& f : fe.computed_waypoints)
     cw.push_back({{"where", f.where}, {"margin_m", f.value}, {"inside", f.value >= 0.0}});
   j["feasibility"] = {{"min_vertical_force", fz},
                       {"max_friction_ratio", fe.max_friction_ratio},
@@ -156,7 +159,7 @@ std::string verify_summary(const VerifyReport& r, const std::string& name) {
   o << fmt::format("  conditions   {} (①–⑧, apex, focus, rest); worst {:.2e} (bound 1e-9)\n", c.conditions.size(),
                    worst_condition(c));
   double fz = 1e300;
-  for (const Figure& f : c.feasibility.min_vertical_force) fz = std::min(fz, -f.value);
+  for (const CertifiedValue& f : c.feasibility.min_vertical_force) fz = std::min(fz, -f.value);
   o << fmt::format("  feasibility  min vertical force {:.1f} N, friction needed {:.3f}, eCMP margin {:.4f} m\n",
                    c.feasibility.min_vertical_force.empty() ? 0.0 : fz, c.feasibility.max_friction_ratio,
                    c.feasibility.min_ecmp_margin);
@@ -193,6 +196,14 @@ SweepReport run_sweep(const SweepOptions& o) {
     const unsigned seed = o.seed + static_cast<unsigned>(k);
     std::mt19937 rng(seed);
     const Scenario s = random_walk_run(rng);
+    // A broken invariant aborts the process (it cannot be caught): the journal then holds the scenario that did
+    // it, so that even that failure is replayable.
+    if (!o.journal.empty()) {
+      std::ofstream j(o.journal, std::ios::trunc);
+      j << "# walkrun verify --sweep: seed " << seed << ", scenario " << k << " (std::mt19937(" << seed
+        << ") → random_walk_run); if this file remains, this scenario stopped the sweep\n"
+        << scenario_yaml(s);
+    }
     VerifyOptions vo;
     vo.symbolic = false;
     vo.ode = o.ode_every > 0 && k % o.ode_every == 0;
@@ -217,9 +228,19 @@ SweepReport run_sweep(const SweepOptions& o) {
         rep.failures.push_back({seed, k, fails.front() + (fails.size() > 1 ? fmt::format(" (+{} more)", fails.size() - 1) : ""),
                                 scenario_yaml(s)});
       }
-    } catch (const std::exception& e) {
+    } catch (const ScenarioError& e) {  // the generator made an invalid scenario: a generator bug, replayable
+      rep.failures.push_back({seed, k, std::string("invalid scenario: ") + e.what(), scenario_yaml(s)});
+    } catch (const PlanningError& e) {
       rep.failures.push_back({seed, k, std::string("not plannable: ") + e.what(), scenario_yaml(s)});
+    } catch (const std::exception& e) {  // anything else is a walkrun bug: recorded, and the sweep goes on
+      rep.failures.push_back({seed, k, std::string("internal error: ") + e.what(), scenario_yaml(s)});
+    } catch (...) {
+      rep.failures.push_back({seed, k, "internal error: a non-standard exception", scenario_yaml(s)});
     }
+  }
+  if (!o.journal.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(o.journal, ec);
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;

@@ -1,7 +1,7 @@
 #pragma once
 // The subcommands of build/bin/walkrun. Each adds itself to the CLI11 app and returns the function that runs it
-// once parsed. Exit status: 0 success, 2 bad input (nothing written), 1 other failure (or, for verify, a check
-// that does not hold).
+// once parsed. Exit status: 0 success, 1 a check that does not hold or a fall, 2 bad input (nothing written),
+// 3 internal error.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
@@ -13,6 +13,7 @@
 namespace walkrun::cli {
 
 constexpr int kBadInput = 2;
+constexpr int kInternalError = 3;
 
 /// A bad-input error already formatted as `FILE: FIELD: what is wrong (got X)`; main prints it and exits 2.
 struct BadInput {
@@ -31,7 +32,7 @@ void make_output_dir(const std::filesystem::path& dir);
 
 /// Loads and validates a scenario file; any problem becomes BadInput naming the file.
 [[nodiscard]] Scenario load(const std::string& file);
-/// Plans a loaded scenario; an unplannable one (std::invalid_argument from the planner) becomes BadInput.
+/// Plans a loaded scenario; an unplannable one (PlanningError) becomes BadInput.
 [[nodiscard]] PlanStages plan_or_bad_input(const Scenario& scenario, const std::string& file);
 
 Command add_plan_command(CLI::App& app);

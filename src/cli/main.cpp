@@ -1,4 +1,5 @@
-// walkrun — command-line interface. Exit status: 0 success, 2 bad input (nothing written), 1 other failure.
+// walkrun — command-line interface. Exit status: 0 success; 1 a verification that fails or a simulated fall;
+// 2 bad input — ScenarioError, PlanningError, bad options or files (nothing written); 3 an internal error.
 #include <iostream>
 #include <vector>
 
@@ -10,7 +11,7 @@ namespace walkrun::cli {
 void make_output_dir(const std::filesystem::path& d) {
   std::error_code ec;
   std::filesystem::create_directories(d, ec);
-  if (ec) throw std::runtime_error(d.string() + ": cannot create directory (" + ec.message() + ")");
+  if (ec) throw FileError(d.string() + ": cannot create directory (" + ec.message() + ")");
 }
 
 Scenario load(const std::string& file) {
@@ -24,16 +25,22 @@ Scenario load(const std::string& file) {
 }
 
 PlanStages plan_or_bad_input(const Scenario& scenario, const std::string& file) {
-  // A valid scenario may still be unplannable (an unreachable apex, a pulling leg force): the planner's
-  // std::invalid_argument names the sequence and stance, and it is bad input too.
+  // A valid scenario may still be unplannable (an unreachable apex, a pulling leg force): the PlanningError
+  // names the sequence, the stance and the limit, and it is bad input too.
   try {
     return plan_stages(scenario);
-  } catch (const std::invalid_argument& e) {
+  } catch (const PlanningError& e) {
     throw BadInput{file + ": " + e.what()};
   }
 }
 
 }  // namespace walkrun::cli
+
+namespace {
+constexpr const char* kBugReport =
+    "This is a bug in walkrun. Please report it with: the command line, the scenario (and --robot) files, the output "
+    "of `walkrun --version`, and this message.\n";
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace walkrun::cli;
@@ -56,9 +63,21 @@ int main(int argc, char** argv) {
   } catch (const BadInput& e) {
     std::cerr << "error: " << e.message << '\n';
     return kBadInput;
-  } catch (const std::exception& e) {
+  } catch (const walkrun::ScenarioError& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 1;
+    return kBadInput;
+  } catch (const walkrun::PlanningError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const walkrun::FileError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n' << kBugReport;
+    return kInternalError;
+  } catch (...) {
+    std::cerr << "internal error: a non-standard exception\n" << kBugReport;
+    return kInternalError;
   }
-  return 1;
+  return kInternalError;
 }

@@ -58,7 +58,7 @@ int run(const Args& a) {
   if (a.torque_limits) o.controller.torque_limit_scale = 1.0;
   SimulationResult r;
   try {
-    r = simulate(robot, plan, scenario, o);
+    r = simulate(robot, plan, o);
   } catch (const std::invalid_argument& e) {
     throw BadInput{a.scenario + ": " + e.what()};
   }

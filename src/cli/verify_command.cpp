@@ -71,6 +71,7 @@ std::optional<SweepReport> mpi_sweep(SweepOptions o) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   o.shard = rank;
   o.shards = size;
+  if (!o.journal.empty()) o.journal.replace_filename(fmt::format("sweep-in-progress-{}.yaml", rank));
   const std::string mine = to_transport(run_sweep(o)).dump();
   int len = static_cast<int>(mine.size());
   std::vector<int> lens(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
@@ -104,6 +105,9 @@ int run_sweep_command(const VerifyArgs& a) {
   o.count = a.sweep;
   o.seed = a.seed;
   o.ode_every = a.ode_every;
+  const std::filesystem::path out = a.out;
+  make_output_dir(out);
+  o.journal = out / "sweep-in-progress.yaml";  // left behind only if a scenario aborts the process
 #ifdef WALKRUN_WITH_MPI
   std::optional<SweepReport> gathered;
   if (launched_by_mpi()) {
@@ -114,8 +118,6 @@ int run_sweep_command(const VerifyArgs& a) {
 #else
   const SweepReport r = run_sweep(o);
 #endif
-  const std::filesystem::path out = a.out;
-  make_output_dir(out);
   std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>> files;
   const nlohmann::json j = sweep_json(r);
   files.push_back({out / "sweep.json", [&](std::ostream& s) { s << j.dump(2) << '\n'; }});
@@ -149,10 +151,9 @@ int run_verify(const VerifyArgs& a) {
     throw BadInput{fmt::format("--symbolic-samples: expected a positive number (got {})", a.symbolic_samples)};
   if (a.sweep != 0) return run_sweep_command(a);
   const Scenario scenario = load(a.scenario);
-  (void)plan_or_bad_input(scenario, a.scenario);  // bad input before any output
   VerifyOptions o;
   o.symbolic_samples = a.symbolic_samples;
-  const VerifyReport r = verify_scenario(scenario, o);
+  const VerifyReport r = verify_scenario(scenario, o);  // an unplannable scenario throws before any output
   const std::string name = std::filesystem::path(a.scenario).filename().string();
   const std::filesystem::path out = a.out;
   make_output_dir(out);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/format.h"
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
@@ -52,9 +53,14 @@ FootState swing_state(const SwingSpec& s, double t) { return swing_state(swing_p
 FootTrack::FootTrack(const Eigen::Vector3d& position) : start_(position), position_(position) {}
 
 void FootTrack::add_swing(double t0, const Eigen::Vector3d& to, double apex_z, double duration) {
-  WALKRUN_CHECK(duration > 0.0, "swing duration must be positive");
-  WALKRUN_CHECK(swings_.empty() || t0 >= swings_.back().t0 + swings_.back().spec.duration - 1e-12,
-                "swings must not overlap");
+  if (!(std::isfinite(duration) && duration > 0.0 && std::isfinite(t0) && to.allFinite() && std::isfinite(apex_z)))
+    throw std::invalid_argument("FootTrack::add_swing: expected a finite start, target, apex and a positive duration, got "
+                                "t0 = " + format_number(t0) + " s, duration = " + format_number(duration) + " s");
+  // 1e-12 s: the previous swing's end t0 + T_sw is a sum of rounded phase durations.
+  if (!swings_.empty() && t0 < swings_.back().t0 + swings_.back().spec.duration - 1e-12)
+    throw std::invalid_argument("FootTrack::add_swing: expected a swing starting after the previous one ends at " +
+                                format_number(swings_.back().t0 + swings_.back().spec.duration) + " s, got t0 = " +
+                                format_number(t0) + " s");
   const SwingSpec spec{position_, to, apex_z, duration};
   swings_.push_back({t0, spec, swing_polynomials(spec)});
   position_ = to;

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/errors.h"
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
@@ -108,7 +109,7 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
     const GlobalLayout::Walk& prev = L.walks[r];
     const GlobalLayout::Walk& next = L.walks[r + 1];
     const Eigen::Index n = R.stances;
-    const double Ts = tl.phases[rs.first_phase].duration();
+    auto Ts = [&rs](Eigen::Index i) { return rs.params[static_cast<std::size_t>(i)].stance; };  // T_s,i
     std::vector<HorizontalStanceMap>& maps = sys.stance_maps[r];
     std::vector<Eigen::Index>& focus = sys.focus_targets[r];
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -117,8 +118,13 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
       o.free_takeoff_acceleration = i + 1 == n;
       o.quadrature_order = (o.free_touchdown_acceleration || o.free_takeoff_acceleration) ? 32 : 8;  // StanceMapOptions
       const double Tf = i + 1 < n ? rv.flights[static_cast<std::size_t>(i)] : 0.0;  // T_f,N = 0 (docs/math.md)
-      maps.push_back(horizontal_stance_map(rv.stances[static_cast<std::size_t>(i)].coefficients, Ts, Tf,
-                                           rs.focus[static_cast<std::size_t>(i)].z(), c.gravity, o));
+      try {
+        maps.push_back(horizontal_stance_map(rv.stances[static_cast<std::size_t>(i)].coefficients, Ts(i), Tf,
+                                             rs.focus[static_cast<std::size_t>(i)].z(), c.gravity, o));
+      } catch (const PlanningError& e) {
+        throw PlanningError(std::nullopt, "stance " + std::to_string(i + 1), e.reason(), e.limit())
+            .in_sequence(rs.sequence, "run");
+      }
       // Transition stances focus on the adjacent walking eCMP waypoints: the same targets as those VRP waypoints.
       focus.push_back(i == 0 ? prev.vrp(prev.size - 1) : (i + 1 == n ? next.vrp(0) : R.first_target + i - 1));
     }
@@ -139,10 +145,10 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
     for (Eigen::Index i = 0; i + 1 < n; ++i) {
       add_P(R.takeoff_velocity(i), velocity_row, i + 1);  // (4.29): χ̇_TO,i = b_{i+1} P_χ,i+1
       const double Tf = vp.runs[r].flights[static_cast<std::size_t>(i)];
-      const Row6 f = time_row<6>(Ts, 0) + Tf * time_row<6>(Ts, 1);  // f_i (4.18)/(4.28)
+      const Row6 f = time_row<6>(Ts(i), 0) + Tf * time_row<6>(Ts(i), 1);  // f_i (4.18)/(4.28)
       add_P(R.touchdown(i + 1), f, i);                            // (4.28): χ_TD,i+1 = f_i P_χ,i
     }
-    add_P(R.takeoff_position(), time_row<6>(Ts, 0), n - 1);  // (5.16): χ_TO,N = l_N P_χ,N
+    add_P(R.takeoff_position(), time_row<6>(Ts(n - 1), 0), n - 1);  // (5.16): χ_TO,N = l_N P_χ,N
     const Eigen::Index x_next = next.com(0), xi_next = next.dcm(0), v_next = next.vrp(0);
     a.G(R.takeoff_velocity(n - 1), xi_next, 1.0 / b);  // ⑥ (5.20): χ̇_TO,N = (ξ_1,w_{j+1} − x_1,w_{j+1})/b
     a.G(R.takeoff_velocity(n - 1), x_next, -1.0 / b);
@@ -190,7 +196,13 @@ BorderedSystem bordered_system(const GlobalSystem& sys) {
 
 GlobalSolution solve_global_system(const GlobalSystem& sys, SparseSolver solver) {
   const BorderedSystem k = bordered_system(sys);
-  const SparseSolution s = solve_sparse(k.matrix, k.rhs, solver);
+  SparseSolution s;
+  try {
+    s = solve_sparse(k.matrix, k.rhs, solver);
+  } catch (const std::runtime_error& e) {  // singular, or a solution that overflowed
+    throw PlanningError(std::nullopt, "global system", std::string("expected a regular system, got: ") + e.what(),
+                        "a non-singular (I − G) with the rest rows (5.47), (5.50)–(5.53)");
+  }
   const Eigen::Index n = sys.layout.waypoints;
   GlobalSolution out;
   out.waypoints = s.x.topRows(n);

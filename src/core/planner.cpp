@@ -1,27 +1,111 @@
 #include "walkrun/core/planner.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "walkrun/core/check.h"
 
 namespace walkrun {
 
-PlanStages plan_stages(const Scenario& scenario, const PlannerOptions& options) {
-  validate(scenario);
-  PlanStages st;
-  PlanConstants& c = st.constants;
+namespace {
+
+PlanConstants constants_of(const Scenario& scenario) {
+  PlanConstants c;
   c.mass = scenario.robot.mass;
   c.gravity = scenario.robot.gravity;
   c.vrp_height = scenario.walking.vrp_height;
   c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
-  st.timeline = build_timeline(scenario);
-  st.vertical = plan_vertical(st.timeline, c, scenario.running ? &*scenario.running : nullptr);
-  std::vector<std::vector<double>> flights;
-  flights.reserve(st.vertical.runs.size());
-  for (const RunVertical& rv : st.vertical.runs) flights.push_back(rv.flights);
-  set_flight_durations(st.timeline, flights);  // one O(phases) pass
-  st.system = assemble_global_system(st.timeline, st.vertical, c);
+  c.foot_length = scenario.robot.foot_length;
+  c.foot_width = scenario.robot.foot_width;
+  return c;
+}
+
+}  // namespace
+
+PlanConstants plan_constants(const Scenario& scenario) {
+  validate(scenario);
+  return constants_of(scenario);
+}
+
+std::vector<PlanPhase> schedule_phases(const Timeline& tl, const VerticalPlan& vp) {
+  WALKRUN_CHECK(vp.runs.size() == tl.runs.size(), "one vertical run per timeline run");
+  std::vector<PlanPhase> out(tl.phases.size());
+  for (std::size_t q = 0; q < tl.phases.size(); ++q) {
+    const TimelinePhase& p = tl.phases[q];
+    PlanPhase& o = out[q];
+    o.gait = p.gait;
+    o.kind = p.kind;
+    o.support = p.support;
+    o.support_feet = p.support_feet;
+    o.sequence = p.sequence;
+    if (p.duration) o.t1 = *p.duration;  // durations for now; flights below, times accumulated last
+  }
+  for (std::size_t r = 0; r < tl.runs.size(); ++r) {
+    const RunningStances& rs = tl.runs[r];
+    const RunVertical& rv = vp.runs[r];
+    WALKRUN_CHECK(rv.flights.size() + 1 == rs.size(), "one flight between consecutive stances");
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      PlanPhase& stance = out[rs.first_phase + 2 * i];
+      WALKRUN_CHECK(stance.kind == PhaseKind::stance, "stance phase index");
+      stance.focus = rs.focus[i];
+      if (i + 1 == rs.size()) break;
+      PlanPhase& flight = out[rs.first_phase + 2 * i + 1];
+      WALKRUN_CHECK(flight.kind == PhaseKind::flight && !tl.phases[rs.first_phase + 2 * i + 1].duration,
+                    "flight phase index");
+      flight.t1 = rv.flights[i];  // T_f,i (4.5)
+      flight.apex_target = rv.apex_targets[i];
+    }
+  }
+  // t0 = 0, t_{q+1} = t_q + T_q: one O(phases) pass; boundaries contiguous to the bit.
+  double t = 0.0;
+  for (PlanPhase& o : out) {
+    const double duration = o.t1;
+    o.t0 = t;
+    t += duration;
+    o.t1 = t;
+  }
+  return out;
+}
+
+FootTrack build_foot_track(const std::vector<PlanPhase>& phases, Foot foot, const Eigen::Vector3d& start,
+                           double swing_height) {
+  FootTrack track(start);
+  Eigen::Vector3d at = start;
+  double lift = 0.0;
+  bool airborne = false;
+  for (const PlanPhase& p : phases) {
+    const auto it = std::find(p.support_feet.begin(), p.support_feet.end(), foot);
+    if (it == p.support_feet.end()) {
+      if (!airborne) lift = p.t0;
+      airborne = true;
+      continue;
+    }
+    const Eigen::Vector3d& contact = p.support[static_cast<std::size_t>(it - p.support_feet.begin())];
+    if (airborne) {
+      track.add_swing(lift, contact, std::max(at.z(), contact.z()) + swing_height, p.t0 - lift);
+      airborne = false;
+    }
+    if ((contact - track.final_position()).norm() != 0.0)
+      throw std::invalid_argument(std::string("build_foot_track: expected the ") + to_string(foot) +
+                                  " foot in contact to stay where it is, got a contact that moves it at t = " +
+                                  std::to_string(p.t0) + " s");
+    at = contact;
+  }
+  if (airborne)
+    throw std::invalid_argument(std::string("build_foot_track: expected every swing of the ") + to_string(foot) +
+                                " foot to land before the plan ends");
+  return track;
+}
+
+PlanStages plan_stages(const Scenario& scenario, const PlannerOptions& options) {
+  PlanStages st;
+  st.timeline = build_timeline(scenario);  // validates
+  st.constants = constants_of(scenario);
+  st.vertical = plan_vertical(st.timeline, st.constants);
+  st.phases = schedule_phases(st.timeline, st.vertical);
+  st.system = assemble_global_system(st.timeline, st.vertical, st.constants);
   st.solution = solve_global_system(st.system, options.solver);
   return st;
 }
@@ -32,7 +116,7 @@ Plan build_plan(const PlanStages& st) {
   const GlobalSolution& sol = st.solution;
   const PlanConstants& c = st.constants;
   std::vector<Segment> segments;
-  segments.reserve(tl.phases.size());
+  segments.reserve(st.phases.size());
   auto point = [](const Eigen::RowVector2d& xy, double z) { return Eigen::RowVector3d(xy.x(), xy.y(), z); };
   for (std::size_t j = 0; j < tl.walks.size(); ++j) {
     const GlobalLayout::Walk& w = L.walks[j];
@@ -46,22 +130,22 @@ Plan build_plan(const PlanStages& st) {
                                            point(sol.waypoints.row(w.dcm(k + 1)), v.dcm(k + 1)),
                                            point(sol.waypoints.row(w.com(k)), v.com(k))});
     if (j < tl.runs.size()) {
+      const RunningStances& rs = tl.runs[j];
       const RunVertical& rv = st.vertical.runs[j];
-      const double Ts = tl.phases[tl.runs[j].first_phase].duration();
-      for (std::size_t i = 0; i < tl.runs[j].size(); ++i) {
+      for (std::size_t i = 0; i < rs.size(); ++i) {
         const Eigen::Matrix<double, 6, 2> P = stance_coefficients(st.system, sol, j, i);  // (5.56)
         const StanceSegment stance{P.col(0), P.col(1), rv.stances[i].coefficients};
         segments.emplace_back(stance);
-        if (i + 1 < tl.runs[j].size()) {
-          const SegmentState to = evaluate_segment(stance, c, Ts);
+        if (i + 1 < rs.size()) {
+          const SegmentState to = evaluate_segment(stance, c, rs.params[i].stance);
           segments.emplace_back(FlightSegment{to.com, to.com_velocity});  // (4.2)/(4.3)
         }
       }
     }
   }
-  WALKRUN_CHECK(segments.size() == tl.phases.size(), "one segment per phase");
-  return Plan(c, tl.phases, std::move(segments), build_foot_track(tl.phases, Foot::left, tl.start_left, tl.swing_height),
-              build_foot_track(tl.phases, Foot::right, tl.start_right, tl.swing_height));
+  WALKRUN_CHECK(segments.size() == st.phases.size(), "one segment per phase");
+  return Plan(c, st.phases, std::move(segments), build_foot_track(st.phases, Foot::left, tl.start_left, tl.swing_height),
+              build_foot_track(st.phases, Foot::right, tl.start_right, tl.swing_height));
 }
 
 Plan make_plan(const Scenario& scenario, const PlannerOptions& options) {

@@ -1,12 +1,11 @@
 #include "walkrun/core/running.h"
 
 #include <Eigen/Dense>
-#include <Eigen/SparseLU>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "walkrun/core/check.h"
+#include "walkrun/core/errors.h"
 #include "walkrun/core/polynomial.h"
 #include "walkrun/core/quadrature.h"
 
@@ -41,8 +40,10 @@ double time_to_touchdown(double z, double vz, double touchdown_z, double gravity
   const double ta = time_to_apex(vz, gravity);
   const double radicand = ta * ta + 2.0 / gravity * (z - touchdown_z);  // (4.5)
   if (!(radicand >= 0.0))
-    throw std::invalid_argument("flight: expected the ballistic CoM to reach the touchdown height " + num(touchdown_z) +
-                                " m, got an apex of " + num(apex_height(z, vz, gravity)) + " m");
+    throw PlanningError(std::nullopt, "flight",
+                        "expected the ballistic CoM to reach the touchdown height " + num(touchdown_z) +
+                            " m, got an apex of " + num(apex_height(z, vz, gravity)) + " m",
+                        "the flight's apex " + num(apex_height(z, vz, gravity)) + " m");
   return ta + std::sqrt(radicand);
 }
 
@@ -88,8 +89,10 @@ namespace {
 void require_pushing(const Vector5d& p, double T, double g, const std::string& who) {
   const double lowest = min_vertical_force_per_mass(p, T, g);
   if (lowest < -1e-9)
-    throw std::invalid_argument(who + ": expected a pushing vertical leg force (z̈ + g ≥ 0) throughout the stance, got " +
-                                num(lowest) + " m/s² at its minimum");
+    throw PlanningError(std::nullopt, who,
+                        "expected a pushing vertical leg force (z̈ + g ≥ 0) throughout the stance, got " + num(lowest) +
+                            " m/s² at its minimum",
+                        "z̈ + g ≥ 0 (the foot cannot pull on the floor)");
 }
 
 }  // namespace
@@ -123,9 +126,10 @@ VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T
   const double radicand = (24.0 * z_apex - 24.0 * z_td - 12.0 * T * vz_td - 2.0 * T * T * az_td + T * T * g) / (3.0 * g);
   if (!(radicand >= 0.0)) {
     const double lowest = z_td + (12.0 * T * vz_td + 2.0 * T * T * az_td - T * T * g) / 24.0;  // radicand = 0
-    throw std::invalid_argument(who + ": expected an apex target of at least " + num(lowest) +
-                                " m (the lowest apex reachable from touchdown at " + num(z_td) + " m with " +
-                                num(vz_td) + " m/s in " + num(T) + " s), got " + num(z_apex) + " m");
+    throw PlanningError(std::nullopt, who,
+                        "expected an apex target of at least " + num(lowest) + " m, got " + num(z_apex) + " m",
+                        "the lowest apex reachable from touchdown at " + num(z_td) + " m with " + num(vz_td) +
+                            " m/s in " + num(T) + " s, " + num(lowest) + " m");
   }
   const double gamma = std::sqrt(radicand);
   const double c = 1.0 + 4.0 * T * T, T3 = T * T * T;
@@ -169,9 +173,14 @@ double focus_intersection(const Vector6d& horizontal, const Vector5d& vertical, 
 
 HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, double T_f, double focus_z, double g,
                                           const StanceMapOptions& options) {
-  WALKRUN_CHECK(T > 0.0 && T_f >= 0.0, "stance and flight durations");
+  if (!(std::isfinite(T) && T > 0.0 && std::isfinite(T_f) && T_f >= 0.0 && vertical.allFinite() &&
+        std::isfinite(focus_z) && std::isfinite(g) && g > 0.0))
+    throw std::invalid_argument("horizontal_stance_map: expected finite coefficients and focus height, T_s > 0, T_f ≥ 0 "
+                                "and g > 0, got T_s = " + num(T) + " s, T_f = " + num(T_f) + " s, g = " + num(g));
   const int order = options.quadrature_order;
-  WALKRUN_CHECK(order >= 6, "at least 6 quadrature nodes");
+  if (order < 6)
+    throw std::invalid_argument("horizontal_stance_map: expected at least 6 quadrature nodes, got " +
+                                std::to_string(order));
   // (4.17): rows t_χᵀ(0), t_χ̇ᵀ(T), t_χ̈ᵀ(0), t_χ̈ᵀ(T), t_χᵀ(T) + T_f t_χ̇ᵀ(T) (the last is (4.18); with T_f = 0 it
   // is l_N of (5.16)).
   Eigen::Matrix<double, 5, 6> B;
@@ -228,7 +237,10 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   }
   m.variation = 0.5 * (m.variation + m.variation.transpose()).eval();
   const double rMr = m.variation(3, 3);
-  WALKRUN_CHECK(rMr > 0.0, "the nullspace direction must change the focus intersection");
+  // rᵀMr > 0 unless the leg force never varies its direction (a degenerate stance, e.g. from overflowing inputs).
+  if (!(rMr > 0.0))
+    throw PlanningError(std::nullopt, "stance", "expected the nullspace direction to move the focus intersection, got rᵀMr = " + num(rMr),
+                        "a non-degenerate stance (4.22)");
   // (4.22)/(4.23): Ω = I − r rᵀM/(rᵀMr); in W coordinates Ω e_j = e_j − e_r M_rj/M_rr.
   auto omega = [&](int j) {
     Vector6d e = Vector6d::Unit(j);
@@ -239,7 +251,10 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // e⊕ = Ωπ/(l̄ᵀΩπ); every other variable c maps by Q e_c = (I − e⊕ l̄ᵀ) Ω e_c (5.24)/(5.25).
   const Vector6d w_pi = omega(2);
   const double mean_pi = m.mean.dot(w_pi);
-  WALKRUN_CHECK(std::abs(mean_pi) > 1e-12, "the next touchdown must move the mean intersection");
+  if (!(std::abs(mean_pi) > 1e-12))
+    throw PlanningError(std::nullopt, "stance",
+                        "expected the next touchdown to move the mean focus intersection, got a factor " + num(mean_pi),
+                        "|l̄ᵀΩπ| > 1e-12 (4.24)");
   const Vector6d e_foot = w_pi / mean_pi;
   auto column = [&](int j) -> Vector6d {
     const Vector6d w = omega(j);
@@ -251,155 +266,6 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   m.a_atd = options.free_touchdown_acceleration ? column(4) : Vector6d::Zero();
   m.a_ato = options.free_takeoff_acceleration ? column(5) : Vector6d::Zero();
   return m;
-}
-
-RunningSequence plan_running_sequence(const RunningSequenceInput& in) {
-  const RunningParams& r = in.params;
-  const int n = static_cast<int>(in.feet.size());
-  if (n < 2) throw std::invalid_argument("running sequence: expected at least 2 stances, got " + std::to_string(n));
-  if (!(std::isfinite(in.gravity) && in.gravity > 0.0))
-    throw std::invalid_argument("running sequence: expected a positive finite gravity, got " + num(in.gravity));
-  if (!(std::isfinite(r.stance) && r.stance > 0.0))
-    throw std::invalid_argument("running.stance: expected a positive finite stance duration T_s, got " + num(r.stance));
-  if (!(std::isfinite(r.apex_height) && std::isfinite(r.touchdown_height) && r.apex_height > r.touchdown_height))
-    throw std::invalid_argument("running.apex_height: expected an apex above the touchdown height " +
-                                num(r.touchdown_height) + " m, got " + num(r.apex_height) + " m");
-  if (!(std::isfinite(r.min_apex_drop) && r.min_apex_drop >= 0.0 && std::isfinite(r.focus_depth)))
-    throw std::invalid_argument("running.min_apex_drop: expected a non-negative finite drop, got " + num(r.min_apex_drop));
-  for (int i = 0; i < n; ++i)
-    if (!in.feet[static_cast<std::size_t>(i)].allFinite())
-      throw std::invalid_argument(stance_name(i + 1) + " foot: expected finite coordinates");
-  if (!in.first_touchdown.allFinite() || !std::isfinite(in.first_touchdown_vz) || !in.final_takeoff_velocity.allFinite())
-    throw std::invalid_argument("running sequence: expected a finite first touchdown state and final takeoff velocity");
-
-  const double g = in.gravity;
-  RunningSequence seq;
-  seq.stances.resize(static_cast<std::size_t>(n));
-  // Vertical plan, forward (4.9)–(4.15) with flights (4.5)–(4.7).
-  double z_td = in.first_touchdown.z(), vz_td = in.first_touchdown_vz, t0 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
-    s.t0 = t0;
-    s.stance_duration = r.stance;
-    s.floor_z = in.feet[static_cast<std::size_t>(i)].z();
-    const double next_floor = in.feet[static_cast<std::size_t>(std::min(i + 1, n - 1))].z();
-    s.apex_target = next_floor + r.apex_height;  // (4.10)
-    s.vertical = vertical_stance(z_td, vz_td, -g, r.stance, s.apex_target, g, i + 1);
-    const FlightToTouchdown f = flight_to_touchdown(s.vertical.coefficients, r.stance, next_floor, r, g);
-    s.flight_duration = f.duration;
-    vz_td = f.touchdown_vz;
-    z_td = f.touchdown_height;
-    t0 += r.stance + s.flight_duration;
-  }
-  // Horizontal maps (4.24), then the sparse system (4.31): ω = [χ_TD,1; χ̇_TO,1; …; χ_TD,N; χ̇_TO,N].
-  for (RunningStance& s : seq.stances)
-    s.horizontal = horizontal_stance_map(s.vertical.coefficients, s.stance_duration, s.flight_duration,
-                                         s.floor_z - r.focus_depth, g);
-  const int m = 2 * n;
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(m * 3));
-  seq.rhs.setZero(m, 2);
-  auto foot_xy = [&](int i) { return Eigen::RowVector2d(in.feet[static_cast<std::size_t>(i)].head<2>().transpose()); };
-  triplets.emplace_back(0, 0, 1.0);
-  seq.rhs.row(0) = in.first_touchdown.head<2>().transpose();  // (4.26)
-  for (int i = 0; i + 1 < n; ++i) {
-    const RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
-    const RunningStance& next = seq.stances[static_cast<std::size_t>(i + 1)];
-    // (4.28): χ_TD,i+1 = f_i P_i,  f_i = t_χᵀ(T_s) + T_f t_χ̇ᵀ(T_s).
-    const Eigen::Matrix<double, 1, 6> f = next_touchdown_row(s.stance_duration, s.flight_duration);
-    const int td_next = 2 * (i + 1);
-    triplets.emplace_back(td_next, td_next, 1.0);
-    triplets.emplace_back(td_next, 2 * i, -f.dot(s.horizontal.a_p));
-    triplets.emplace_back(td_next, 2 * i + 1, -f.dot(s.horizontal.a_v));
-    seq.rhs.row(td_next) = f.dot(s.horizontal.e_foot) * foot_xy(i);
-    // (4.29): χ̇_TO,i = b_{i+1} P_{i+1},  b = t_χ̇ᵀ(0) (horizontal velocity is constant in flight).
-    const Eigen::Matrix<double, 1, 6> bb = time_row<6>(0.0, 1);
-    const int to = 2 * i + 1;
-    triplets.emplace_back(to, to, 1.0);
-    triplets.emplace_back(to, td_next, -bb.dot(next.horizontal.a_p));
-    triplets.emplace_back(to, td_next + 1, -bb.dot(next.horizontal.a_v));
-    seq.rhs.row(to) = bb.dot(next.horizontal.e_foot) * foot_xy(i + 1);
-  }
-  triplets.emplace_back(m - 1, m - 1, 1.0);
-  seq.rhs.row(m - 1) = in.final_takeoff_velocity.transpose();  // (4.27)
-  seq.system.resize(m, m);
-  seq.system.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(seq.system);
-  WALKRUN_CHECK(lu.info() == Eigen::Success, "running system factorisation");
-  seq.waypoints = lu.solve(seq.rhs);
-  WALKRUN_CHECK(seq.waypoints.allFinite(), "running waypoints must be finite");
-  // (4.32)/(4.24): P_χ,i from the waypoints and the foot.
-  for (int i = 0; i < n; ++i) {
-    RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
-    s.coefficients = s.horizontal.a_p * seq.waypoints.row(2 * i) + s.horizontal.a_v * seq.waypoints.row(2 * i + 1) +
-                     s.horizontal.e_foot * foot_xy(i);
-  }
-  return seq;
-}
-
-Eigen::Matrix<double, Eigen::Dynamic, 2> RunningDenseForm::waypoints(const Eigen::MatrixXd& feet_xy) const {
-  const Eigen::Index m = S.rows();
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
-  return (I - S * A).inverse() * (S * E * feet_xy + boundary);  // (4.31)
-}
-
-RunningDenseForm running_dense_form(const RunningSequence& seq, const RunningSequenceInput& in) {
-  const int n = static_cast<int>(seq.stances.size());
-  RunningDenseForm d;
-  d.S = Eigen::MatrixXd::Zero(2 * n, 6 * n);
-  d.A = Eigen::MatrixXd::Zero(6 * n, 2 * n);
-  d.E = Eigen::MatrixXd::Zero(6 * n, n);
-  d.boundary = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(2 * n, 2);
-  for (int i = 0; i < n; ++i) {
-    const RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
-    d.A.block<6, 1>(6 * i, 2 * i) = s.horizontal.a_p;  // (4.25)
-    d.A.block<6, 1>(6 * i, 2 * i + 1) = s.horizontal.a_v;
-    d.E.block<6, 1>(6 * i, i) = s.horizontal.e_foot;
-    if (i + 1 < n) {
-      d.S.block<1, 6>(2 * (i + 1), 6 * i) = next_touchdown_row(s.stance_duration, s.flight_duration);  // f_i (4.28)
-      d.S.block<1, 6>(2 * i + 1, 6 * (i + 1)) = time_row<6>(0.0, 1);                                   // b_{i+1} (4.29)
-    }
-  }
-  d.boundary.row(0) = in.first_touchdown.head<2>().transpose();  // χ_I
-  d.boundary.row(2 * n - 1) = in.final_takeoff_velocity.transpose();  // χ_T
-  return d;
-}
-
-}  // namespace walkrun
-
-namespace walkrun {
-
-Plan running_plan(const RunningSequence& seq, const RunningSequenceInput& in, const PlanConstants& c) {
-  std::vector<TimelinePhase> phases;
-  std::vector<Segment> segments;
-  const int n = static_cast<int>(seq.stances.size());
-  const Foot second = in.first_foot == Foot::left ? Foot::right : Foot::left;
-  FootTrack left(in.feet[in.first_foot == Foot::left ? 0 : 1]);
-  FootTrack right(in.feet[in.first_foot == Foot::left ? 1 : 0]);
-  for (int i = 0; i < n; ++i) {
-    const RunningStance& s = seq.stances[static_cast<std::size_t>(i)];
-    const Eigen::Vector3d& foot = in.feet[static_cast<std::size_t>(i)];
-    StanceSegment st{s.coefficients.col(0), s.coefficients.col(1), s.vertical.coefficients};
-    const Foot side = i % 2 == 0 ? in.first_foot : second;
-    phases.push_back(TimelinePhase{s.t0, s.t0 + s.stance_duration, Gait::run, PhaseKind::stance, {foot}, {side}, 0});
-    const SegmentState to = evaluate_segment(st, c, s.stance_duration);
-    segments.emplace_back(st);
-    phases.push_back(TimelinePhase{s.t0 + s.stance_duration, s.t0 + s.stance_duration + s.flight_duration, Gait::run,
-                                   PhaseKind::flight, {}, {}, 0});
-    segments.emplace_back(FlightSegment{to.com, to.com_velocity});
-    // The foot of stance i + 2 (same foot) swings from this takeoff to that touchdown.
-    if (i + 2 < n) {
-      const Foot f = i % 2 == 0 ? in.first_foot : second;
-      const Eigen::Vector3d& target = in.feet[static_cast<std::size_t>(i + 2)];
-      const double t_lift = s.t0 + s.stance_duration, t_land = seq.stances[static_cast<std::size_t>(i + 2)].t0;
-      FootTrack& track = f == Foot::left ? left : right;
-      track.add_swing(t_lift, target, std::max(foot.z(), target.z()) + in.swing_height, t_land - t_lift);
-    }
-  }
-  // Phase boundaries must be contiguous to the bit: snap each start to the previous end.
-  for (std::size_t i = 1; i < phases.size(); ++i) phases[i].t0 = phases[i - 1].t1;
-  return Plan(c, std::move(phases), std::move(segments), std::move(left), std::move(right));
 }
 
 }  // namespace walkrun

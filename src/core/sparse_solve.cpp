@@ -184,7 +184,9 @@ SparseSolution solve_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::M
   out.rcond = f.rcond();
   out.condest = f.condest();
   out.x = f.solve(b);
-  WALKRUN_CHECK(out.x.allFinite(), "the sparse solution must be finite");
+  if (!out.x.allFinite())
+    throw std::runtime_error(std::string(to_string(solver)) + ": the solution is not finite (the matrix or the "
+                             "right-hand side overflowed), rcond " + std::to_string(out.rcond));
   return out;
 }
 

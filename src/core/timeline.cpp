@@ -81,7 +81,7 @@ class Builder {
     for (long k = first; k <= last; ++k) {
       const Eigen::Vector3d support = stream_.at(k);
       const Foot side = stream_.side(k);
-      const auto [heel, toe] = support_waypoints(s_, support, stream_.at(k + 1) - stream_.origin(k + 1));
+      const auto [heel, toe] = waypoints_on(k);
       ecmp.push_back(heel);
       ecmp.push_back(toe);
       double ss = s_.walking.single_support;
@@ -102,7 +102,6 @@ class Builder {
     }
     w.ecmp.resize(static_cast<Eigen::Index>(ecmp.size()), 3);
     for (std::size_t i = 0; i < ecmp.size(); ++i) w.ecmp.row(static_cast<Eigen::Index>(i)) = ecmp[i].transpose();
-    if (!w.starts_standing) tl_.runs.back().focus.back() = w.ecmp.row(0).transpose();  // run-to-walk focus
     tl_.walks.push_back(std::move(w));
   }
 
@@ -117,22 +116,29 @@ class Builder {
       rs.feet.push_back(foot);
       rs.sides.push_back(stream_.side(k));
       rs.focus.push_back(foot - Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      rs.params.push_back(r);
       if (k > a - 1) land(k);
       add(r.stance, Gait::run, PhaseKind::stance, {{stream_.side(k), foot}}, j);
-      if (k < a + m) add(0.0, Gait::run, PhaseKind::flight, {}, j);  // T_f from the vertical plan
+      if (k < a + m) add(std::nullopt, Gait::run, PhaseKind::flight, {}, j);  // T_f from the vertical plan (4.5)
     }
-    rs.focus.front() = tl_.walks.back().ecmp.bottomRows<1>().transpose();  // walk-to-run focus (ch. 6)
+    // The transition stances focus on the adjacent walking eCMP waypoints (ch. 6): the previous walk's last and
+    // the next walk's first, which is the heel waypoint of its first support, the run's last stance foot.
+    rs.focus.front() = tl_.walks.back().ecmp.bottomRows<1>().transpose();
+    rs.focus.back() = waypoints_on(a + m).first;
     tl_.runs.push_back(std::move(rs));
   }
 
  private:
   std::vector<std::pair<Foot, Eigen::Vector3d>> both() const { return {{Foot::left, left_}, {Foot::right, right_}}; }
   void land(long k) { (stream_.side(k) == Foot::left ? left_ : right_) = stream_.at(k); }
-  void add(double duration, Gait gait, PhaseKind kind, const std::vector<std::pair<Foot, Eigen::Vector3d>>& contacts,
-           std::size_t sequence) {
+  /// The two eCMP waypoints on the support of stream index k (the swing foot steps from origin(k + 1) to k + 1).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> waypoints_on(long k) const {
+    return support_waypoints(s_, stream_.at(k), stream_.at(k + 1) - stream_.origin(k + 1));
+  }
+  void add(std::optional<double> duration, Gait gait, PhaseKind kind,
+           const std::vector<std::pair<Foot, Eigen::Vector3d>>& contacts, std::size_t sequence) {
     TimelinePhase p;
-    p.t0 = t_;
-    p.t1 = t_ + duration;
+    p.duration = duration;
     p.gait = gait;
     p.kind = kind;
     p.sequence = sequence;
@@ -141,7 +147,6 @@ class Builder {
       p.support.push_back(at);
     }
     tl_.phases.push_back(std::move(p));
-    t_ += duration;
   }
 
   const Scenario& s_;
@@ -149,12 +154,12 @@ class Builder {
   Stream stream_;
   std::vector<long> first_;
   Eigen::Vector3d left_, right_;
-  double t_ = 0.0;
 };
 
 }  // namespace
 
 Timeline build_timeline(const Scenario& s) {
+  validate(s);
   Timeline tl;
   tl.start_left = s.start_left;
   tl.start_right = s.start_right;
@@ -166,87 +171,6 @@ Timeline build_timeline(const Scenario& s) {
   }
   WALKRUN_CHECK(tl.walks.size() == tl.runs.size() + 1, "walks and runs alternate, starting and ending with a walk");
   return tl;
-}
-
-namespace {
-
-/// Sets the durations of run `run`'s flights (their t1 only; the times are re-accumulated afterwards).
-void set_run_flights(Timeline& tl, std::size_t run, const std::vector<double>& durations,
-                     std::vector<double>& phase_durations) {
-  if (run >= tl.runs.size())
-    throw std::invalid_argument("set_flight_durations: expected a run index < " + std::to_string(tl.runs.size()) +
-                                ", got " + std::to_string(run));
-  const RunningStances& rs = tl.runs[run];
-  if (durations.size() + 1 != rs.size())
-    throw std::invalid_argument("set_flight_durations: expected " + std::to_string(rs.size() - 1) + " flights, got " +
-                                std::to_string(durations.size()));
-  for (std::size_t i = 0; i < durations.size(); ++i) {
-    const double d = durations[i];
-    if (!(std::isfinite(d) && d >= 0.0))
-      throw std::invalid_argument("set_flight_durations: expected a non-negative finite flight duration, got " +
-                                  format_number(d));
-    const std::size_t p = rs.first_phase + 2 * i + 1;
-    WALKRUN_CHECK(tl.phases[p].kind == PhaseKind::flight, "flight phase index");
-    phase_durations[p] = d;
-  }
-}
-
-/// t0 = 0, t_{i+1} = t_i + T_i: one O(phases) pass; boundaries contiguous to the bit.
-void accumulate_times(Timeline& tl, const std::vector<double>& phase_durations) {
-  double t = 0.0;
-  for (std::size_t q = 0; q < tl.phases.size(); ++q) {
-    tl.phases[q].t0 = t;
-    t += phase_durations[q];
-    tl.phases[q].t1 = t;
-  }
-}
-
-std::vector<double> durations_of(const Timeline& tl) {
-  std::vector<double> d(tl.phases.size());
-  for (std::size_t q = 0; q < tl.phases.size(); ++q) d[q] = tl.phases[q].duration();
-  return d;
-}
-
-}  // namespace
-
-void set_flight_durations(Timeline& tl, std::size_t run, const std::vector<double>& durations) {
-  std::vector<double> d = durations_of(tl);
-  set_run_flights(tl, run, durations, d);
-  accumulate_times(tl, d);
-}
-
-void set_flight_durations(Timeline& tl, const std::vector<std::vector<double>>& per_run) {
-  if (per_run.size() != tl.runs.size())
-    throw std::invalid_argument("set_flight_durations: expected flights of " + std::to_string(tl.runs.size()) +
-                                " runs, got " + std::to_string(per_run.size()));
-  std::vector<double> d = durations_of(tl);
-  for (std::size_t r = 0; r < per_run.size(); ++r) set_run_flights(tl, r, per_run[r], d);
-  accumulate_times(tl, d);
-}
-
-FootTrack build_foot_track(const std::vector<TimelinePhase>& phases, Foot foot, const Eigen::Vector3d& start,
-                           double swing_height) {
-  FootTrack track(start);
-  Eigen::Vector3d at = start;
-  double lift = 0.0;
-  bool airborne = false;
-  for (const TimelinePhase& p : phases) {
-    const auto it = std::find(p.support_feet.begin(), p.support_feet.end(), foot);
-    if (it == p.support_feet.end()) {
-      if (!airborne) lift = p.t0;
-      airborne = true;
-      continue;
-    }
-    const Eigen::Vector3d& contact = p.support[static_cast<std::size_t>(it - p.support_feet.begin())];
-    if (airborne) {
-      track.add_swing(lift, contact, std::max(at.z(), contact.z()) + swing_height, p.t0 - lift);
-      airborne = false;
-    }
-    WALKRUN_CHECK((contact - track.final_position()).norm() == 0.0, "a foot in contact does not move");
-    at = contact;
-  }
-  WALKRUN_CHECK(!airborne, "every swing lands before the plan ends");
-  return track;
 }
 
 }  // namespace walkrun

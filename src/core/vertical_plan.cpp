@@ -5,7 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "walkrun/core/check.h"
+#include "walkrun/core/errors.h"
+#include "walkrun/core/format.h"
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
@@ -14,7 +15,7 @@ std::vector<WalkingPhase> walking_phases(const Timeline& tl, const WalkingWaypoi
   std::vector<WalkingPhase> phases;
   phases.reserve(static_cast<std::size_t>(walk.size() - 1));
   for (Eigen::Index p = 0; p + 1 < walk.size(); ++p)
-    phases.push_back(WalkingPhase::linear(tl.phases[walk.first_phase + static_cast<std::size_t>(p)].duration(), b));
+    phases.push_back(WalkingPhase::linear(*tl.phases[walk.first_phase + static_cast<std::size_t>(p)].duration, b));
   return phases;
 }
 
@@ -34,14 +35,9 @@ Eigen::VectorXd com_z(std::span<const WalkingPhase> ph, const Eigen::VectorXd& v
   return com_waypoints(ph, z_only(vrp), z_only(dcm), Eigen::RowVector3d(0, 0, initial)).col(2);
 }
 
-std::string run_name(const Timeline& tl, std::size_t r) {
-  return "sequences[" + std::to_string(tl.runs[r].sequence) + "] (run)";
-}
-
 }  // namespace
 
-VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const RunningParams* running) {
-  WALKRUN_CHECK(tl.runs.empty() || running != nullptr, "running parameters for a timeline with runs");
+VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c) {
   const double g = c.gravity, b = c.b;
   VerticalPlan vp;
   vp.walks.resize(tl.walks.size());
@@ -66,7 +62,10 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
       const Eigen::VectorXd xi0 = dcm_z(phases(j), wv.vrp, wv.vrp(n - 1));
       const Eigen::VectorXd xie = dcm_z(phases(j), Eigen::VectorXd::Unit(n, k), 0.0);
       if (!(std::abs(xie(0)) > 1e-12))
-        throw std::invalid_argument("walking: expected the computed stand-to-walk waypoint to move the first DCM");
+        throw PlanningError(w.sequence, "waypoint " + std::to_string(k + 1),
+                            "expected the computed stand-to-walk waypoint to move the first DCM, got a factor " +
+                                format_number(xie(0)),
+                            "|∂ξ_z,1/∂v_z,2| > 1e-12 (5.51)");
       wv.vrp(k) = (wv.vrp(0) - xi0(0)) / xie(0);
     }
     // A last walk after a run is solved with that run's last stance below; its DCM depends on its CoM there.
@@ -85,7 +84,6 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
     const WalkingWaypoints& next_w = tl.walks[r + 1];
     RunVertical& rv = vp.runs[r];
     const std::size_t n = rs.size();
-    const std::string who = run_name(tl, r);
     try {
       // Stance 1 (walk-to-run): (5.1) z_TD = z_N, (5.4) ż_TD = (ξ_z,N − z_N)/b, (5.5) z̈_TD = (z_N − v_z,N)/b².
       const Eigen::Index m = prev.com.size();
@@ -94,17 +92,23 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
       double az_td = (prev.com(m - 1) - prev.vrp(m - 1)) / (b * b);
       for (std::size_t i = 0; i + 1 < n; ++i) {
         const double next_floor = rs.feet[i + 1].z();
-        rv.apex_targets.push_back(next_floor + running->apex_height);  // (4.10)
-        rv.stances.push_back(vertical_stance(z_td, vz_td, az_td, running->stance, rv.apex_targets.back(), g,
+        const double Ts = rs.params[i].stance;
+        rv.apex_targets.push_back(next_floor + rs.params[i].apex_height);  // (4.10)
+        rv.stances.push_back(vertical_stance(z_td, vz_td, az_td, Ts, rv.apex_targets.back(), g,
                                              static_cast<int>(i + 1)));  // (5.13), (4.15)
-        const FlightToTouchdown f = flight_to_touchdown(rv.stances.back().coefficients, running->stance, next_floor,
-                                                        *running, g);  // (4.5)–(4.7)
+        FlightToTouchdown f;
+        try {
+          // (4.5)–(4.7), to the touchdown height of the next stance
+          f = flight_to_touchdown(rv.stances.back().coefficients, Ts, next_floor, rs.params[i + 1], g);
+        } catch (const PlanningError& e) {
+          throw PlanningError(std::nullopt, "flight " + std::to_string(i + 1), e.reason(), e.limit());
+        }
         rv.flights.push_back(f.duration);
         z_td = f.touchdown_height;
         vz_td = f.touchdown_vz;
         az_td = -g;
       }
-      const double T = running->stance;
+      const double T = rs.params[n - 1].stance;
       const std::vector<WalkingPhase>& ph = phases(r + 1);
       const Eigen::Index nw = next_w.size();
       if (!next_w.ends_standing) {
@@ -133,9 +137,10 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
         rhs << z_td, vz_td, -g, next.vrp(0), xi0(0), next.vrp(nw - 1) - X0;
         const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(K);
         if (!lu.isInvertible())
-          throw std::invalid_argument("stance " + std::to_string(n) +
-                                      ": expected the final walk's computed waypoint to determine its rest, got a "
-                                      "singular coupled system");
+          throw PlanningError(std::nullopt, "stance " + std::to_string(n),
+                              "expected the final walk's computed waypoint to determine its rest, got a singular "
+                              "coupled system",
+                              "an invertible 6×6 system (5.14) with (5.52)");
         const Eigen::Matrix<double, 6, 1> u = lu.solve(rhs);
         next.vrp(k) = u(5);
         rv.stances.push_back(vertical_stance_to_walk(z_td, vz_td, T, next.vrp(0), (xi0 + u(5) * xie)(0), b, g,
@@ -145,8 +150,8 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c, const Run
       // (5.2): the next walk starts at the last takeoff height.
       const double z_to = polynomial_state<5>(rv.stances.back().coefficients, T)(0);
       next.com = com_z(ph, next.vrp, next.dcm, z_to);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(who + ": " + e.what());
+    } catch (const PlanningError& e) {
+      throw e.in_sequence(rs.sequence, "run");
     }
   }
   return vp;

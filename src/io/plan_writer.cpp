@@ -39,34 +39,35 @@ void put(std::string& line, double v) {
   std::snprintf(buf, sizeof buf, ",%.17g", v);
   line += buf;
 }
-void put(std::string& line, const Eigen::Vector3d& v) {
-  put(line, v.x());
-  put(line, v.y());
-  put(line, v.z());
-}
 }  // namespace
 
 void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out) {
   out << trajectory_csv_header() << '\n';
+  const std::vector<double> times = sample_times(plan.duration(), dt);
+  const PlanSamples s = plan.sample(times);
   std::string line;
-  for (double t : sample_times(plan.duration(), dt)) {
-    const PlanSample s = plan.evaluate(t);
+  auto put3 = [&line](const PlanSamples::Rows3& m, Eigen::Index k) {
+    put(line, m(k, 0));
+    put(line, m(k, 1));
+    put(line, m(k, 2));
+  };
+  for (Eigen::Index k = 0; k < s.size(); ++k) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", t);
+    std::snprintf(buf, sizeof buf, "%.17g", s.times(k));
     line = buf;
     line += ',';
-    line += to_string(s.gait);
+    line += to_string(s.gait[static_cast<std::size_t>(k)]);
     line += ',';
-    line += to_string(s.phase);
-    put(line, s.com);
-    put(line, s.com_velocity);
-    put(line, s.com_acceleration);
-    put(line, s.dcm);
-    put(line, s.vrp);
-    put(line, s.ecmp);
-    put(line, s.leg_force);
-    put(line, s.left_foot.position);
-    put(line, s.right_foot.position);
+    line += to_string(s.phase[static_cast<std::size_t>(k)]);
+    put3(s.com, k);
+    put3(s.com_velocity, k);
+    put3(s.com_acceleration, k);
+    put3(s.dcm, k);
+    put3(s.vrp, k);
+    put3(s.ecmp, k);
+    put3(s.leg_force, k);
+    put3(s.left_foot, k);
+    put3(s.right_foot, k);
     line += '\n';
     out << line;
   }
@@ -77,9 +78,12 @@ nlohmann::json plan_json(const Plan& plan) {
   j["b"] = plan.constants().b;
   j["mass"] = plan.constants().mass;
   j["gravity"] = plan.constants().gravity;
+  j["vrp_height"] = plan.constants().vrp_height;
+  j["foot_length"] = plan.constants().foot_length;
+  j["foot_width"] = plan.constants().foot_width;
   j["duration"] = plan.duration();
   nlohmann::json phases = nlohmann::json::array();
-  for (const TimelinePhase& p : plan.phases()) {
+  for (const PlanPhase& p : plan.phases()) {
     nlohmann::json support = nlohmann::json::array();
     for (const Eigen::Vector3d& c : p.support) support.push_back({c.x(), c.y(), c.z()});
     phases.push_back({{"t0", p.t0}, {"t1", p.t1}, {"gait", to_string(p.gait)}, {"phase", to_string(p.kind)},
@@ -116,7 +120,7 @@ void write_files_atomically(
     out.flush();
     if (!out) {
       cleanup();
-      throw std::runtime_error("cannot write " + path.string());
+      throw FileError(path.string() + ": cannot write file");
     }
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
@@ -124,7 +128,7 @@ void write_files_atomically(
     std::filesystem::rename(temporaries[i], files[i].first, ec);
     if (ec) {
       cleanup();
-      throw std::runtime_error("cannot rename to " + files[i].first.string() + " (" + ec.message() + ")");
+      throw FileError(files[i].first.string() + ": cannot rename the written file into place (" + ec.message() + ")");
     }
   }
 }

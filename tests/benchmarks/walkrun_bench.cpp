@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "walkrun/core/planner.h"
-#include "walkrun/core/running.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/verify/verify.h"
 #include "walkrun/sim/qp_solver.h"
@@ -25,16 +24,6 @@ const walkrun::Scenario& thesis_scenario() {
   static const walkrun::Scenario s =
       walkrun::load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml");
   return s;
-}
-
-walkrun::RunningSequenceInput ten_stance_run() {
-  walkrun::RunningSequenceInput in;
-  in.gravity = 9.81;
-  for (int i = 0; i < 10; ++i) in.feet.emplace_back(0.05 + 0.4 * i, i % 2 == 0 ? 0.1 : -0.1, 0.0);
-  in.first_touchdown = {0.0, 0.05, 0.86};
-  in.first_touchdown_vz = -std::sqrt(2 * 9.81 * 0.04);
-  in.final_takeoff_velocity = {1.3, 0.0};
-  return in;
 }
 
 /// Parsed scenario → evaluable plan (walk.yaml: 6 footsteps, 15 phases).
@@ -56,12 +45,30 @@ void sample_walk_plan(benchmark::State& state) {
 }
 BENCHMARK(sample_walk_plan)->Repetitions(20)->ReportAggregatesOnly(true);
 
-/// A 10-stance run: vertical recursion, focusing maps, sparse solve (4.31). Median of 1000 single runs.
-void plan_ten_stance_run(benchmark::State& state) {
-  const walkrun::RunningSequenceInput in = ten_stance_run();
-  for (auto _ : state) benchmark::DoNotOptimize(walkrun::plan_running_sequence(in));
+/// Plan::sample of 10⁵ times spread over the thesis plan, reported per sample (compare with sample_thesis_evaluate:
+/// one Plan::evaluate per time over the same times).
+void sample_thesis_batch(benchmark::State& state) {
+  const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
+  std::vector<double> times(100000);
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = plan.duration() * static_cast<double>(k) / (times.size() - 1);
+  for (auto _ : state) benchmark::DoNotOptimize(plan.sample(times));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(times.size()));
 }
-BENCHMARK(plan_ten_stance_run)->Iterations(1)->Repetitions(1000)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(sample_thesis_batch)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
+/// The same 10⁵ times through one Plan::evaluate each, into a PlanSample each (the pre-sample() path).
+void sample_thesis_evaluate(benchmark::State& state) {
+  const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
+  std::vector<double> times(100000);
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = plan.duration() * static_cast<double>(k) / (times.size() - 1);
+  std::vector<walkrun::PlanSample> out(times.size());
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < times.size(); ++k) out[k] = plan.evaluate(times[k]);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(times.size()));
+}
+BENCHMARK(sample_thesis_evaluate)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
 /// Parsed scenario → evaluable plan for thesis.yaml (walk, run, walk, run, walk; 37 phases, 74 unknowns).
 void plan_thesis(benchmark::State& state) {
@@ -70,7 +77,8 @@ void plan_thesis(benchmark::State& state) {
 }
 BENCHMARK(plan_thesis)->Repetitions(20)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
-/// The stages of plan_thesis separately: timeline, vertical plan, assembly (with the stance maps), solve.
+/// The stages of plan_thesis separately: timeline, vertical plan, timed phases, assembly (with the stance maps), solve,
+/// post-processing.
 void thesis_stages(benchmark::State& state) {
   const walkrun::Scenario& s = thesis_scenario();
   const walkrun::PlanStages st = walkrun::plan_stages(s);
@@ -78,16 +86,17 @@ void thesis_stages(benchmark::State& state) {
   for (auto _ : state) {
     switch (which) {
       case 0: benchmark::DoNotOptimize(walkrun::build_timeline(s)); break;
-      case 1: benchmark::DoNotOptimize(walkrun::plan_vertical(st.timeline, st.constants, &*s.running)); break;
-      case 2: benchmark::DoNotOptimize(walkrun::assemble_global_system(st.timeline, st.vertical, st.constants)); break;
-      case 3: benchmark::DoNotOptimize(walkrun::solve_global_system(st.system)); break;
+      case 1: benchmark::DoNotOptimize(walkrun::plan_vertical(st.timeline, st.constants)); break;
+      case 2: benchmark::DoNotOptimize(walkrun::schedule_phases(st.timeline, st.vertical)); break;
+      case 3: benchmark::DoNotOptimize(walkrun::assemble_global_system(st.timeline, st.vertical, st.constants)); break;
+      case 4: benchmark::DoNotOptimize(walkrun::solve_global_system(st.system)); break;
       default: benchmark::DoNotOptimize(walkrun::build_plan(st)); break;
     }
   }
-  static const char* names[] = {"timeline", "vertical", "assemble", "solve", "build_plan"};
+  static const char* names[] = {"timeline", "vertical", "schedule", "assemble", "solve", "build_plan"};
   state.SetLabel(names[which]);
 }
-BENCHMARK(thesis_stages)->DenseRange(0, 4)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(thesis_stages)->DenseRange(0, 5)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
 /// The thesis global system solved by KLU (0) and UMFPACK (1): analysis, factorisation, solve.
 void solve_thesis_system(benchmark::State& state) {
@@ -139,7 +148,7 @@ void simulate_thesis(benchmark::State& state) {
   o.frame_period = 0.0;
   double rtf = 0, qp = 0, tick = 0;
   for (auto _ : state) {
-    const walkrun::SimulationResult r = walkrun::simulate(robot, plan, thesis_scenario(), o);
+    const walkrun::SimulationResult r = walkrun::simulate(robot, plan, o);
     const walkrun::SimulationSummary sum = walkrun::summarize(r);
     rtf = r.realtime_factor();
     qp = sum.qp_median_us;
@@ -161,7 +170,7 @@ void qp_recorded(benchmark::State& state) {
     o.stop_time = 1.0;
     o.frame_period = 0.0;
     return walkrun::simulate(walkrun::load_robot_model(walkrun::toro_urdf_path()), walkrun::make_plan(walk_scenario()),
-                             walk_scenario(), o).qps;
+                             o).qps;
   }();
   walkrun::BoxQpSolver solver(static_cast<int>(qps.front().gradient.size()));
   std::size_t i = 0;

@@ -54,9 +54,12 @@ class FootTrack {
   explicit FootTrack(const Eigen::Vector3d& position);
   /// Appends a swing from the current foothold, starting at t0 ≥ the previous segment's end (s).
   /// The foot stands still from the previous end to t0.
+  /// @throws std::invalid_argument if a value is not finite, duration ≤ 0 or the swing starts before the previous ends
   void add_swing(double t0, const Eigen::Vector3d& to, double apex_z, double duration);
   /// The foot state at plan time t (clamped: standing before the first and after the last swing).
   [[nodiscard]] FootState state(double t) const;
+  /// The foothold at the start of the track (m).
+  [[nodiscard]] const Eigen::Vector3d& start_position() const { return start_; }
   /// The foothold at the end of the track (m).
   [[nodiscard]] const Eigen::Vector3d& final_position() const { return position_; }
 

@@ -72,6 +72,7 @@ struct GlobalSystem {
 
 /// Assembles G, T and X_target from the timeline and the vertical plan (which fixes every stance's p_z and
 /// flight time, hence the maps (5.24)).
+/// @throws PlanningError (naming the sequence and stance) for a degenerate stance map
 [[nodiscard]] GlobalSystem assemble_global_system(const Timeline& timeline, const VerticalPlan& vertical,
                                                   const PlanConstants& constants);
 
@@ -97,7 +98,7 @@ struct BorderedSystem {
 [[nodiscard]] BorderedSystem bordered_system(const GlobalSystem& system);
 
 /// Solves the bordered system with SuiteSparse.
-/// @throws std::runtime_error if the system is singular
+/// @throws PlanningError if the system is singular or its solution not finite
 [[nodiscard]] GlobalSolution solve_global_system(const GlobalSystem& system, SparseSolver solver = SparseSolver::klu);
 
 /// P_χ,i (6×2) of stance i of run r from the solution, (5.56).

@@ -1,18 +1,35 @@
 #pragma once
 /// @file
-/// The immutable result of planning: evaluable at any time, safe to share between threads.
+/// The immutable result of planning: evaluable at any time, safe to share between threads. A Plan carries
+/// everything its consumers need — the timed phases with their supports, focus points and apex targets, the
+/// per-phase dynamics, the foot tracks and the robot constants it was planned with — so writers, certificates,
+/// the controller and the reports read only the Plan.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
+#include <span>
 #include <vector>
 
-#include "walkrun/core/dcm_walking.h"
 #include "walkrun/core/foot_trajectory.h"
 #include "walkrun/core/scenario.h"
 #include "walkrun/core/segment.h"
-#include "walkrun/core/timeline.h"
 
 namespace walkrun {
+
+/// One timed phase of a plan, [t0, t1] in plan time (s).
+struct PlanPhase {
+  double t0 = 0.0;
+  double t1 = 0.0;
+  Gait gait = Gait::walk;
+  PhaseKind kind = PhaseKind::double_support;
+  std::vector<Eigen::Vector3d> support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
+  std::vector<Foot> support_feet;        ///< which foot each `support` entry is
+  std::size_t sequence = 0;              ///< index of the scenario sequence the phase belongs to
+  std::optional<Eigen::Vector3d> focus;  ///< stance: the leg-force focus point (m), (4.21)/(4.24)
+  std::optional<double> apex_target;     ///< flight: the desired apex height z_apex,des (m), (4.10)
+  [[nodiscard]] double duration() const { return t1 - t0; }
+};
 
 /// The state of a plan at one time (world frame; SI units).
 struct PlanSample {
@@ -31,35 +48,70 @@ struct PlanSample {
   FootState right_foot;
 };
 
+/// A plan sampled at many times: row k of every matrix is the state at times(k), as PlanSample holds it.
+struct PlanSamples {
+  using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+  Eigen::VectorXd times;                          ///< t (s), n
+  Rows3 com, com_velocity, com_acceleration;      ///< x, ẋ, ẍ (m, m/s, m/s²), n×3
+  Rows3 dcm, dcm_velocity;                        ///< ξ, ξ̇ (m, m/s), n×3
+  Rows3 vrp, ecmp;                                ///< v, r_ecmp (m), n×3
+  Rows3 leg_force;                                ///< F_leg (N), n×3
+  Rows3 left_foot, left_foot_velocity, left_foot_acceleration;     ///< left sole centre (m, m/s, m/s²), n×3
+  Rows3 right_foot, right_foot_velocity, right_foot_acceleration;  ///< right sole centre, n×3
+  Eigen::Array<bool, Eigen::Dynamic, 1> left_contact, right_contact;  ///< foot in contact (not swinging), n
+  std::vector<Gait> gait;                         ///< n; `stand` before 0 and after the end
+  std::vector<PhaseKind> phase;                   ///< n; `stand` before 0 and after the end
+  /// Index into Plan::phases() of the phase each time falls in (0 before the start, the last after the end), n.
+  Eigen::VectorXi phase_index;
+  [[nodiscard]] Eigen::Index size() const { return times.size(); }
+  /// Row k as a PlanSample (equal to Plan::evaluate(times(k)) bit for bit).
+  /// @throws std::out_of_range if k is not in [0, size())
+  [[nodiscard]] PlanSample row(Eigen::Index k) const;
+};
+
 /// A planned trajectory. Immutable; every method is const and thread-safe.
 class Plan {
  public:
-  /// @param constants physical constants
-  /// @param phases the timeline's phases, contiguous from t = 0
-  /// @param segments one per phase
+  /// @param constants physical constants the plan was made with (mass, g, Δz_vrp, b, sole size)
+  /// @param phases the timed phases, contiguous from t = 0
+  /// @param segments one per phase, with finite coefficients
   /// @param left_foot, right_foot foot tracks
-  /// @throws std::invalid_argument if phases and segments differ in number or the phases are not contiguous
-  Plan(PlanConstants constants, std::vector<TimelinePhase> phases, std::vector<Segment> segments, FootTrack left_foot,
+  /// @throws std::invalid_argument if phases and segments differ in number, the phases are not contiguous with
+  ///         positive durations, a segment has a non-finite coefficient or a constant is not positive and finite
+  Plan(PlanConstants constants, std::vector<PlanPhase> phases, std::vector<Segment> segments, FootTrack left_foot,
        FootTrack right_foot);
 
   /// The state at plan time t (s); before 0 and after duration() the robot stands in the
   /// start/end state (gait and phase `stand`). At a phase boundary the later phase is used.
+  /// @throws std::invalid_argument if t is NaN
   [[nodiscard]] PlanSample evaluate(double t) const;
   /// The state in phase `index` at local time t_local ∈ [0, T] — evaluate both sides of a
   /// boundary exactly (left limit: phase i at its duration; right limit: phase i+1 at 0).
-  /// @throws std::out_of_range if index is out of range
+  /// @throws std::out_of_range if index is out of range; std::invalid_argument if t_local is not finite
   [[nodiscard]] PlanSample evaluate_in_phase(std::size_t index, double t_local) const;
+  /// The states at many times at once, equal to evaluate() at each (the same arithmetic, bit for bit). Times in
+  /// increasing order are located by a forward scan, others by bisection.
+  /// @throws std::invalid_argument if a time is NaN (naming its index)
+  [[nodiscard]] PlanSamples sample(std::span<const double> times) const;
 
   [[nodiscard]] double duration() const { return phases_.back().t1; }
   [[nodiscard]] const PlanConstants& constants() const { return constants_; }
-  [[nodiscard]] const std::vector<TimelinePhase>& phases() const { return phases_; }
+  [[nodiscard]] const std::vector<PlanPhase>& phases() const { return phases_; }
   [[nodiscard]] const std::vector<Segment>& segments() const { return segments_; }
   [[nodiscard]] const FootTrack& left_foot() const { return left_foot_; }
   [[nodiscard]] const FootTrack& right_foot() const { return right_foot_; }
 
  private:
+  /// The phase index and local time of plan time t (not NaN), with the standing flag outside [0, duration].
+  struct Locus {
+    std::size_t index;
+    double t_local;
+    bool standing;
+  };
+  [[nodiscard]] Locus locate(double t, std::size_t hint) const;
+
   PlanConstants constants_;
-  std::vector<TimelinePhase> phases_;
+  std::vector<PlanPhase> phases_;
   std::vector<Segment> segments_;
   FootTrack left_foot_, right_foot_;
 };

@@ -2,18 +2,17 @@
 /// @file
 /// Biologically inspired running (thesis ch. 4): ballistic flights (4.1), vertical quartic
 /// stance splines with apex targets (4.2), horizontal quintic stance splines with leg-force
-/// focusing on the foot (4.3), and the multi-step running sequence solved as one sparse system
-/// (4.25)–(4.32).
+/// focusing on the foot (4.3). The multi-step sequence (4.25)–(4.32) is part of the global system
+/// (walkrun/core/global_system.h): a run is always planned between two walks, in one solve with them.
 ///
 /// Naming: z_TD, ż_TD → `touchdown_height`, `touchdown_vz`; χ_TD, χ̇_TO → `touchdown`, `takeoff_velocity`;
 /// T_s → `stance_duration`, T_f → `flight_duration`; p_z, P_χ → polynomial coefficients (lowest order
 /// first, local stance time t ∈ [0, T_s]). Frames: world, z up; units SI.
 
 #include <Eigen/Core>
-#include <Eigen/SparseCore>
 #include <vector>
 
-#include "walkrun/core/plan.h"
+#include "walkrun/core/errors.h"
 #include "walkrun/core/scenario.h"
 
 namespace walkrun {
@@ -26,7 +25,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 /// Time to apex Δt_apex = ż/g (4.4) (s; negative after the apex).
 [[nodiscard]] double time_to_apex(double vz, double gravity);
 /// Time to touchdown at height z_TD (4.5): Δt_apex + √(Δt_apex² + 2(z − z_TD)/g) (s).
-/// @throws std::invalid_argument if the ballistic CoM never reaches z_TD (negative radicand)
+/// @throws PlanningError if the ballistic CoM never reaches z_TD (negative radicand)
 [[nodiscard]] double time_to_touchdown(double z, double vz, double touchdown_z, double gravity);
 /// Apex height z + ż²/(2g) of a ballistic flight (4.11) (m).
 [[nodiscard]] double apex_height(double z, double vz, double gravity);
@@ -50,7 +49,7 @@ struct FlightToTouchdown {
   double touchdown_vz = 0.0;      ///< ż_TD of the next stance (m/s), (4.6)
 };
 /// Flies from the takeoff of the stance p_z (duration T_s) to the next stance on the floor `next_floor`.
-/// @throws std::invalid_argument if the ballistic CoM never reaches that touchdown height
+/// @throws PlanningError if the ballistic CoM never reaches that touchdown height
 [[nodiscard]] FlightToTouchdown flight_to_touchdown(const Vector5d& vertical, double stance_duration,
                                                     double next_floor, const RunningParams& params, double gravity);
 
@@ -76,9 +75,10 @@ struct VerticalStance {
 /// @param apex_target z_apex,i,des (m)
 /// @param gravity g > 0 (m/s²)
 /// @param stance index i (for error messages)
-/// @throws std::invalid_argument if T_s ≤ 0, values are not finite, the apex target is below the lowest apex
-///         reachable from this touchdown (negative radicand of Γ in (5.13)/(4.15)), or the stance would need a
-///         pulling vertical leg force (z̈ + g < 0 somewhere); the message names the stance and the values
+/// @throws std::invalid_argument if T_s ≤ 0 or values are not finite
+/// @throws PlanningError if the apex target is below the lowest apex reachable from this touchdown (negative
+///         radicand of Γ in (5.13)/(4.15)), or the stance would need a pulling vertical leg force (z̈ + g < 0
+///         somewhere); it names the stance, the values and the limit
 [[nodiscard]] VerticalStance vertical_stance(double touchdown_height, double touchdown_vz, double touchdown_az,
                                              double stance_duration, double apex_target, double gravity, int stance);
 
@@ -92,7 +92,8 @@ struct VerticalStance {
 /// @param vrp_z v_z,1,w_{j+1} (m)
 /// @param dcm_z ξ_z,1,w_{j+1} (m)
 /// @param b DCM time constant (s)
-/// @throws std::invalid_argument if the stance would need a pulling vertical leg force
+/// @throws std::invalid_argument if T_s ≤ 0 or values are not finite
+/// @throws PlanningError if the stance would need a pulling vertical leg force
 [[nodiscard]] VerticalStance vertical_stance_to_walk(double touchdown_height, double touchdown_vz,
                                                      double stance_duration, double vrp_z, double dcm_z, double b,
                                                      double gravity, int stance);
@@ -140,6 +141,8 @@ struct StanceMapOptions {
 ///        stance, where the fifth row becomes χ_TO,N = l_N P (5.16)
 /// @param focus_z height of the focus plane z_f (m)
 /// @param gravity g (m/s²)
+/// @throws std::invalid_argument for non-finite inputs, T_s ≤ 0, T_f < 0, g ≤ 0 or fewer than 6 nodes
+/// @throws PlanningError for a degenerate stance whose force line never turns
 [[nodiscard]] HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double stance_duration,
                                                         double flight_duration, double focus_z, double gravity,
                                                         const StanceMapOptions& options = {});
@@ -148,68 +151,5 @@ struct StanceMapOptions {
 /// focus plane for one axis (m). Defined inside the stance (0 < t < T_s).
 [[nodiscard]] double focus_intersection(const Vector6d& horizontal, const Vector5d& vertical, double focus_z,
                                         double gravity, double t);
-
-// ---------------------------------------------------------------- multi-step sequence (4.25)–(4.32)
-
-/// Input of a running sequence of N ≥ 2 stances with flights between (and one after the last).
-struct RunningSequenceInput {
-  RunningParams params;                    ///< T_s, apex and touchdown heights, minimum drop, focus depth
-  double gravity = 9.81;                   ///< g (m/s²)
-  std::vector<Eigen::Vector3d> feet;       ///< foot (focus) positions of stances 1..N; z = floor of stance i (m)
-  Eigen::Vector3d first_touchdown{0, 0, 0};  ///< CoM at the first touchdown: χ_TD,1,des (4.26) and z_TD,1 (m)
-  double first_touchdown_vz = 0.0;          ///< ż_TD,1 (m/s)
-  Eigen::Vector2d final_takeoff_velocity{0, 0};  ///< χ̇_TO,N,des (4.27) (m/s)
-  Foot first_foot = Foot::left;           ///< foot of stance 1; feet alternate
-  double swing_height = 0.08;             ///< swing apex above the higher foothold (m), 6.1
-};
-
-/// One solved stance.
-struct RunningStance {
-  double t0 = 0.0;                 ///< start in sequence time (s)
-  double stance_duration = 0.0;    ///< T_s,i (s)
-  double flight_duration = 0.0;    ///< T_f,i of the following flight (s)
-  double floor_z = 0.0;            ///< z_floor,i (m)
-  double apex_target = 0.0;        ///< z_apex,i,des (4.10) (m)
-  VerticalStance vertical;
-  HorizontalStanceMap horizontal;
-  Eigen::Matrix<double, 6, 2> coefficients;  ///< P_χ,i (4.24), columns x and y
-};
-
-/// A solved running sequence: stances, flights and the waypoints ω_wp.
-struct RunningSequence {
-  std::vector<RunningStance> stances;
-  /// ω_wp (2N×2): rows χ_TD,1, χ̇_TO,1, …, χ_TD,N, χ̇_TO,N; columns x, y (4.30).
-  Eigen::Matrix<double, Eigen::Dynamic, 2> waypoints;
-  /// I − S_χ A_χ of (4.31), assembled sparse (2N×2N).
-  Eigen::SparseMatrix<double> system;
-  /// Right-hand side S_χ E_χ X_foot + χ_I + χ_T of (4.31) (2N×2).
-  Eigen::Matrix<double, Eigen::Dynamic, 2> rhs;
-  [[nodiscard]] double duration() const {
-    return stances.back().t0 + stances.back().stance_duration + stances.back().flight_duration;
-  }
-};
-
-/// Plans a running sequence: vertical stances forward (4.9)–(4.15) with flights (4.5)–(4.7), then the
-/// horizontal maps (4.24) and all waypoints in one sparse solve (4.31), then P_χ by (4.32).
-/// @throws std::invalid_argument naming the parameter and stance for T_s ≤ 0, an apex target below the
-///         touchdown height, an unreachable apex, fewer than 2 stances, or non-finite values
-[[nodiscard]] RunningSequence plan_running_sequence(const RunningSequenceInput& input);
-
-/// The sequence as an evaluable Plan (gait `run`, phases stance/flight, one flight after each stance):
-/// CoM from the splines and parabolas, DCM (3.1), VRP/eCMP (3.5)/(3.6) with the walking b, leg force (3.4).
-/// Feet: each foot stands on its first stance's foothold until it lifts off at the takeoff two stances
-/// before its next stance and swings (Table 6.1) through flight, stance and flight to land at that touchdown.
-[[nodiscard]] Plan running_plan(const RunningSequence& sequence, const RunningSequenceInput& input,
-                                const PlanConstants& constants);
-
-/// The dense matrices of (4.25)/(4.30) for a solved sequence: S_χ (2N×6N), A_χ (6N×2N), E_χ (6N×N),
-/// χ_I + χ_T (2N×2) — the thesis form, kept to cross-check the sparse solve.
-struct RunningDenseForm {
-  Eigen::MatrixXd S, A, E;
-  Eigen::Matrix<double, Eigen::Dynamic, 2> boundary;
-  /// ω_wp by (4.31) with an explicit inverse, as printed.
-  [[nodiscard]] Eigen::Matrix<double, Eigen::Dynamic, 2> waypoints(const Eigen::MatrixXd& feet_xy) const;
-};
-[[nodiscard]] RunningDenseForm running_dense_form(const RunningSequence& sequence, const RunningSequenceInput& input);
 
 }  // namespace walkrun

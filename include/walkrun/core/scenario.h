@@ -6,9 +6,11 @@
 
 #include <Eigen/Core>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "walkrun/core/errors.h"
+#include "walkrun/core/format.h"  // TODO(issue 13): remove once every user includes format.h itself
 
 namespace walkrun {
 
@@ -87,26 +89,10 @@ struct Scenario {
   std::vector<Sequence> sequences;
 };
 
-/// An invalid scenario: names the field (a path such as `sequences[1].footsteps[0].foot`),
-/// what is wrong ("expected …") and the value found. what() is "FIELD: what is wrong (got X)".
-class ScenarioError : public std::invalid_argument {
- public:
-  ScenarioError(std::string field, std::string expected, std::string got);
-  [[nodiscard]] const std::string& field() const { return field_; }
-  [[nodiscard]] const std::string& expected() const { return expected_; }
-  [[nodiscard]] const std::string& got() const { return got_; }
-
- private:
-  std::string field_, expected_, got_;
-};
-
 /// Checks every semantic rule of the scenario format: finite, in-range parameters, start feet
 /// that do not overlap, feet that alternate across the whole plan, sequences that alternate
 /// walk and run and start and end with walking, running parameters present iff a run is.
 /// @throws ScenarioError naming the first offending field
 void validate(const Scenario& scenario);
-
-/// Formats a number as the scenario errors print it (shortest round-trip form).
-[[nodiscard]] std::string format_number(double v);
 
 }  // namespace walkrun

@@ -11,12 +11,14 @@
 
 namespace walkrun {
 
-/// Constants of a plan.
+/// The robot constants a plan is made with (from the scenario's `robot` and `walking.vrp_height`).
 struct PlanConstants {
-  double mass = 0.0;        ///< m (kg)
-  double gravity = 0.0;     ///< g (m/s²)
-  double vrp_height = 0.0;  ///< Δz_vrp (m)
-  double b = 0.0;           ///< √(Δz_vrp/g) (s), (3.5)
+  double mass = 0.0;         ///< m (kg)
+  double gravity = 0.0;      ///< g (m/s²)
+  double vrp_height = 0.0;   ///< Δz_vrp (m)
+  double b = 0.0;            ///< √(Δz_vrp/g) (s), (3.5)
+  double foot_length = 0.0;  ///< sole length along x (m)
+  double foot_width = 0.0;   ///< sole width along y (m)
 };
 
 /// A walking transition phase: the closed forms (5.54)/(5.55) with its waypoints.

@@ -80,7 +80,8 @@ class SparseFactorization {
 /// @param b right-hand sides (n×k)
 /// @param solver KLU or UMFPACK
 /// @throws std::invalid_argument if A is not square or B has the wrong number of rows
-/// @throws std::runtime_error if A is structurally or numerically singular (names the solver and status)
+/// @throws std::runtime_error if A is structurally or numerically singular (names the solver and status) or the
+///         solution is not finite
 [[nodiscard]] SparseSolution solve_sparse(const Eigen::SparseMatrix<double>& a, const Eigen::MatrixXd& b,
                                           SparseSolver solver = SparseSolver::klu);
 

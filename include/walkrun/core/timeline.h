@@ -2,30 +2,32 @@
 /// @file
 /// The timeline of a scenario: its phases with their supports, the eCMP waypoints of each walking
 /// sequence, the stance feet and focus points of each running sequence (ch. 6, 8), and the foot
-/// tracks (6.1). It is the first stage after the validated Scenario; the planners read it and add the
-/// dynamics. Flight durations follow from the vertical plan (4.5): the timeline holds them as zero until
-/// set_flight_durations() fills them in.
+/// parameters of every stance. It is the first stage after the validated Scenario; the planners read it and add
+/// the dynamics. It is the *contact sequence*: every phase's duration is known here except a flight's, which
+/// follows from the vertical plan (4.5); the timed phases (t0, t1) are a later value, PlanPhase
+/// (walkrun/core/plan.h), built by schedule_phases() (walkrun/core/planner.h). Nothing writes into a
+/// Timeline after build_timeline() returns it.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "walkrun/core/dcm_walking.h"
-#include "walkrun/core/foot_trajectory.h"
 #include "walkrun/core/scenario.h"
 
 namespace walkrun {
 
-/// One phase of the plan, [t0, t1] in plan time (s).
+/// One phase of the contact sequence.
 struct TimelinePhase {
-  double t0 = 0.0;
-  double t1 = 0.0;
   Gait gait = Gait::walk;
   PhaseKind kind = PhaseKind::double_support;
   std::vector<Eigen::Vector3d> support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
   std::vector<Foot> support_feet;        ///< which foot each `support` entry is
   std::size_t sequence = 0;              ///< index of the scenario sequence the phase belongs to
-  [[nodiscard]] double duration() const { return t1 - t0; }
+  /// T (s): T_DS, T_SS (shortened by (8.1)/(8.2) next to a run), `transfer`, T_s; none for a flight, whose
+  /// T_f is the vertical plan's (4.5).
+  std::optional<double> duration;
 };
 
 /// The eCMP waypoints of one walking sequence and where its phases sit in the timeline.
@@ -52,6 +54,9 @@ struct RunningStances {
   /// Leg-force focus point of each stance (m): the previous walk's last and the next walk's first eCMP
   /// waypoint for the transition stances, `focus_depth` below the sole centre otherwise.
   std::vector<Eigen::Vector3d> focus;
+  /// The running parameters of each stance: T_s,i, the apex height of the flight after it (4.10), the touchdown
+  /// height and minimum drop of its touchdown (4.7), its focus depth.
+  std::vector<RunningParams> params;
   [[nodiscard]] std::size_t size() const { return feet.size(); }
 };
 
@@ -63,10 +68,9 @@ struct Timeline {
   Eigen::Vector3d start_left = Eigen::Vector3d::Zero();
   Eigen::Vector3d start_right = Eigen::Vector3d::Zero();
   double swing_height = 0.08;  ///< swing apex above the higher foothold (m)
-  [[nodiscard]] double duration() const { return phases.empty() ? 0.0 : phases.back().t1; }
 };
 
-/// Builds the timeline of a validated scenario.
+/// Validates a scenario and builds its timeline.
 ///
 /// A walk with footsteps f_1 … f_n has the support feet: s_0 (the start foot that does not step first) if it
 /// starts standing; f_1 … f_{n−1}; and f_n if a run follows. Each support has a single support phase (the
@@ -77,22 +81,8 @@ struct Timeline {
 /// (5.2.5), separated by two `transfer` phases; one that ends standing ends likewise.
 /// A run with footsteps r_1 … r_m has N = m + 2 stances: the previous walk's last support, r_1 … r_m, and the
 /// next walk's f_1, with a flight after each but the last.
-/// @throws ScenarioError for a walk between runs whose single support cannot be shortened twice
+/// @throws ScenarioError if validate() rejects the scenario, and for a walk between runs whose single support cannot be shortened twice
 ///         (T_SS ≤ 2T_s with one footstep) or once (T_SS ≤ T_s), and a final walk after a run with one footstep
 [[nodiscard]] Timeline build_timeline(const Scenario& scenario);
-
-/// Sets the flight durations T_f,i (s) of run `run` (N − 1 of them) and shifts every later phase. O(phases).
-/// @throws std::invalid_argument if the run index or the count is wrong or a duration is negative or not finite
-void set_flight_durations(Timeline& timeline, std::size_t run, const std::vector<double>& durations);
-/// Sets the flight durations of every run at once (`per_run[r]` for run r): one O(phases) pass however many runs
-/// there are (the per-run form called for each run would be quadratic in the plan's length).
-/// @throws std::invalid_argument as the per-run form, or if per_run.size() differs from the number of runs
-void set_flight_durations(Timeline& timeline, const std::vector<std::vector<double>>& per_run);
-
-/// The reference track of one foot (6.5) over the given phases: the foot stands where it is in contact and
-/// swings (Table 6.1) from the end of one contact phase to the start of the next, with its apex
-/// `swing_height` above the higher foothold.
-[[nodiscard]] FootTrack build_foot_track(const std::vector<TimelinePhase>& phases, Foot foot,
-                                         const Eigen::Vector3d& start, double swing_height);
 
 }  // namespace walkrun

@@ -41,12 +41,10 @@ struct VerticalPlan {
 [[nodiscard]] std::vector<WalkingPhase> walking_phases(const Timeline& timeline, const WalkingWaypoints& walk,
                                                        double b);
 
-/// Plans the vertical direction.
-/// @param running running parameters; required when the timeline has runs
-/// @throws std::invalid_argument (naming the run's sequence and stance) if an apex target is unreachable, a stance
-///         would need a pulling leg force, a flight never reaches its touchdown height, or a computed stand–walk
-///         waypoint is not determined
-[[nodiscard]] VerticalPlan plan_vertical(const Timeline& timeline, const PlanConstants& constants,
-                                         const RunningParams* running);
+/// Plans the vertical direction. The running parameters are the timeline's, per stance.
+/// @throws PlanningError (naming the run's sequence and stance or flight) if an apex target is unreachable, a
+///         stance would need a pulling leg force, a flight never reaches its touchdown height, or a computed
+///         stand–walk waypoint is not determined
+[[nodiscard]] VerticalPlan plan_vertical(const Timeline& timeline, const PlanConstants& constants);
 
 }  // namespace walkrun

@@ -33,7 +33,7 @@ void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
 /// Writes files so that either all appear or none does: each is written to a temporary name
 /// in the same directory, and all are renamed only after every one was written.
 /// @param files pairs of final path and a function writing the content
-/// @throws std::runtime_error if a file cannot be written (the temporary files are removed)
+/// @throws FileError if a file cannot be written (the temporary files are removed)
 void write_files_atomically(
     const std::vector<std::pair<std::filesystem::path, std::function<void(std::ostream&)>>>& files);
 

@@ -10,12 +10,6 @@
 
 namespace walkrun {
 
-/// A file that cannot be read.
-class FileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Parses and validates a scenario from YAML text.
 /// @throws ScenarioError for unknown, missing or mistyped keys, YAML syntax errors (field
 ///         `line L, column C`) and every rule of validate()

@@ -85,11 +85,10 @@ struct SimulationResult {
 /// `settle` s, follows the plan and stands `hold` s more. A fall (CoM below 60 % of its standing height, a body
 /// other than a foot near the ground, a diverging state or the watchdog) ends the run and is reported, never thrown.
 /// @param model the robot (needs links left_foot and right_foot)
-/// @param plan the reference
-/// @param scenario the scenario the plan came from (foot size; footholds above/below the floor become stones)
+/// @param plan the reference, with the sole size it was planned for (footholds above/below the floor become stones)
 /// @throws std::invalid_argument for inconsistent options, feet without a sole (no box geometry and no
 ///         sole_center) or a start state the legs cannot reach
-[[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan, const Scenario& scenario,
+[[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan,
                                         const SimulationOptions& options = {});
 
 }  // namespace walkrun

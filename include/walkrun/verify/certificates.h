@@ -9,13 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "walkrun/core/planner.h"
-#include "walkrun/core/scenario.h"
+#include "walkrun/core/plan.h"
 
 namespace walkrun {
 
-/// One certified figure: a value against its bound (value ≤ bound passes).
-struct Figure {
+/// One certified value: a figure against its bound (value ≤ bound passes).
+struct CertifiedValue {
   std::string name;      ///< e.g. "com_velocity", "③", "apex"
   std::string where;     ///< e.g. "boundary 12 (single_support → stance, t = 2.52 s)"
   double value = 0.0;    ///< the measured figure (SI units; for conditions the ∞-norm over the axes)
@@ -27,7 +26,7 @@ struct Figure {
 /// Feasibility of the plan (informational unless stated).
 struct Feasibility {
   /// Minimum vertical leg force m·min(z̈ + g) per stance (N); held to ≥ −1e-9·m (rounding where it vanishes).
-  std::vector<Figure> min_vertical_force;
+  std::vector<CertifiedValue> min_vertical_force;
   /// Friction coefficient needed: max |F_horizontal|/F_z over contact phases, at 200 samples per phase where
   /// F_z ≥ 5 % of the body weight (below that the ratio of two vanishing forces says nothing).
   double max_friction_ratio = 0.0;
@@ -37,21 +36,21 @@ struct Feasibility {
   double min_ecmp_margin = 0.0;
   std::string min_ecmp_where;
   /// The computed stand–walk waypoints of 5.2.5 with their margin in the double-support polygon (m).
-  std::vector<Figure> computed_waypoints;
+  std::vector<CertifiedValue> computed_waypoints;
 };
 
 /// All certificates of one plan.
 struct Certificates {
-  std::vector<Figure> jumps;       ///< per boundary and quantity
-  std::vector<Figure> conditions;  ///< ①–⑧ per gait change, apex per flight, focus per stance, rest at both ends
+  std::vector<CertifiedValue> jumps;       ///< per boundary and quantity
+  std::vector<CertifiedValue> conditions;  ///< ①–⑧ per gait change, apex per flight, focus per stance, rest at both ends
   Feasibility feasibility;
   [[nodiscard]] bool passed() const;
   [[nodiscard]] double worst_jump(const std::string& quantity) const;  ///< max value of that quantity's jumps
 };
 
-/// Certifies planned stages and their plan.
-/// @param scenario the scenario planned (sole size for the support polygons)
-[[nodiscard]] Certificates certify(const Scenario& scenario, const PlanStages& stages, const Plan& plan);
+/// Certifies a plan from the plan alone: its phases (supports, focus points, apex targets), its segments and the
+/// robot constants it carries (mass, g, b, sole size).
+[[nodiscard]] Certificates certify(const Plan& plan);
 
 /// Signed distance of the point p to the convex polygon `hull` (counter-clockwise vertices), positive inside (m).
 [[nodiscard]] double signed_distance_to_polygon(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& hull);

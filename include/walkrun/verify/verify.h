@@ -48,7 +48,7 @@ struct VerifyReport {
 };
 
 /// Plans and verifies one scenario.
-/// @throws ScenarioError / std::invalid_argument as plan_stages()
+/// @throws ScenarioError, PlanningError as plan_stages()
 [[nodiscard]] VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& options = {});
 
 /// verify.json: every figure with its bound and pass/fail (docs/formats.md).
@@ -65,9 +65,14 @@ struct SweepOptions {
   int solvers_every = 10;   ///< likewise for the solver cross-check (its dense routes are O(n³))
   int shard = 0;            ///< this process handles the scenarios k with k mod shards = shard (MPI ranks)
   int shards = 1;
+  /// If not empty: before each scenario its seed and YAML are written here, and the file is removed when the sweep
+  /// ends — so that a scenario that aborts the process (a broken invariant) is left behind to replay.
+  std::filesystem::path journal;
 };
 
-/// One failed sweep scenario: how to replay it and why it failed.
+/// One failed sweep scenario: how to replay it and why it failed. `reason` starts with "invalid scenario:"
+/// (ScenarioError), "not plannable:" (PlanningError), "internal error:" (any other exception) or names the
+/// failed checks.
 struct SweepFailure {
   unsigned seed = 0;        ///< seed + k: std::mt19937(this) regenerates the scenario
   int index = 0;            ///< k
