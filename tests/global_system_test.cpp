@@ -104,3 +104,42 @@ BOOST_AUTO_TEST_CASE(walk_only_global_solve_equals_the_chapter_3_recursions) {
     }
   }
 }
+
+BOOST_AUTO_TEST_CASE(a_reused_solver_gives_the_fresh_solve_bit_for_bit) {
+  // GlobalSolver keeps KLU's symbolic analysis for systems of the same pattern; a pattern change re-analyses.
+  const PlanStages thesis = plan_stages(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml"));
+  const PlanStages walk = plan_stages(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml"));
+  std::mt19937 rng(5);
+  const PlanStages random = plan_stages(test::random_walk_run(rng));
+  GlobalSolver solver;
+  for (const PlanStages* st : {&thesis, &thesis, &walk, &thesis, &random, &random}) {
+    const BorderedSystem k = bordered_system(st->system);
+    const SparseSolution fresh = solve_sparse(k.matrix, k.rhs);  // analysis + factorisation from scratch
+    const GlobalSolution reused = solver.solve(st->system);
+    BOOST_TEST((reused.waypoints.array() == fresh.x.topRows(st->system.layout.waypoints).array()).all());
+    BOOST_TEST(reused.condest == fresh.condest);
+    BOOST_TEST(reused.rcond == fresh.rcond);
+  }
+  // Without the condition estimate the solution is the same and condest says it was not computed.
+  const GlobalSolution no_estimate = solver.solve(thesis.system, SparseSolver::klu, false);
+  BOOST_TEST((no_estimate.waypoints.array() == thesis.solution.waypoints.array()).all());
+  BOOST_TEST(no_estimate.condest == -1.0);
+}
+
+BOOST_AUTO_TEST_CASE(the_bordered_matrix_is_I_minus_G_with_the_rest_rows) {
+  // bordered_system() writes compressed storage directly; rebuild K = [I − G, −T_F; R, 0] densely here.
+  for (const char* name : {"thesis.yaml", "stepping-stones.yaml"}) {
+    const PlanStages st = plan_stages(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / name));
+    const GlobalLayout& L = st.system.layout;
+    const Eigen::Index n = L.waypoints;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + 2, n + 2);
+    K.topLeftCorner(n, n) = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd(st.system.G);
+    const Eigen::MatrixXd T(st.system.T);
+    for (int q = 0; q < 2; ++q) {
+      K.col(n + q).head(n) = -T.col(L.free_targets[static_cast<std::size_t>(q)]);
+      K(n + q, L.rest_waypoints[static_cast<std::size_t>(q)]) = 1.0;
+    }
+    const BorderedSystem b = bordered_system(st.system);
+    BOOST_TEST((Eigen::MatrixXd(b.matrix) - K).cwiseAbs().maxCoeff() == 0.0);  // the same entries, not recomputed
+  }
+}

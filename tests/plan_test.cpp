@@ -1,4 +1,8 @@
 #include <boost/test/unit_test.hpp>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -79,4 +83,75 @@ BOOST_AUTO_TEST_CASE(feet_follow_the_footsteps) {
     const Eigen::Vector3d& stance = m.left_foot.in_contact ? m.left_foot.position : m.right_foot.position;
     BOOST_TEST((stance - plan.phases()[i].support[0]).norm() == 0.0);
   }
+}
+
+BOOST_AUTO_TEST_CASE(sample_equals_evaluate_bit_for_bit) {
+  const Plan plan = make_plan(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml"));
+  // Sorted times (the forward scan), every phase boundary, times outside the plan, and a shuffled copy (bisection).
+  std::vector<double> times = {-0.5, 0.0};
+  for (const PlanPhase& p : plan.phases()) times.push_back(p.t1);
+  for (int k = 0; k <= 997; ++k) times.push_back(plan.duration() * k / 997.0);
+  times.push_back(plan.duration() + 1.0);
+  std::sort(times.begin(), times.end());
+  std::vector<double> shuffled = times;
+  std::mt19937 rng(13);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  for (const std::vector<double>* ts : {&times, &shuffled}) {
+    const PlanSamples s = plan.sample(*ts);
+    BOOST_TEST(s.size() == static_cast<Eigen::Index>(ts->size()));
+    for (Eigen::Index k = 0; k < s.size(); ++k) {
+      const PlanSample e = plan.evaluate((*ts)[static_cast<std::size_t>(k)]);
+      const PlanSample r = s.row(k);
+      BOOST_TEST(r.t == e.t);
+      BOOST_TEST((r.gait == e.gait && r.phase == e.phase));
+      for (const auto& [a, b] : {std::pair{r.com, e.com}, std::pair{r.com_velocity, e.com_velocity},
+                                 std::pair{r.com_acceleration, e.com_acceleration}, std::pair{r.dcm, e.dcm},
+                                 std::pair{r.dcm_velocity, e.dcm_velocity}, std::pair{r.vrp, e.vrp},
+                                 std::pair{r.ecmp, e.ecmp}, std::pair{r.leg_force, e.leg_force},
+                                 std::pair{r.left_foot.position, e.left_foot.position},
+                                 std::pair{r.right_foot.velocity, e.right_foot.velocity},
+                                 std::pair{r.right_foot.acceleration, e.right_foot.acceleration}})
+        BOOST_TEST((a.array() == b.array()).all());
+      BOOST_TEST(r.left_foot.in_contact == e.left_foot.in_contact);
+      BOOST_TEST(r.right_foot.in_contact == e.right_foot.in_contact);
+      const double t = (*ts)[static_cast<std::size_t>(k)];
+      const std::size_t i = static_cast<std::size_t>(s.phase_index(k));
+      BOOST_TEST((t < 0.0 || t > plan.duration() || (plan.phases()[i].t0 <= t && t <= plan.phases()[i].t1)));
+    }
+  }
+  BOOST_TEST(plan.sample(std::vector<double>{}).size() == 0);
+}
+
+BOOST_AUTO_TEST_CASE(bad_times_throw_instead_of_aborting) {
+  const Plan plan = walk_plan();
+  BOOST_CHECK_THROW((void)plan.evaluate(std::nan("")), std::invalid_argument);
+  BOOST_CHECK_THROW((void)plan.evaluate_in_phase(0, std::nan("")), std::invalid_argument);
+  const std::vector<double> times = {0.0, 0.1, std::nan("")};
+  BOOST_CHECK_EXCEPTION((void)plan.sample(times), std::invalid_argument, [](const std::invalid_argument& e) {
+    return std::string(e.what()).find("index 2") != std::string::npos;
+  });
+  BOOST_CHECK_THROW((void)plan.sample(std::vector<double>{0.0}).row(1), std::out_of_range);
+  // Infinite times stand at the ends, like any time outside the plan.
+  BOOST_TEST((plan.evaluate(-std::numeric_limits<double>::infinity()).com - plan.evaluate(0.0).com).norm() == 0.0);
+  BOOST_TEST((plan.evaluate(std::numeric_limits<double>::infinity()).com - plan.evaluate(plan.duration()).com).norm() == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(a_plan_carries_the_robot_it_was_planned_for) {
+  const Scenario s = load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml");
+  const PlanConstants& c = make_plan(s).constants();
+  BOOST_TEST(c.mass == s.robot.mass);
+  BOOST_TEST(c.gravity == s.robot.gravity);
+  BOOST_TEST(c.vrp_height == s.walking.vrp_height);
+  BOOST_TEST(c.foot_length == s.robot.foot_length);
+  BOOST_TEST(c.foot_width == s.robot.foot_width);
+  BOOST_TEST(c.b == std::sqrt(s.walking.vrp_height / s.robot.gravity));
+  // A constant that is not positive and finite is refused, and so is a non-finite segment.
+  const Plan plan = walk_plan();
+  PlanConstants bad = plan.constants();
+  bad.foot_width = 0.0;
+  BOOST_CHECK_THROW(Plan(bad, plan.phases(), plan.segments(), plan.left_foot(), plan.right_foot()), std::invalid_argument);
+  std::vector<Segment> segments = plan.segments();
+  std::get<WalkingSegment>(segments[3]).com_start.x() = std::nan("");
+  BOOST_CHECK_THROW(Plan(plan.constants(), plan.phases(), segments, plan.left_foot(), plan.right_foot()),
+                    std::invalid_argument);
 }

@@ -40,3 +40,16 @@ BOOST_AUTO_TEST_CASE(sum_scale_and_degree) {
   BOOST_TEST(a.differentiated(5).degree() == 0);
   BOOST_CHECK_THROW((void)a.derivative(1.0, -1), std::invalid_argument);
 }
+
+BOOST_AUTO_TEST_CASE(coefficients_live_inline_up_to_the_maximum_degree) {
+  std::vector<double> c(Polynomial::kMaxDegree + 1, 1.0);
+  BOOST_TEST(Polynomial(c).degree() == Polynomial::kMaxDegree);
+  c.push_back(1.0);
+  BOOST_CHECK_THROW((void)Polynomial(c), std::invalid_argument);
+  // Differentiating past the degree gives zero, adding keeps the longer one's tail.
+  const Polynomial p{1.0, 2.0, 3.0};
+  BOOST_TEST(p.differentiated(3).coefficients().empty());
+  const Polynomial q = p + Polynomial{0.0, 0.0, 0.0, 4.0};
+  BOOST_TEST(q.degree() == 3);
+  BOOST_TEST(q(2.0) == 1.0 + 4.0 + 12.0 + 32.0);
+}

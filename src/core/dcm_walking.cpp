@@ -28,7 +28,7 @@ WalkingPhase WalkingPhase::linear(double duration, double b) {
     throw std::invalid_argument("WalkingPhase: expected a positive finite duration, got " + std::to_string(duration));
   if (!(std::isfinite(b) && b > 0.0))
     throw std::invalid_argument("WalkingPhase: expected a positive finite b, got " + std::to_string(b));
-  return WalkingPhase(duration, b, Polynomial({0.0, 1.0 / duration}));  // f(t) = t/T  (3.10)
+  return WalkingPhase(duration, b, Polynomial{0.0, 1.0 / duration});  // f(t) = t/T  (3.10)
 }
 
 DcmWeights WalkingPhase::dcm_weights(double t) const {

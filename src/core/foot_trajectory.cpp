@@ -11,31 +11,48 @@
 
 namespace walkrun {
 
-Eigen::Matrix<double, 6, 1> swing_horizontal_coefficients(double from, double to, double T) {
+namespace {
+
+/// T³ … T⁶ of a swing duration (std::pow, as Table 6.1's coefficients were always computed), once per swing.
+struct Powers {
+  double t3, t4, t5, t6;
+  explicit Powers(double T) : t3(std::pow(T, 3)), t4(std::pow(T, 4)), t5(std::pow(T, 5)), t6(std::pow(T, 6)) {}
+};
+
+Eigen::Matrix<double, 6, 1> horizontal(double from, double to, const Powers& T) {
   // Table 6.1, order 5:  χ(t) = χ_0 − 10 t³ Δ/T³ + 15 t⁴ Δ/T⁴ − 6 t⁵ Δ/T⁵,  Δ = χ_0 − χ_T.
   const double d = from - to;
   Eigen::Matrix<double, 6, 1> p;
-  p << from, 0.0, 0.0, -10.0 * d / std::pow(T, 3), 15.0 * d / std::pow(T, 4), -6.0 * d / std::pow(T, 5);
+  p << from, 0.0, 0.0, -10.0 * d / T.t3, 15.0 * d / T.t4, -6.0 * d / T.t5;
   return p;
 }
 
-Eigen::Matrix<double, 7, 1> swing_vertical_coefficients(double z0, double zT, double za, double T) {
+Eigen::Matrix<double, 7, 1> vertical(double z0, double zT, double za, const Powers& T) {
   // Table 6.1, order 6 (zero velocity and acceleration at both ends, z(T/2) = z_apex):
   //   z(t) = z_0 − 2t³(21z_0 + 11z_T − 32z_a)/T³ + 3t⁴(37z_0 + 27z_T − 64z_a)/T⁴
   //              − 6t⁵(17z_0 + 15z_T − 32z_a)/T⁵ + 32t⁶(z_0 + z_T − 2z_a)/T⁶
   Eigen::Matrix<double, 7, 1> p;
-  p << z0, 0.0, 0.0, -2.0 * (21.0 * z0 + 11.0 * zT - 32.0 * za) / std::pow(T, 3),
-      3.0 * (37.0 * z0 + 27.0 * zT - 64.0 * za) / std::pow(T, 4),
-      -6.0 * (17.0 * z0 + 15.0 * zT - 32.0 * za) / std::pow(T, 5), 32.0 * (z0 + zT - 2.0 * za) / std::pow(T, 6);
+  p << z0, 0.0, 0.0, -2.0 * (21.0 * z0 + 11.0 * zT - 32.0 * za) / T.t3, 3.0 * (37.0 * z0 + 27.0 * zT - 64.0 * za) / T.t4,
+      -6.0 * (17.0 * z0 + 15.0 * zT - 32.0 * za) / T.t5, 32.0 * (z0 + zT - 2.0 * za) / T.t6;
   return p;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> swing_horizontal_coefficients(double from, double to, double T) {
+  return horizontal(from, to, Powers(T));
+}
+
+Eigen::Matrix<double, 7, 1> swing_vertical_coefficients(double z0, double zT, double za, double T) {
+  return vertical(z0, zT, za, Powers(T));
 }
 
 SwingPolynomials swing_polynomials(const SwingSpec& s) {
   if (!(s.duration > 0.0))
     throw std::invalid_argument("swing: expected a positive duration, got " + std::to_string(s.duration));
-  return {swing_horizontal_coefficients(s.from.x(), s.to.x(), s.duration),
-          swing_horizontal_coefficients(s.from.y(), s.to.y(), s.duration),
-          swing_vertical_coefficients(s.from.z(), s.to.z(), s.apex_z, s.duration)};
+  const Powers T(s.duration);
+  return {horizontal(s.from.x(), s.to.x(), T), horizontal(s.from.y(), s.to.y(), T),
+          vertical(s.from.z(), s.to.z(), s.apex_z, T)};
 }
 
 FootState swing_state(const SwingPolynomials& p, double t) {

@@ -164,58 +164,93 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
 }
 
 BorderedSystem bordered_system(const GlobalSystem& sys) {
+  // K = [I − G, −T_F; R, 0] assembled column by column straight into compressed storage (no triplet sort): column
+  // j < n holds the entries of −G's column j with 1 added on the diagonal, then the rest rows (5.51)/(5.52) that
+  // read waypoint j; columns n, n + 1 are −T's free-target columns.
   const GlobalLayout& L = sys.layout;
   const Eigen::Index n = L.waypoints, m = n + 2;
-  Triplets k;
-  k.reserve(static_cast<std::size_t>(sys.G.nonZeros() + n + 4));
   BorderedSystem out;
   out.rhs.setZero(m, 2);
-  for (Eigen::Index i = 0; i < n; ++i) k.emplace_back(static_cast<int>(i), static_cast<int>(i), 1.0);
-  for (int col = 0; col < sys.G.outerSize(); ++col)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(sys.G, col); it; ++it)
-      k.emplace_back(static_cast<int>(it.row()), col, -it.value());
-  // T X = T_K X_K + T_F X_F: the free targets move to the left as unknowns n, n + 1.
-  for (int col = 0; col < sys.T.outerSize(); ++col) {
-    const int free_index = col == L.free_targets[0] ? 0 : (col == L.free_targets[1] ? 1 : -1);
-    for (Eigen::SparseMatrix<double>::InnerIterator it(sys.T, col); it; ++it) {
-      if (free_index >= 0)
-        k.emplace_back(static_cast<int>(it.row()), static_cast<int>(n) + free_index, -it.value());
-      else
-        out.rhs.row(it.row()) += it.value() * sys.targets.row(col);
+  const Eigen::SparseMatrix<double>& G = sys.G;
+  const Eigen::SparseMatrix<double>& T = sys.T;
+  WALKRUN_CHECK(G.isCompressed() && T.isCompressed(), "G and T are compressed by assemble_global_system");
+  Eigen::SparseMatrix<double>& K = out.matrix;
+  K.resize(m, m);
+  K.reserve(G.nonZeros() + n + 2 + T.col(L.free_targets[0]).nonZeros() + T.col(L.free_targets[1]).nonZeros());
+  auto rest_row = [&](Eigen::Index j) -> int {
+    return j == L.rest_waypoints[0] ? 0 : (j == L.rest_waypoints[1] ? 1 : -1);
+  };
+  for (Eigen::Index j = 0; j < n; ++j) {
+    K.startVec(j);
+    bool diagonal = false;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(G, j); it; ++it) {
+      if (!diagonal && it.row() > j) {
+        K.insertBack(j, j) = 1.0;
+        diagonal = true;
+      }
+      if (it.row() == j) {
+        K.insertBack(j, j) = 1.0 - it.value();
+        diagonal = true;
+      } else {
+        K.insertBack(it.row(), j) = -it.value();
+      }
     }
+    if (!diagonal) K.insertBack(j, j) = 1.0;
+    const int q = rest_row(j);
+    if (q >= 0) K.insertBack(n + q, j) = 1.0;  // (5.51)/(5.52): ξ_1,w_1 = v_1,w_1 and x_N,w_N = v_N,w_N
   }
-  // (5.51)/(5.52): ξ_1,w_1 = v_1,w_1 and x_N,w_N = v_N,w_N.
+  // T X = T_K X_K + T_F X_F: the free targets move to the left as unknowns n, n + 1.
   for (int q = 0; q < 2; ++q) {
-    k.emplace_back(static_cast<int>(n) + q, static_cast<int>(L.rest_waypoints[static_cast<std::size_t>(q)]), 1.0);
-    out.rhs.row(n + q) = sys.targets.row(L.rest_targets[static_cast<std::size_t>(q)]);
+    K.startVec(n + q);
+    for (Eigen::SparseMatrix<double>::InnerIterator it(T, L.free_targets[static_cast<std::size_t>(q)]); it; ++it)
+      K.insertBack(it.row(), n + q) = -it.value();
   }
-  out.matrix.resize(m, m);
-  out.matrix.setFromTriplets(k.begin(), k.end());
+  K.finalize();
+  for (int col = 0; col < T.outerSize(); ++col) {
+    if (col == L.free_targets[0] || col == L.free_targets[1]) continue;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(T, col); it; ++it)
+      out.rhs.row(it.row()) += it.value() * sys.targets.row(col);
+  }
+  for (int q = 0; q < 2; ++q) out.rhs.row(n + q) = sys.targets.row(L.rest_targets[static_cast<std::size_t>(q)]);
   return out;
 }
 
-GlobalSolution solve_global_system(const GlobalSystem& sys, SparseSolver solver) {
-  const BorderedSystem k = bordered_system(sys);
-  SparseSolution s;
+GlobalSolution GlobalSolver::solve(const GlobalSystem& sys, SparseSolver solver, bool condition_estimate) {
+  BorderedSystem k = bordered_system(sys);
+  k.matrix.makeCompressed();
+  const Eigen::Index n = sys.layout.waypoints;
+  GlobalSolution out;
   try {
-    s = solve_sparse(k.matrix, k.rhs, solver);
+    if (factorization_ && factorization_->solver() == solver && factorization_->same_pattern(k.matrix))
+      factorization_->set_values(k.matrix);
+    else
+      factorization_.emplace(k.matrix, solver);
+    SparseFactorization& f = *factorization_;
+    f.factor();
+    const Eigen::MatrixXd x = f.solve(k.rhs);
+    if (!x.allFinite())
+      throw std::runtime_error(std::string(to_string(solver)) + ": the solution is not finite (rcond " +
+                               std::to_string(f.rcond()) + ")");
+    out.waypoints = x.topRows(n);
+    out.targets = sys.targets;
+    for (int q = 0; q < 2; ++q) out.targets.row(sys.layout.free_targets[static_cast<std::size_t>(q)]) = x.row(n + q);
+    out.solver = solver;
+    out.unknowns = k.matrix.rows();
+    out.nonzeros = f.matrix_nonzeros();
+    out.factor_nonzeros = f.factor_nonzeros();
+    out.rcond = f.rcond();
+    out.condest = condition_estimate ? f.condest() : -1.0;
   } catch (const std::runtime_error& e) {  // singular, or a solution that overflowed
+    factorization_.reset();
     throw PlanningError(std::nullopt, "global system", std::string("expected a regular system, got: ") + e.what(),
                         "a non-singular (I − G) with the rest rows (5.47), (5.50)–(5.53)");
   }
-  const Eigen::Index n = sys.layout.waypoints;
-  GlobalSolution out;
-  out.waypoints = s.x.topRows(n);
-  out.targets = sys.targets;
-  for (int q = 0; q < 2; ++q)
-    out.targets.row(sys.layout.free_targets[static_cast<std::size_t>(q)]) = s.x.row(n + q);
-  out.solver = s.solver;
-  out.unknowns = k.matrix.rows();
-  out.nonzeros = s.matrix_nonzeros;
-  out.factor_nonzeros = s.factor_nonzeros;
-  out.rcond = s.rcond;
-  out.condest = s.condest;
   return out;
+}
+
+GlobalSolution solve_global_system(const GlobalSystem& sys, SparseSolver solver, bool condition_estimate) {
+  thread_local GlobalSolver workspace;
+  return workspace.solve(sys, solver, condition_estimate);
 }
 
 Eigen::Matrix<double, 6, 2> stance_coefficients(const GlobalSystem& sys, const GlobalSolution& sol, std::size_t r,

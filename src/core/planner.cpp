@@ -106,11 +106,14 @@ PlanStages plan_stages(const Scenario& scenario, const PlannerOptions& options) 
   st.vertical = plan_vertical(st.timeline, st.constants);
   st.phases = schedule_phases(st.timeline, st.vertical);
   st.system = assemble_global_system(st.timeline, st.vertical, st.constants);
-  st.solution = solve_global_system(st.system, options.solver);
+  st.solution = solve_global_system(st.system, options.solver, options.condition_estimate);
   return st;
 }
 
-Plan build_plan(const PlanStages& st) {
+namespace {
+
+/// (5.54)–(5.56): the segments of the solved stages, one per timed phase.
+std::vector<Segment> build_segments(const PlanStages& st) {
   const Timeline& tl = st.timeline;
   const GlobalLayout& L = st.system.layout;
   const GlobalSolution& sol = st.solution;
@@ -144,12 +147,30 @@ Plan build_plan(const PlanStages& st) {
     }
   }
   WALKRUN_CHECK(segments.size() == st.phases.size(), "one segment per phase");
-  return Plan(c, st.phases, std::move(segments), build_foot_track(st.phases, Foot::left, tl.start_left, tl.swing_height),
+  return segments;
+}
+
+}  // namespace
+
+Plan build_plan(const PlanStages& st) {
+  const Timeline& tl = st.timeline;
+  return Plan(st.constants, st.phases, build_segments(st),
+              build_foot_track(st.phases, Foot::left, tl.start_left, tl.swing_height),
               build_foot_track(st.phases, Foot::right, tl.start_right, tl.swing_height));
 }
 
+Plan build_plan(PlanStages&& st) {
+  const Timeline& tl = st.timeline;
+  std::vector<Segment> segments = build_segments(st);
+  FootTrack left = build_foot_track(st.phases, Foot::left, tl.start_left, tl.swing_height);
+  FootTrack right = build_foot_track(st.phases, Foot::right, tl.start_right, tl.swing_height);
+  return Plan(st.constants, std::move(st.phases), std::move(segments), std::move(left), std::move(right));
+}
+
 Plan make_plan(const Scenario& scenario, const PlannerOptions& options) {
-  return build_plan(plan_stages(scenario, options));
+  PlannerOptions o = options;
+  o.condition_estimate = false;  // the Plan does not carry it
+  return build_plan(plan_stages(scenario, o));
 }
 
 }  // namespace walkrun

@@ -3,20 +3,24 @@
 #include <algorithm>
 #include <cassert>
 #include <stdexcept>
+#include <string>
 
 namespace walkrun {
 
-Polynomial::Polynomial(std::vector<double> coefficients) : coefficients_(std::move(coefficients)) {}
-
-int Polynomial::degree() const {
-  return coefficients_.empty() ? 0 : static_cast<int>(coefficients_.size()) - 1;
+Polynomial::Polynomial(std::span<const double> coefficients) : size_(coefficients.size()) {
+  if (coefficients.size() > coefficients_.size())
+    throw std::invalid_argument("Polynomial: expected at most " + std::to_string(coefficients_.size()) +
+                                " coefficients, got " + std::to_string(coefficients.size()));
+  std::copy(coefficients.begin(), coefficients.end(), coefficients_.begin());
 }
+
+int Polynomial::degree() const { return size_ == 0 ? 0 : static_cast<int>(size_) - 1; }
 
 double Polynomial::operator()(double t) const { return derivative(t, 0); }
 
 double Polynomial::derivative(double t, int k) const {
   if (k < 0) throw std::invalid_argument("Polynomial::derivative: expected k >= 0, got " + std::to_string(k));
-  const int n = static_cast<int>(coefficients_.size());
+  const int n = static_cast<int>(size_);
   double result = 0.0;
   // Horner on the k-th derivative: d^k/dt^k Σ c_j t^j = Σ_{j≥k} c_j j!/(j−k)! t^{j−k}.
   for (int j = n - 1; j >= k; --j) {
@@ -29,25 +33,27 @@ double Polynomial::derivative(double t, int k) const {
 
 Polynomial Polynomial::differentiated(int k) const {
   if (k < 0) throw std::invalid_argument("Polynomial::differentiated: expected k >= 0, got " + std::to_string(k));
-  const int n = static_cast<int>(coefficients_.size());
-  if (k >= n) return Polynomial{};
-  std::vector<double> c(static_cast<std::size_t>(n - k));
+  const int n = static_cast<int>(size_);
+  Polynomial d;
+  if (k >= n) return d;
+  d.size_ = static_cast<std::size_t>(n - k);
   for (int j = k; j < n; ++j) {
     double falling = 1.0;
     for (int i = 0; i < k; ++i) falling *= static_cast<double>(j - i);
-    c[static_cast<std::size_t>(j - k)] = falling * coefficients_[static_cast<std::size_t>(j)];
+    d.coefficients_[static_cast<std::size_t>(j - k)] = falling * coefficients_[static_cast<std::size_t>(j)];
   }
-  return Polynomial(std::move(c));
+  return d;
 }
 
 Polynomial& Polynomial::operator+=(const Polynomial& other) {
-  if (other.coefficients_.size() > coefficients_.size()) coefficients_.resize(other.coefficients_.size(), 0.0);
-  for (std::size_t i = 0; i < other.coefficients_.size(); ++i) coefficients_[i] += other.coefficients_[i];
+  // Coefficients beyond size_ are zero (value-initialised, and nothing writes past size_ otherwise).
+  size_ = std::max(size_, other.size_);
+  for (std::size_t i = 0; i < other.size_; ++i) coefficients_[i] += other.coefficients_[i];
   return *this;
 }
 
 Polynomial& Polynomial::operator*=(double s) {
-  for (double& c : coefficients_) c *= s;
+  for (std::size_t i = 0; i < size_; ++i) coefficients_[i] *= s;
   return *this;
 }
 

@@ -178,8 +178,8 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
     throw std::invalid_argument("horizontal_stance_map: expected finite coefficients and focus height, T_s > 0, T_f ≥ 0 "
                                 "and g > 0, got T_s = " + num(T) + " s, T_f = " + num(T_f) + " s, g = " + num(g));
   const int order = options.quadrature_order;
-  if (order < 6)
-    throw std::invalid_argument("horizontal_stance_map: expected at least 6 quadrature nodes, got " +
+  if (order < 6 || order > 200)
+    throw std::invalid_argument("horizontal_stance_map: expected 6 to 200 quadrature nodes, got " +
                                 std::to_string(order));
   // (4.17): rows t_χᵀ(0), t_χ̇ᵀ(T), t_χ̈ᵀ(0), t_χ̈ᵀ(T), t_χᵀ(T) + T_f t_χ̇ᵀ(T) (the last is (4.18); with T_f = 0 it
   // is l_N of (5.16)).
@@ -222,7 +222,7 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // and it is a smooth rational function with a pole near the stance (32 nodes, checked against 64 in
   // tests/running_test.cpp).
   const GaussLegendre q = gauss_legendre(order, 0.0, T);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> L(6, order);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 200> L(6, order);  // on the stack: gauss_legendre allows n ≤ 200
   for (int k = 0; k < order; ++k) {
     const double t = q.nodes[static_cast<std::size_t>(k)];
     const double kappa = focus_ratio(vertical, focus_z, g, t);

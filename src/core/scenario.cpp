@@ -79,24 +79,26 @@ void validate(const Scenario& s) {
   const Foot* previous_foot = nullptr;
   for (std::size_t i = 0; i < s.sequences.size(); ++i) {
     const Sequence& seq = s.sequences[i];
-    const std::string path = "sequences[" + std::to_string(i) + "]";
-    if (seq.gait == Gait::stand) throw ScenarioError(path + ".gait", "expected walk or run", "stand");
-    if (i == 0 && seq.gait != Gait::walk) throw ScenarioError(path + ".gait", "expected the first sequence to be walk", to_string(seq.gait));
+    // Field paths are built only for an error (validate() runs on every plan; a path per footstep would cost
+    // more than the checks).
+    const auto path = [i] { return "sequences[" + std::to_string(i) + "]"; };
+    if (seq.gait == Gait::stand) throw ScenarioError(path() + ".gait", "expected walk or run", "stand");
+    if (i == 0 && seq.gait != Gait::walk) throw ScenarioError(path() + ".gait", "expected the first sequence to be walk", to_string(seq.gait));
     if (i + 1 == s.sequences.size() && seq.gait != Gait::walk)
-      throw ScenarioError(path + ".gait", "expected the last sequence to be walk", to_string(seq.gait));
+      throw ScenarioError(path() + ".gait", "expected the last sequence to be walk", to_string(seq.gait));
     if (i > 0 && seq.gait == s.sequences[i - 1].gait)
-      throw ScenarioError(path + ".gait",
+      throw ScenarioError(path() + ".gait",
                           std::string("expected walk and run to alternate (sequence ") + std::to_string(i - 1) +
                               " is " + to_string(seq.gait) + " too)",
                           to_string(seq.gait));
     has_run = has_run || seq.gait == Gait::run;
-    if (seq.footsteps.empty()) throw ScenarioError(path + ".footsteps", "expected at least one footstep", "an empty list");
+    if (seq.footsteps.empty()) throw ScenarioError(path() + ".footsteps", "expected at least one footstep", "an empty list");
     for (std::size_t k = 0; k < seq.footsteps.size(); ++k) {
       const Footstep& f = seq.footsteps[k];
-      const std::string fpath = path + ".footsteps[" + std::to_string(k) + "]";
-      require_finite(fpath + ".at", f.position);
+      const auto fpath = [&path, k] { return path() + ".footsteps[" + std::to_string(k) + "]"; };
+      if (!f.position.allFinite()) require_finite(fpath() + ".at", f.position);
       if (previous_foot != nullptr && f.foot == *previous_foot)
-        throw ScenarioError(fpath + ".foot",
+        throw ScenarioError(fpath() + ".foot",
                             std::string("expected feet to alternate (the previous footstep is ") +
                                 to_string(*previous_foot) + " too)",
                             to_string(f.foot));
@@ -120,10 +122,10 @@ void validate(const Scenario& s) {
     for (std::size_t i = 0; i < s.sequences.size(); ++i) {
       const Sequence& seq = s.sequences[i];
       if (seq.gait != Gait::walk) continue;
-      const std::string path = "sequences[" + std::to_string(i) + "]";
+      const auto path = [i] { return "sequences[" + std::to_string(i) + "]"; };
       const bool after_run = i > 0, before_run = i + 1 < s.sequences.size();
       if (after_run && !before_run && seq.footsteps.size() < 2)
-        throw ScenarioError(path + ".footsteps",
+        throw ScenarioError(path() + ".footsteps",
                             "expected at least 2 footsteps in the final walk after a run (the run-to-walk stance "
                             "lands on the first, the other foot on the second)",
                             std::to_string(seq.footsteps.size()));
@@ -131,7 +133,7 @@ void validate(const Scenario& s) {
       if (shortenings > 0 && !(s.walking.single_support > shortenings * r.stance))
         throw ScenarioError("walking.single_support",
                             "expected more than " + std::string(shortenings == 2 ? "2·" : "") +
-                                "running.stance = " + format_number(shortenings * r.stance) + " s, since " + path +
+                                "running.stance = " + format_number(shortenings * r.stance) + " s, since " + path() +
                                 (shortenings == 2 ? " (one footstep between two runs) shortens its single support by "
                                                     "T_s twice (8.1)/(8.2)"
                                                   : " shortens a single support by T_s at its gait change (8.1)/(8.2)"),

@@ -3,6 +3,7 @@
 #include <klu.h>
 #include <umfpack.h>
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,24 @@ SparseFactorization::SparseFactorization(const Eigen::SparseMatrix<double>& a, S
 SparseFactorization::~SparseFactorization() = default;
 SparseFactorization::SparseFactorization(SparseFactorization&&) noexcept = default;
 SparseFactorization& SparseFactorization::operator=(SparseFactorization&&) noexcept = default;
+
+bool SparseFactorization::same_pattern(const Eigen::SparseMatrix<double>& a) const {
+  const Csc& m = impl_->a;
+  if (a.rows() != m.rows() || a.cols() != m.cols() || !a.isCompressed() || a.nonZeros() != m.nonZeros()) return false;
+  return std::equal(m.outerIndexPtr(), m.outerIndexPtr() + m.cols() + 1, a.outerIndexPtr()) &&
+         std::equal(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros(), a.innerIndexPtr());
+}
+
+void SparseFactorization::set_values(const Eigen::SparseMatrix<double>& a) {
+  if (!same_pattern(a))
+    throw std::invalid_argument("SparseFactorization::set_values: expected a compressed matrix with the pattern of the "
+                                "factored one (" + std::to_string(impl_->a.rows()) + "², " +
+                                std::to_string(impl_->a.nonZeros()) + " non-zeros)");
+  Impl& m = *impl_;
+  m.free_numeric();
+  std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), m.a.valuePtr());
+  if (m.umf_symbolic != nullptr) umfpack_di_free_symbolic(&m.umf_symbolic);
+}
 
 void SparseFactorization::analyze() {
   Impl& m = *impl_;

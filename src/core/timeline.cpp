@@ -164,6 +164,9 @@ Timeline build_timeline(const Scenario& s) {
   tl.start_left = s.start_left;
   tl.start_right = s.start_right;
   tl.swing_height = s.swing.height;
+  std::size_t steps = 0;
+  for (const Sequence& q : s.sequences) steps += q.footsteps.size();
+  tl.phases.reserve(2 * steps + 2 * s.sequences.size() + 4);  // ≥ the count: two phases per step plus the transfers
   Builder b(s, tl);
   for (std::size_t j = 0; j < s.sequences.size(); ++j) {
     if (s.sequences[j].gait == Gait::walk) b.walk(j);

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "walkrun/core/running.h"
@@ -85,7 +86,7 @@ struct GlobalSolution {
   Eigen::Index nonzeros = 0;         ///< non-zeros of the factored matrix
   Eigen::Index factor_nonzeros = 0;  ///< non-zeros of its L + U
   double rcond = 0.0;                ///< pivot ratio min|u_ii|/max|u_ii| of the factorisation
-  double condest = -1.0;             ///< 1-norm condition estimate (KLU)
+  double condest = -1.0;             ///< 1-norm condition estimate (KLU; −1 for UMFPACK or when not asked for)
 };
 
 /// The bordered matrix [I − G, −T_F; R, 0] and right-hand side [T_K X_K; X_rest] of the system solved:
@@ -97,9 +98,27 @@ struct BorderedSystem {
 };
 [[nodiscard]] BorderedSystem bordered_system(const GlobalSystem& system);
 
-/// Solves the bordered system with SuiteSparse.
+/// The reusable workspace of the global solve (Pinocchio's Model/Data split): it keeps the factorisation of the
+/// last bordered system, so that a system with the same sparsity pattern — the same scenario structure planned
+/// again, or replanned — skips KLU's symbolic analysis (BTF + AMD, a third of a thesis-sized plan) and only
+/// refactors. Results are bit-identical to a fresh solve (KLU's ordering depends on the pattern alone; the numeric
+/// factorisation is redone with pivoting). One per thread: solve() modifies the workspace.
+class GlobalSolver {
+ public:
+  /// Solves the bordered system with SuiteSparse.
+  /// @param condition_estimate compute GlobalSolution::condest (KLU; a few extra solves), else it is −1
+  /// @throws PlanningError if the system is singular or its solution not finite
+  [[nodiscard]] GlobalSolution solve(const GlobalSystem& system, SparseSolver solver = SparseSolver::klu,
+                                     bool condition_estimate = true);
+
+ private:
+  std::optional<SparseFactorization> factorization_;
+};
+
+/// Solves the bordered system with SuiteSparse, reusing a per-thread GlobalSolver.
 /// @throws PlanningError if the system is singular or its solution not finite
-[[nodiscard]] GlobalSolution solve_global_system(const GlobalSystem& system, SparseSolver solver = SparseSolver::klu);
+[[nodiscard]] GlobalSolution solve_global_system(const GlobalSystem& system, SparseSolver solver = SparseSolver::klu,
+                                                 bool condition_estimate = true);
 
 /// P_χ,i (6×2) of stance i of run r from the solution, (5.56).
 [[nodiscard]] Eigen::Matrix<double, 6, 2> stance_coefficients(const GlobalSystem& system,

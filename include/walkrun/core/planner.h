@@ -20,6 +20,9 @@ namespace walkrun {
 /// Options of the planner.
 struct PlannerOptions {
   SparseSolver solver = SparseSolver::klu;  ///< solver of the global system (docs/performance.md: why KLU)
+  /// Compute KLU's 1-norm condition estimate of the global system (GlobalSolution::condest, plan.json) — a few
+  /// extra solves. make_plan() returns only the Plan, which does not carry it, and skips it.
+  bool condition_estimate = true;
 };
 
 /// Every intermediate value of one planning run, in the order they are built.
@@ -55,6 +58,8 @@ struct PlanStages {
 
 /// Post-processing (5.54)–(5.56): the evaluable Plan of solved stages.
 [[nodiscard]] Plan build_plan(const PlanStages& stages);
+/// As build_plan(const PlanStages&), moving the timed phases into the Plan instead of copying them.
+[[nodiscard]] Plan build_plan(PlanStages&& stages);
 
 /// Plans a scenario: build_plan(plan_stages(scenario, options)).
 /// @throws ScenarioError, PlanningError as plan_stages()

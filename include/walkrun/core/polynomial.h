@@ -4,23 +4,30 @@
 /// spline in walkrun (VRP interpolation (3.9), foot trajectories (Table 6.1)).
 
 #include <Eigen/Core>
+#include <array>
+#include <initializer_list>
 #include <span>
-#include <vector>
 
 namespace walkrun {
 
-/// A polynomial p(t) = Σ_k c_k t^k with real coefficients, lowest order first.
+/// A polynomial p(t) = Σ_k c_k t^k with real coefficients, lowest order first, of degree ≤ kMaxDegree. The
+/// coefficients live inline (no allocation): every walking phase holds three of them (f, σ, ρ, (3.14)/(3.20)).
 class Polynomial {
  public:
+  static constexpr int kMaxDegree = 7;  ///< ample for the interpolations of ch. 3 (linear; at most quintic)
   /// The zero polynomial.
   Polynomial() = default;
   /// @param coefficients c_0, c_1, …, c_n (lowest order first); may be empty (zero).
-  explicit Polynomial(std::vector<double> coefficients);
+  /// @throws std::invalid_argument for more than kMaxDegree + 1 coefficients
+  explicit Polynomial(std::span<const double> coefficients);
+  /// @copydoc Polynomial(std::span<const double>)
+  Polynomial(std::initializer_list<double> coefficients)
+      : Polynomial(std::span<const double>(coefficients.begin(), coefficients.size())) {}
 
   /// Degree bound n (number of coefficients minus one; 0 for the zero polynomial).
   [[nodiscard]] int degree() const;
   /// Coefficients c_0 … c_n.
-  [[nodiscard]] std::span<const double> coefficients() const { return coefficients_; }
+  [[nodiscard]] std::span<const double> coefficients() const { return {coefficients_.data(), size_}; }
   /// p(t) by Horner's rule.
   [[nodiscard]] double operator()(double t) const;
   /// The k-th derivative p^{(k)}(t) (k ≥ 0).
@@ -33,7 +40,8 @@ class Polynomial {
   Polynomial& operator*=(double s);
 
  private:
-  std::vector<double> coefficients_;
+  std::array<double, kMaxDegree + 1> coefficients_{};
+  std::size_t size_ = 0;
 };
 
 /// Value, first and second derivative of Σ_k c_k t^k for fixed-size coefficients (lowest order

@@ -141,7 +141,7 @@ struct StanceMapOptions {
 ///        stance, where the fifth row becomes χ_TO,N = l_N P (5.16)
 /// @param focus_z height of the focus plane z_f (m)
 /// @param gravity g (m/s²)
-/// @throws std::invalid_argument for non-finite inputs, T_s ≤ 0, T_f < 0, g ≤ 0 or fewer than 6 nodes
+/// @throws std::invalid_argument for non-finite inputs, T_s ≤ 0, T_f < 0, g ≤ 0 or a node count outside [6, 200]
 /// @throws PlanningError for a degenerate stance whose force line never turns
 [[nodiscard]] HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double stance_duration,
                                                         double flight_duration, double focus_z, double gravity,

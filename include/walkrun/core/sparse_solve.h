@@ -43,6 +43,14 @@ class SparseFactorization {
   SparseFactorization(const SparseFactorization&) = delete;
   SparseFactorization& operator=(const SparseFactorization&) = delete;
 
+  /// True if `a` has the sparsity pattern (size, column pointers, row indices) of the factored matrix.
+  [[nodiscard]] bool same_pattern(const Eigen::SparseMatrix<double>& a) const;
+  /// Replaces the matrix by one with the same pattern and frees the numeric factors; the symbolic analysis is kept
+  /// for KLU (its ordering depends on the pattern only, so the next factor() gives the factors a fresh analysis
+  /// would, bit for bit) and redone for UMFPACK (whose analysis may look at the values).
+  /// @throws std::invalid_argument if the pattern differs
+  void set_values(const Eigen::SparseMatrix<double>& a);
+
   /// Symbolic analysis: KLU klu_analyze (BTF + AMD), UMFPACK umfpack_di_symbolic (COLAMD/AMD, frontal tree).
   /// @throws std::runtime_error if it fails (e.g. A structurally singular for KLU)
   void analyze();
