@@ -62,10 +62,10 @@ template <int N>
 template <int N>
 [[nodiscard]] Eigen::Matrix<double, 1, N> time_row(double t, int k) {
   Eigen::Matrix<double, 1, N> r = Eigen::Matrix<double, 1, N>::Zero();
-  for (int j = k; j < N; ++j) {
-    double falling = 1.0, power = 1.0;
+  double power = 1.0;  // t^{j−k} as ((1·t)·t)…·t, one multiplication per column
+  for (int j = k; j < N; ++j, power *= t) {
+    double falling = 1.0;
     for (int i = 0; i < k; ++i) falling *= j - i;
-    for (int i = 0; i < j - k; ++i) power *= t;
     r(j) = falling * power;
   }
   return r;
