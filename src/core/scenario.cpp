@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "walkrun/core/format.h"
+
 namespace walkrun {
 
 const char* to_string(Foot f) { return f == Foot::left ? "left" : "right"; }
@@ -32,10 +34,11 @@ std::string vec_str(const Eigen::Vector3d& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
 }
 
-void require_positive(const std::string& field, double v) {
+// Field names are literals, turned into a std::string only for an error (validate() runs on every plan).
+void require_positive(const char* field, double v) {
   if (!(std::isfinite(v) && v > 0.0)) throw ScenarioError(field, "expected a positive finite number", format_number(v));
 }
-void require_nonnegative(const std::string& field, double v) {
+void require_nonnegative(const char* field, double v) {
   if (!(std::isfinite(v) && v >= 0.0))
     throw ScenarioError(field, "expected a non-negative finite number", format_number(v));
 }
