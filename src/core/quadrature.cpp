@@ -6,13 +6,14 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "quadrature_rule.h"
 
 namespace walkrun {
 
 namespace {
 
 /// The n-point rule on [−1, 1]: nodes x_i (descending) and weights w_i.
-GaussLegendre reference_rule(int n) {
+GaussLegendre compute_rule(int n) {
   GaussLegendre q;
   q.nodes.resize(static_cast<std::size_t>(n));
   q.weights.resize(static_cast<std::size_t>(n));
@@ -41,11 +42,11 @@ GaussLegendre reference_rule(int n) {
 
 constexpr int kCached = 32;
 
-/// Rules 1 … 32 computed once (thread-safe static initialisation): the planner asks for 8 and 16 per stance.
+/// Rules 1 … 32 computed once (thread-safe static initialisation): the planner asks for 8 and 32 per stance.
 const GaussLegendre& cached_rule(int n) {
   static const std::vector<GaussLegendre> table = [] {
     std::vector<GaussLegendre> t;
-    for (int k = 1; k <= kCached; ++k) t.push_back(reference_rule(k));
+    for (int k = 1; k <= kCached; ++k) t.push_back(compute_rule(k));
     return t;
   }();
   return table[static_cast<std::size_t>(n - 1)];
@@ -53,14 +54,23 @@ const GaussLegendre& cached_rule(int n) {
 
 }  // namespace
 
+const GaussLegendre& quadrature::reference_rule(int n, GaussLegendre& scratch) {
+  if (n <= kCached) return cached_rule(n);
+  scratch = compute_rule(n);
+  return scratch;
+}
+
 GaussLegendre gauss_legendre(int n, double a, double b) {
   if (n < 1 || n > 200) throw std::invalid_argument("gauss_legendre: expected 1 <= n <= 200, got " + std::to_string(n));
   if (!(a < b)) throw std::invalid_argument("gauss_legendre: expected a < b");
-  GaussLegendre q = n <= kCached ? cached_rule(n) : reference_rule(n);
-  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  for (std::size_t i = 0; i < q.nodes.size(); ++i) {
-    q.nodes[i] = mid - half * q.nodes[i];
-    q.weights[i] *= half;
+  GaussLegendre scratch;
+  const quadrature::MappedRule rule(quadrature::reference_rule(n, scratch), a, b);
+  GaussLegendre q;
+  q.nodes.resize(static_cast<std::size_t>(n));
+  q.weights.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    q.nodes[static_cast<std::size_t>(i)] = rule.node(i);
+    q.weights[static_cast<std::size_t>(i)] = rule.weight(i);
   }
   return q;
 }

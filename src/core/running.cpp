@@ -8,6 +8,8 @@
 #include "walkrun/core/errors.h"
 #include "walkrun/core/polynomial.h"
 #include "walkrun/core/quadrature.h"
+#include "quadrature_rule.h"
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 
@@ -28,8 +30,10 @@ Eigen::Matrix<double, 1, 6> next_touchdown_row(double stance_duration, double fl
   return time_row<6>(stance_duration, 0) + flight_duration * time_row<6>(stance_duration, 1);
 }
 
-void require_finite(const std::string& what, double v) {
-  if (!std::isfinite(v)) throw std::invalid_argument(what + ": expected a finite number, got " + num(v));
+/// Rejects a non-finite input of stance `stance`; the message ("stance 2 touchdown height: …") is built only then.
+void require_finite(int stance, const char* what, double v) {
+  if (!std::isfinite(v))
+    throw std::invalid_argument(stance_name(stance) + " " + what + ": expected a finite number, got " + num(v));
 }
 
 }  // namespace
@@ -86,10 +90,10 @@ namespace {
 
 /// Rejects a stance whose vertical leg force m(z̈ + g) would pull (the foot cannot pull on the floor).
 /// The tolerance 1e-9 m/s² absorbs the rounding of z̈ + g at an end where it vanishes by construction.
-void require_pushing(const Vector5d& p, double T, double g, const std::string& who) {
+void require_pushing(const Vector5d& p, double T, double g, int stance) {
   const double lowest = min_vertical_force_per_mass(p, T, g);
   if (lowest < -1e-9)
-    throw PlanningError(std::nullopt, who,
+    throw PlanningError(std::nullopt, stance_name(stance),
                         "expected a pushing vertical leg force (z̈ + g ≥ 0) throughout the stance, got " + num(lowest) +
                             " m/s² at its minimum",
                         "z̈ + g ≥ 0 (the foot cannot pull on the floor)");
@@ -98,13 +102,12 @@ void require_pushing(const Vector5d& p, double T, double g, const std::string& w
 }  // namespace
 
 VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T, double z_apex, double g, int stance) {
-  const std::string who = stance_name(stance);
   if (!(std::isfinite(T) && T > 0.0))
-    throw std::invalid_argument(who + ": expected a positive finite stance duration T_s, got " + num(T));
-  require_finite(who + " touchdown height", z_td);
-  require_finite(who + " touchdown vertical velocity", vz_td);
-  require_finite(who + " touchdown vertical acceleration", az_td);
-  require_finite(who + " apex target", z_apex);
+    throw std::invalid_argument(stance_name(stance) + ": expected a positive finite stance duration T_s, got " + num(T));
+  require_finite(stance, "touchdown height", z_td);
+  require_finite(stance, "touchdown vertical velocity", vz_td);
+  require_finite(stance, "touchdown vertical acceleration", az_td);
+  require_finite(stance, "apex target", z_apex);
   // (4.9)/Table 5.2: b_z = [z_TD ż_TD z̈_TD −g]ᵀ = B_z p_z with rows t_zᵀ(0), t_żᵀ(0), t_z̈ᵀ(0), t_z̈ᵀ(T).
   Eigen::Matrix<double, 4, 5> B;
   B << time_row<5>(0.0, 0), time_row<5>(0.0, 1), time_row<5>(0.0, 2), time_row<5>(T, 2);
@@ -126,7 +129,7 @@ VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T
   const double radicand = (24.0 * z_apex - 24.0 * z_td - 12.0 * T * vz_td - 2.0 * T * T * az_td + T * T * g) / (3.0 * g);
   if (!(radicand >= 0.0)) {
     const double lowest = z_td + (12.0 * T * vz_td + 2.0 * T * T * az_td - T * T * g) / 24.0;  // radicand = 0
-    throw PlanningError(std::nullopt, who,
+    throw PlanningError(std::nullopt, stance_name(stance),
                         "expected an apex target of at least " + num(lowest) + " m, got " + num(z_apex) + " m",
                         "the lowest apex reachable from touchdown at " + num(z_td) + " m with " + num(vz_td) +
                             " m/s in " + num(T) + " s, " + num(lowest) + " m");
@@ -136,7 +139,7 @@ VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T
   out.multiplier = (6.0 * c * vz_td + (3.0 * T + 16.0 * T3) * az_td + 4.0 * T3 * g - 3.0 * g * c * gamma) /
                    (12.0 * (4.0 * T3 * T * T + T3));
   out.coefficients = out.particular + out.nullspace * out.multiplier;  // (4.12)
-  require_pushing(out.coefficients, T, g, who);
+  require_pushing(out.coefficients, T, g, stance);
   return out;
 }
 
@@ -150,11 +153,10 @@ Eigen::Matrix<double, 5, 5> run_to_walk_rows(double T, double b) {
 
 VerticalStance vertical_stance_to_walk(double z_td, double vz_td, double T, double vrp_z, double dcm_z, double b,
                                        double g, int stance) {
-  const std::string who = stance_name(stance);
   if (!(std::isfinite(T) && T > 0.0))
-    throw std::invalid_argument(who + ": expected a positive finite stance duration T_s, got " + num(T));
-  require_finite(who + " touchdown height", z_td);
-  require_finite(who + " touchdown vertical velocity", vz_td);
+    throw std::invalid_argument(stance_name(stance) + ": expected a positive finite stance duration T_s, got " + num(T));
+  require_finite(stance, "touchdown height", z_td);
+  require_finite(stance, "touchdown vertical velocity", vz_td);
   Vector5d rhs;
   rhs << z_td, vz_td, -g, vrp_z, dcm_z;  // b_z,N of Table 5.2
   VerticalStance out;
@@ -162,7 +164,7 @@ VerticalStance vertical_stance_to_walk(double z_td, double vz_td, double T, doub
   out.particular = out.coefficients;
   out.nullspace.setZero();
   out.multiplier = 0.0;
-  require_pushing(out.coefficients, T, g, who);
+  require_pushing(out.coefficients, T, g, stance);
   return out;
 }
 
@@ -221,19 +223,20 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // of degree ≤ 10 (exact with ≥ 6 Gauss–Legendre nodes, which avoid the 0/0 ends); at a walking end z̈ + g ≠ 0
   // and it is a smooth rational function with a pole near the stance (32 nodes, checked against 64 in
   // tests/running_test.cpp).
-  const GaussLegendre q = gauss_legendre(order, 0.0, T);
+  GaussLegendre scratch;  // used only beyond the cached rules (more than 32 nodes)
+  const quadrature::MappedRule q(quadrature::reference_rule(order, scratch), 0.0, T);  // = gauss_legendre(order, 0, T)
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 200> L(6, order);  // on the stack: gauss_legendre allows n ≤ 200
   for (int k = 0; k < order; ++k) {
-    const double t = q.nodes[static_cast<std::size_t>(k)];
+    const double t = q.node(k);
     const double kappa = focus_ratio(vertical, focus_z, g, t);
     L.col(k) = m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose();
   }
   m.mean.setZero();
-  for (int k = 0; k < order; ++k) m.mean += q.weights[static_cast<std::size_t>(k)] / T * L.col(k);
+  for (int k = 0; k < order; ++k) m.mean += q.weight(k) / T * L.col(k);
   m.variation.setZero();
   for (int k = 0; k < order; ++k) {
     const Vector6d dl = L.col(k) - m.mean;
-    m.variation += q.weights[static_cast<std::size_t>(k)] / T * dl * dl.transpose();
+    m.variation.noalias() += q.weight(k) / T * dl * dl.transpose();  // no aliasing: the outer product has no 6×6 temporary
   }
   m.variation = 0.5 * (m.variation + m.variation.transpose()).eval();
   const double rMr = m.variation(3, 3);
