@@ -6,6 +6,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "waypoint_recursion.h"
 
 namespace walkrun {
 
@@ -75,11 +76,7 @@ WaypointMatrix dcm_waypoints(std::span<const WalkingPhase> phases, const Waypoin
   const Eigen::Index n = vrp.rows();
   WaypointMatrix dcm(n, 3);
   dcm.row(n - 1) = dcm_terminal;  // (3.25) / ξ_TC of (5.32)
-  for (Eigen::Index p = n - 2; p >= 0; --p) {
-    // (3.27): ξ_wp,φ = α_ξ,0,φ v_wp,φ + β_ξ,0,φ v_wp,φ+1 + γ_ξ,0,φ ξ_wp,φ+1  (weights (3.24) = (3.16) at t = 0)
-    const DcmWeights w = phases[static_cast<std::size_t>(p)].dcm_weights(0.0);
-    dcm.row(p) = w.alpha * vrp.row(p) + w.beta * vrp.row(p + 1) + w.gamma * dcm.row(p + 1);
-  }
+  recursion::dcm_backward(phases, vrp, dcm);  // (3.27)
   return dcm;
 }
 
@@ -90,12 +87,7 @@ WaypointMatrix com_waypoints(std::span<const WalkingPhase> phases, const Waypoin
   const Eigen::Index n = vrp.rows();
   WaypointMatrix com(n, 3);
   com.row(0) = com_initial;  // (3.30) / x_IC of (5.9)
-  for (Eigen::Index p = 0; p + 1 < n; ++p) {
-    const WalkingPhase& phase = phases[static_cast<std::size_t>(p)];
-    // (3.33): x_wp,φ+1 = α_x,T,φ v_wp,φ + β_x,T,φ v_wp,φ+1 + γ_x,T,φ ξ_wp,φ+1 + δ_x,T,φ x_wp,φ  ((3.31))
-    const ComWeights w = phase.com_weights(phase.duration());
-    com.row(p + 1) = w.alpha * vrp.row(p) + w.beta * vrp.row(p + 1) + w.gamma * dcm.row(p + 1) + w.delta * com.row(p);
-  }
+  recursion::com_forward(phases, vrp, dcm, com);  // (3.33)
   return com;
 }
 

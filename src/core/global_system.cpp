@@ -28,6 +28,8 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
                 "walks and runs alternate");
   GlobalSystem sys;
   GlobalLayout& L = sys.layout;
+  L.walks.reserve(tl.walks.size());
+  L.runs.reserve(tl.runs.size());
   // Layout: sequences in order, waypoints and targets alike (Fig. 5.3).
   Eigen::Index wp = 0, tg = 0;
   for (std::size_t j = 0; j < tl.walks.size(); ++j) {
@@ -112,6 +114,8 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
     auto Ts = [&rs](Eigen::Index i) { return rs.params[static_cast<std::size_t>(i)].stance; };  // T_s,i
     std::vector<HorizontalStanceMap>& maps = sys.stance_maps[r];
     std::vector<Eigen::Index>& focus = sys.focus_targets[r];
+    maps.reserve(static_cast<std::size_t>(n));
+    focus.reserve(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i) {
       StanceMapOptions o;
       o.free_touchdown_acceleration = i == 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -50,6 +51,10 @@ class Builder {
   Builder(const Scenario& s, Timeline& tl) : s_(s), tl_(tl) {
     stream_.start_left = s.start_left;
     stream_.start_right = s.start_right;
+    std::size_t steps = 0;
+    for (const Sequence& q : s.sequences) steps += q.footsteps.size();
+    stream_.steps.reserve(steps);
+    first_.reserve(s.sequences.size());
     for (const Sequence& q : s.sequences) {
       first_.push_back(static_cast<long>(stream_.steps.size()));
       stream_.steps.insert(stream_.steps.end(), q.footsteps.begin(), q.footsteps.end());
@@ -66,18 +71,20 @@ class Builder {
     w.starts_standing = j == 0;
     w.ends_standing = j + 1 == s_.sequences.size();
     const double t_s = s_.running ? s_.running->stance : 0.0;
+    const long first = w.starts_standing ? a - 1 : a;
+    const long last = w.ends_standing ? a + n - 2 : a + n - 1;
+    WALKRUN_CHECK(last >= first, "a walk has at least one support foot (validate())");
     std::vector<Eigen::Vector3d> ecmp;
+    ecmp.reserve(static_cast<std::size_t>(2 * (last - first + 1) + 4));  // two per support, two per standing end
+    w.computed_rows.reserve(2);
     if (w.starts_standing) {
       const Eigen::Vector3d stand = 0.5 * (left_ + right_);
       ecmp.push_back(stand);  // standing eCMP between the feet (ch. 6)
       ecmp.push_back(stand);  // computed by 5.2.5
       w.computed_rows.push_back(1);
-      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
-      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+      add_double_support(s_.walking.transfer, j);
+      add_double_support(s_.walking.transfer, j);
     }
-    const long first = w.starts_standing ? a - 1 : a;
-    const long last = w.ends_standing ? a + n - 2 : a + n - 1;
-    WALKRUN_CHECK(last >= first, "a walk has at least one support foot (validate())");
     for (long k = first; k <= last; ++k) {
       const Eigen::Vector3d support = stream_.at(k);
       const Foot side = stream_.side(k);
@@ -90,12 +97,12 @@ class Builder {
       WALKRUN_CHECK(ss > 0.0, "shortened single support is positive (validate())");
       add(ss, Gait::walk, PhaseKind::single_support, {{side, support}}, j);
       if (k < last || w.ends_standing) land(k + 1);  // the swing foot lands within this walk
-      if (k < last) add(s_.walking.double_support, Gait::walk, PhaseKind::double_support, both(), j);
+      if (k < last) add_double_support(s_.walking.double_support, j);
     }
     if (w.ends_standing) {
       const Eigen::Vector3d stand = 0.5 * (left_ + right_);
-      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
-      add(s_.walking.transfer, Gait::walk, PhaseKind::double_support, both(), j);
+      add_double_support(s_.walking.transfer, j);
+      add_double_support(s_.walking.transfer, j);
       ecmp.push_back(stand);  // computed by 5.2.5
       w.computed_rows.push_back(static_cast<Eigen::Index>(ecmp.size()) - 1);
       ecmp.push_back(stand);  // standing eCMP between the final feet
@@ -111,6 +118,11 @@ class Builder {
     RunningStances rs;
     rs.sequence = j;
     rs.first_phase = tl_.phases.size();
+    const auto stances = static_cast<std::size_t>(m + 2);
+    rs.feet.reserve(stances);
+    rs.sides.reserve(stances);
+    rs.focus.reserve(stances);
+    rs.params.reserve(stances);
     for (long k = a - 1; k <= a + m; ++k) {
       const Eigen::Vector3d foot = stream_.at(k);
       rs.feet.push_back(foot);
@@ -129,24 +141,29 @@ class Builder {
   }
 
  private:
-  std::vector<std::pair<Foot, Eigen::Vector3d>> both() const { return {{Foot::left, left_}, {Foot::right, right_}}; }
   void land(long k) { (stream_.side(k) == Foot::left ? left_ : right_) = stream_.at(k); }
   /// The two eCMP waypoints on the support of stream index k (the swing foot steps from origin(k + 1) to k + 1).
   std::pair<Eigen::Vector3d, Eigen::Vector3d> waypoints_on(long k) const {
     return support_waypoints(s_, stream_.at(k), stream_.at(k + 1) - stream_.origin(k + 1));
   }
   void add(std::optional<double> duration, Gait gait, PhaseKind kind,
-           const std::vector<std::pair<Foot, Eigen::Vector3d>>& contacts, std::size_t sequence) {
+           std::initializer_list<std::pair<Foot, Eigen::Vector3d>> contacts, std::size_t sequence) {
     TimelinePhase p;
     p.duration = duration;
     p.gait = gait;
     p.kind = kind;
     p.sequence = sequence;
+    p.support_feet.reserve(contacts.size());
+    p.support.reserve(contacts.size());
     for (const auto& [foot, at] : contacts) {
       p.support_feet.push_back(foot);
       p.support.push_back(at);
     }
     tl_.phases.push_back(std::move(p));
+  }
+  /// A walking double support on both feet where they stand now.
+  void add_double_support(double duration, std::size_t sequence) {
+    add(duration, Gait::walk, PhaseKind::double_support, {{Foot::left, left_}, {Foot::right, right_}}, sequence);
   }
 
   const Scenario& s_;
@@ -167,6 +184,10 @@ Timeline build_timeline(const Scenario& s) {
   std::size_t steps = 0;
   for (const Sequence& q : s.sequences) steps += q.footsteps.size();
   tl.phases.reserve(2 * steps + 2 * s.sequences.size() + 4);  // ≥ the count: two phases per step plus the transfers
+  const auto runs = static_cast<std::size_t>(
+      std::count_if(s.sequences.begin(), s.sequences.end(), [](const Sequence& q) { return q.gait == Gait::run; }));
+  tl.walks.reserve(s.sequences.size() - runs);
+  tl.runs.reserve(runs);
   Builder b(s, tl);
   for (std::size_t j = 0; j < s.sequences.size(); ++j) {
     if (s.sequences[j].gait == Gait::walk) b.walk(j);

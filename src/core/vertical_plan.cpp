@@ -5,9 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "walkrun/core/check.h"
 #include "walkrun/core/errors.h"
 #include "walkrun/core/format.h"
 #include "walkrun/core/polynomial.h"
+#include "waypoint_recursion.h"
 
 namespace walkrun {
 
@@ -21,18 +23,29 @@ std::vector<WalkingPhase> walking_phases(const Timeline& tl, const WalkingWaypoi
 
 namespace {
 
-/// The recursions (3.27)/(3.33) act on N×3 matrices; the vertical plan uses their z column.
+/// An N×3 waypoint matrix with z in its last column (solve_rest_waypoints() acts on all three axes).
 WaypointMatrix z_only(const Eigen::VectorXd& z) {
   WaypointMatrix m = WaypointMatrix::Zero(z.size(), 3);
   m.col(2) = z;
   return m;
 }
+/// The recursions (3.27)/(3.33) of dcm_waypoints()/com_waypoints() on the z axis alone (the same arithmetic per
+/// coordinate, without N×3 temporaries).
 Eigen::VectorXd dcm_z(std::span<const WalkingPhase> ph, const Eigen::VectorXd& vrp, double terminal) {
-  return dcm_waypoints(ph, z_only(vrp), Eigen::RowVector3d(0, 0, terminal)).col(2);
+  WALKRUN_CHECK(static_cast<std::size_t>(vrp.size()) == ph.size() + 1, "one VRP waypoint more than phases");
+  Eigen::VectorXd dcm(vrp.size());
+  dcm(vrp.size() - 1) = terminal;  // (3.25)/(5.7)
+  recursion::dcm_backward(ph, vrp, dcm);
+  return dcm;
 }
 Eigen::VectorXd com_z(std::span<const WalkingPhase> ph, const Eigen::VectorXd& vrp, const Eigen::VectorXd& dcm,
                       double initial) {
-  return com_waypoints(ph, z_only(vrp), z_only(dcm), Eigen::RowVector3d(0, 0, initial)).col(2);
+  WALKRUN_CHECK(static_cast<std::size_t>(vrp.size()) == ph.size() + 1 && dcm.size() == vrp.size(),
+                "one VRP and DCM waypoint more than phases");
+  Eigen::VectorXd com(vrp.size());
+  com(0) = initial;  // (3.30)/(5.9)
+  recursion::com_forward(ph, vrp, dcm, com);
+  return com;
 }
 
 }  // namespace
@@ -84,6 +97,9 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c) {
     const WalkingWaypoints& next_w = tl.walks[r + 1];
     RunVertical& rv = vp.runs[r];
     const std::size_t n = rs.size();
+    rv.stances.reserve(n);
+    rv.apex_targets.reserve(n - 1);
+    rv.flights.reserve(n - 1);
     try {
       // Stance 1 (walk-to-run): (5.1) z_TD = z_N, (5.4) ż_TD = (ξ_z,N − z_N)/b, (5.5) z̈_TD = (z_N − v_z,N)/b².
       const Eigen::Index m = prev.com.size();
