@@ -11,5 +11,3 @@ walkrun_add_library(reports
           ${CMAKE_CURRENT_SOURCE_DIR}/snapshots.cpp
   PUBLIC_DEPS walkrun::core walkrun::verify walkrun::io
   PRIVATE_DEPS PkgConfig::PLPLOT_CXX fmt::fmt PNG::PNG)
-target_compile_definitions(walkrun_reports PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
-                                                   WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")

@@ -1,4 +1,5 @@
 // walkrun report DIR: DIR/report.html and DIR/report.pdf from what plan, verify and scale wrote (report.h).
+#include "walkrun/core/provenance.h"
 #include "walkrun/reports/report.h"
 
 #include <plstream.h>
@@ -16,12 +17,6 @@
 #include "report_data.h"
 #include "walkrun/io/plan_writer.h"
 
-#ifndef WALKRUN_VERSION
-#define WALKRUN_VERSION "unknown"
-#endif
-#ifndef WALKRUN_GIT_REVISION
-#define WALKRUN_GIT_REVISION "unknown"
-#endif
 
 namespace walkrun {
 
@@ -432,7 +427,7 @@ class PdfWriter {
 
 }  // namespace
 
-std::string report_version() { return std::string(WALKRUN_VERSION) + " (" + WALKRUN_GIT_REVISION + ")"; }
+std::string report_version() { return std::string(walkrun::version()) + " (" + walkrun::git_revision() + ")"; }
 
 ReportResult write_report(const fs::path& dir, const ReportOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -1,6 +1,8 @@
 // Loading a report's inputs: plan.json, trajectory.csv, verify.json, scaling.csv/.json and the scenario.
 #include "report_data.h"
 
+#include "walkrun/io/provenance_json.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -84,7 +86,7 @@ class CsvFile {
   /// The next non-empty row, false at the end; `fields` view it until the next call.
   bool next(std::vector<std::string_view>& fields) {
     while (read_line(line_))
-      if (!line_.empty()) {
+      if (!line_.empty() && line_.front() != '#') {  // '#': the provenance line (walkrun/core/provenance.h)
         split(line_, fields);
         return true;
       }
@@ -393,6 +395,49 @@ Series Series::decimated(std::size_t n) const {
   return d;
 }
 
+namespace {
+
+/// The provenance line of a CSV output: its last non-empty line.
+std::optional<Provenance> csv_provenance(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return parse_provenance_comment(last);
+}
+
+std::string describe(const Provenance& p) {
+  return "scenario " + format_scenario_hash(p.scenario_hash) + ", walkrun " + p.version + " (" + p.revision + ")";
+}
+
+/// Every file must record its provenance, all of them the same walkrun version and revision, and those made from a
+/// scenario the same scenario. Returns the scenario hash they share (0 if none was made from one).
+std::uint64_t check_provenance(const fs::path& dir, const std::vector<std::pair<std::string, Provenance>>& files,
+                               const std::vector<std::string>& without) {
+  if (!without.empty()) {
+    std::string names;
+    for (const std::string& f : without) names += (names.empty() ? "" : ", ") + (dir / f).string();
+    throw ReportInputError(names + ": expected a provenance record (scenario hash, walkrun version and revision), got "
+                                   "none — written by an older walkrun? Run walkrun plan/verify/simulate again");
+  }
+  std::uint64_t scenario = 0;
+  bool mismatch = false;
+  for (const auto& [name, p] : files) {
+    mismatch = mismatch || p.version != files.front().second.version || p.revision != files.front().second.revision;
+    if (p.scenario_hash == 0) continue;
+    if (scenario != 0 && p.scenario_hash != scenario) mismatch = true;
+    scenario = p.scenario_hash;
+  }
+  if (mismatch) {
+    std::string list;
+    for (const auto& [name, p] : files) list += "\n  " + (dir / name).string() + ": " + describe(p);
+    throw ReportInputError(dir.string() + ": expected files of one scenario and one walkrun build, got:" + list);
+  }
+  return scenario;
+}
+
+}  // namespace
+
 ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& scenario) {
   if (!fs::is_directory(dir)) throw ReportInputError(dir.string() + ": not a directory");
   ReportData d;
@@ -415,6 +460,23 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     d.sources.push_back("sim.csv");
     d.sources.push_back("sim.json");
   }
+  // Provenance: the files must come from one scenario and one walkrun build (walkrun/core/provenance.h).
+  std::vector<std::pair<std::string, Provenance>> recorded;
+  std::vector<std::string> without;
+  auto note = [&](const std::string& name, const std::optional<Provenance>& p) {
+    if (p) recorded.emplace_back(name, *p);
+    else without.push_back(name);
+  };
+  if (d.plan_json) note("plan.json", provenance_from_json(*d.plan_json));
+  if (d.verify_json) note("verify.json", provenance_from_json(*d.verify_json));
+  if (d.scaling_json) note("scaling.json", provenance_from_json(*d.scaling_json));
+  if (fs::exists(scaling_csv)) note("scaling.csv", csv_provenance(scaling_csv));
+  if (have_traj) note("trajectory.csv", csv_provenance(traj_file));
+  if (d.sim) {
+    note("sim.json", provenance_from_json(read_json(sim_json)));
+    note("sim.csv", csv_provenance(sim_csv));
+  }
+  const std::uint64_t recorded_scenario = check_provenance(dir, recorded, without);
 
   // The scenario: given, or recorded by plan/verify.
   std::optional<fs::path> sp = scenario;
@@ -433,9 +495,18 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     }
     d.scenario_path = *sp;
     d.name = sp->filename().string();
+    // Re-planned only when it is the scenario the files were made from (the global-system figures need the
+    // stages, and a directory without trajectory.csv needs the plan); the header says so.
+    const std::uint64_t now = scenario_content_hash(*d.scenario);
+    if (recorded_scenario != 0 && now != recorded_scenario)
+      throw ReportInputError(sp->string() + ": expected the scenario " + dir.string() + "'s files were made from (" +
+                             format_scenario_hash(recorded_scenario) + "), got a scenario whose content is " +
+                             format_scenario_hash(now) + " — it changed since; run walkrun plan/verify/simulate again");
+    d.sources.push_back(sp->filename().string() + " (re-planned: its content " + format_scenario_hash(now) +
+                        (recorded_scenario != 0 ? " matches the files'" : "; the files name no scenario") + ")");
     try {
       d.stages = plan_stages(*d.scenario);
-    } catch (const std::invalid_argument& e) {
+    } catch (const PlanningError& e) {
       throw ReportInputError(sp->string() + ": " + e.what());
     }
     d.plan = build_plan(*d.stages);

@@ -50,6 +50,7 @@
 #include "walkrun/sim/qp_solver.h"
 
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/format.h"
 
 #include <algorithm>
 #include <cmath>

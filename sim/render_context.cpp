@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "render_internal.h"
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 

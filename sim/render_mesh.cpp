@@ -8,6 +8,7 @@
 #include <string>
 
 #include "walkrun/core/scenario.h"  // format_number
+#include "walkrun/core/format.h"
 
 namespace walkrun::render_internal {
 

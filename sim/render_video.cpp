@@ -19,6 +19,7 @@
 #include <system_error>
 
 #include "render_internal.h"
+#include "walkrun/core/format.h"
 
 extern char** environ;  // POSIX: the process environment, passed on to ffmpeg
 

@@ -1,6 +1,7 @@
 #include "walkrun/sim/robot_model.h"
 
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/format.h"
 
 #include <urdf_parser/urdf_parser.h>
 

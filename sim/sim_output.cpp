@@ -1,12 +1,15 @@
 // Simulation statistics and writers (sim_output.h).
 #include "walkrun/sim/sim_output.h"
 
+#include "walkrun/io/provenance_json.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "walkrun/core/scenario.h"
 #include "walkrun/sim/sim_csv.h"
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 
@@ -76,6 +79,7 @@ void write_simulation_csv(std::ostream& out, const SimulationResult& r) {
     for (Eigen::Index j = 0; j < t.torques.size(); ++j) (line += ',') += format_number(t.torques(j));
     out << line << '\n';
   }
+  out << provenance_comment(current_provenance(r.scenario_hash)) << '\n';
 }
 
 nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummary& s, const std::string& scenario,
@@ -107,6 +111,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["tick_us"] = {{"median", s.tick_median_us}, {"p99", s.tick_p99_us}};
   j["snapshots"] = snapshots;
   j["animation"] = animation.empty() ? nlohmann::json(nullptr) : nlohmann::json(animation);
+  j["provenance"] = provenance_json(current_provenance(r.scenario_hash));
   return j;
 }
 

@@ -144,6 +144,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   if (!(o.control_period > 0.0) || !(o.settle >= 0.0) || !(o.hold >= 0.0) || !(o.contact_fade > 0.0))
     throw std::invalid_argument("simulate: expected a positive control period and fade, non-negative settle/hold");
   SimulationResult result;
+  result.scenario_hash = plan.constants().scenario_hash;
   for (const RobotJoint* j : model.actuated()) {
     result.joint_names.push_back(j->name);
     result.torque_limits.push_back(j->effort);

@@ -1,12 +1,17 @@
 # Planner core: Eigen and SuiteSparse (the global solve of ch. 5.2); no I/O, simulator or reporting code.
 walkrun_add_library(core
   SOURCES core/polynomial.cpp core/dcm_walking.cpp core/scenario.cpp core/foot_trajectory.cpp
-          core/timeline.cpp core/segment.cpp core/plan.cpp core/planner.cpp core/errors.cpp core/format.cpp
+          core/timeline.cpp core/segment.cpp core/plan.cpp core/planner.cpp core/errors.cpp core/format.cpp core/provenance.cpp
           core/quadrature.cpp core/running.cpp core/dcm_tracking.cpp core/sparse_solve.cpp
           core/vertical_plan.cpp core/global_system.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS SuiteSparse::klu SuiteSparse::umfpack SuiteSparse::amd SuiteSparse::colamd SuiteSparse::btf
                SuiteSparse::cholmod SuiteSparse::suitesparseconfig)
+
+# The version and revision every output file records (walkrun/core/provenance.h); only this file recompiles when
+# the revision changes.
+set_source_files_properties(core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "WALKRUN_VERSION=\"${PROJECT_VERSION}\";WALKRUN_GIT_REVISION=\"${WALKRUN_GIT_REVISION}\"")
 
 # Input and output formats: scenario YAML, trajectory CSV, plan JSON.
 walkrun_add_library(io
@@ -19,8 +24,6 @@ add_executable(walkrun cli/main.cpp cli/plan_command.cpp cli/verify_command.cpp 
                        cli/report_command.cpp cli/simulate_command.cpp)
 target_include_directories(walkrun PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
-target_compile_definitions(walkrun PRIVATE WALKRUN_VERSION="${PROJECT_VERSION}"
-                                           WALKRUN_GIT_REVISION="${WALKRUN_GIT_REVISION}")
 target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify walkrun::sim walkrun::reports
                                       CLI11::CLI11 fmt::fmt)
 walkrun_sundials_before_simbody(walkrun)

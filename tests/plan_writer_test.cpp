@@ -1,10 +1,12 @@
 #include <boost/test/unit_test.hpp>
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "walkrun/core/planner.h"
+#include "walkrun/core/provenance.h"
 #include "walkrun/io/plan_writer.h"
 #include "walkrun/io/scenario_yaml.h"
 
@@ -44,11 +46,22 @@ BOOST_AUTO_TEST_CASE(csv_has_the_exact_header_and_round_trip_values) {
   BOOST_TEST(split(header).size() == 30u);
   int rows = 0;
   std::vector<std::string> last;
+  std::optional<Provenance> provenance;
   while (std::getline(in, line)) {
+    if (line.starts_with('#')) {  // the provenance, last
+      provenance = parse_provenance_comment(line);
+      BOOST_TEST(!std::getline(in, line));
+      break;
+    }
     last = split(line);
     BOOST_TEST(last.size() == 30u);
     ++rows;
   }
+  BOOST_REQUIRE(provenance.has_value());
+  BOOST_TEST(provenance->scenario_hash == plan.constants().scenario_hash);
+  BOOST_TEST(provenance->scenario_hash != 0u);
+  BOOST_TEST(provenance->version == version());
+  BOOST_TEST(provenance->revision == git_revision());
   BOOST_TEST(rows == static_cast<int>(sample_times(plan.duration(), 0.01).size()));
   BOOST_TEST(std::stod(last[0]) == plan.duration());
   // 17 significant digits round-trip exactly.

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "walkrun/io/plan_writer.h"
+#include "walkrun/io/provenance_json.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/reports/report.h"
 #include "walkrun/verify/scaling.h"
@@ -234,6 +235,7 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
       }
       o << '\n';
     }
+    o << provenance_comment(current_provenance(scenario_content_hash(load_scenario(kThesis)))) << '\n';
   }
   nlohmann::json j = {{"scenario", fs::absolute(kThesis).string()},
                       {"robot", "sim/models/toro.urdf"},
@@ -256,6 +258,7 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
     j["torque_limit"][joints[k]] = 180.0;
   }
   j["peak_torque"]["left_leg_q4"] = 191.5;  // above its limit
+  j["provenance"] = provenance_json(current_provenance(scenario_content_hash(load_scenario(kThesis))));
   std::ofstream(dir / "sim.json") << j.dump(2);
   return j;
 }
@@ -512,6 +515,58 @@ BOOST_AUTO_TEST_CASE(a_fall_fails_the_report_header) {
   BOOST_TEST(html2.find("Simulation: FAIL — the robot fell at 4.250 s") != std::string::npos);
   BOOST_TEST(html2.find("sim.csv has no rows") != std::string::npos);
   BOOST_TEST(pdf_pages(r2.pdf) == r2.pdf_pages);
+}
+
+BOOST_AUTO_TEST_CASE(files_of_different_scenarios_or_builds_are_refused) {
+  // A simulation of another scenario beside the thesis plan: refused, naming the files and their scenarios.
+  const fs::path mixed = fresh_dir("mixed");
+  write_plan_and_verify(mixed, true, true, false);
+  SimSpec spec;
+  spec.seconds = 1.0;
+  nlohmann::json sim = write_sim(mixed, spec);
+  const Provenance walk = current_provenance(
+      scenario_content_hash(load_scenario(fs::path(WALKRUN_SCENARIO_DIR) / "walk.yaml")));
+  sim["provenance"] = provenance_json(walk);
+  std::ofstream(mixed / "sim.json") << sim.dump(2);
+  expect_input_error(mixed, {"sim.json: " + std::string("scenario ") + format_scenario_hash(walk.scenario_hash),
+                             "plan.json: scenario", "trajectory.csv: scenario", "one scenario"});
+  // Another walkrun build: refused likewise.
+  const fs::path build = fresh_dir("other-build");
+  write_plan_and_verify(build, true, true, false);
+  nlohmann::json plan = nlohmann::json::parse(std::ifstream(build / "plan.json"));
+  plan["provenance"]["revision"] = "0123abc";
+  std::ofstream(build / "plan.json") << plan.dump(2);
+  expect_input_error(build, {"plan.json: scenario", "(0123abc)", "one walkrun build"});
+  // A file without a provenance record (a trajectory.csv cut before its last line): refused, naming it.
+  const fs::path cut = fresh_dir("no-provenance");
+  write_plan_and_verify(cut, true, true, false);
+  {
+    std::ifstream in(cut / "trajectory.csv");
+    std::string text, line;
+    while (std::getline(in, line))
+      if (!line.starts_with('#')) text += line + '\n';
+    in.close();
+    std::ofstream(cut / "trajectory.csv") << text;
+  }
+  expect_input_error(cut, {(cut / "trajectory.csv").string(), "expected a provenance record"});
+  // The scenario file changed after planning: the report does not re-plan it as if it were the same.
+  const fs::path changed = fresh_dir("changed-scenario");
+  const fs::path copy = changed / "thesis-copy.yaml";
+  fs::copy_file(kThesis, copy);
+  {
+    const Plan p = make_plan(load_scenario(copy));
+    nlohmann::json j = plan_json(p);
+    j["scenario"] = fs::absolute(copy).string();
+    write_files_atomically({{changed / "plan.json", [&](std::ostream& o) { o << j.dump(2); }}});
+  }
+  std::string yaml;
+  {
+    std::ifstream in(copy);
+    yaml.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  yaml.replace(yaml.find("mass: 79.2"), 10, "mass: 80.0");
+  std::ofstream(copy) << yaml;
+  expect_input_error(changed, {copy.string(), "it changed since"});
 }
 
 BOOST_AUTO_TEST_CASE(simulation_only_directory_replans_the_recorded_scenario) {

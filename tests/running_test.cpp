@@ -8,6 +8,7 @@
 #include "walkrun/core/planner.h"
 #include "walkrun/core/quadrature.h"
 #include "walkrun/core/running.h"
+#include "walkrun/core/format.h"
 
 using namespace walkrun;
 

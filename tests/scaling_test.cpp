@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 
 #include <boost/test/unit_test.hpp>
+
+#include "walkrun/core/provenance.h"
 #include <Eigen/Dense>
 #include <cstdlib>
 #include <filesystem>
@@ -200,7 +202,7 @@ BOOST_AUTO_TEST_CASE(dense_methods_are_skipped_beyond_their_limits_with_a_reason
   std::string line;
   std::getline(in, line);
   int skipped = 0;
-  while (std::getline(in, line)) {
+  while (std::getline(in, line) && !line.starts_with('#')) {  // '#': the provenance line, last
     const std::vector<std::string> f = csv_fields(line);
     if (f[17] == "skipped") {
       ++skipped;
@@ -227,7 +229,7 @@ BOOST_AUTO_TEST_CASE(csv_and_json_have_the_documented_columns) {
   BOOST_TEST(line == scaling_csv_header());
   const std::size_t columns = csv_fields(line).size();
   int rows = 0;
-  while (std::getline(in, line)) {
+  while (std::getline(in, line) && !line.starts_with('#')) {
     const std::vector<std::string> f = csv_fields(line);
     BOOST_TEST(f.size() == columns);
     BOOST_TEST(parse_scaling_method(f[16]).has_value());
@@ -236,6 +238,11 @@ BOOST_AUTO_TEST_CASE(csv_and_json_have_the_documented_columns) {
     ++rows;
   }
   BOOST_TEST(rows == 2 * static_cast<int>(all_scaling_methods().size()));
+  // The last line is the provenance: walkrun's version and revision, no one scenario.
+  const std::optional<Provenance> p = parse_provenance_comment(line);
+  BOOST_REQUIRE(p.has_value());
+  BOOST_TEST(p->scenario_hash == 0u);
+  BOOST_TEST(p->version == version());
 
   const nlohmann::json j = scaling_json(study);
   for (const char* key : {"options", "sizes", "fits", "wall_s", "peak_rss_bytes", "machine"})

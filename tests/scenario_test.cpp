@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/format.h"
 
 using namespace walkrun;
 

@@ -64,7 +64,8 @@ BOOST_AUTO_TEST_CASE(csv_and_json_have_the_issue_formats) {
              "t,ref_com_x,ref_com_y,ref_com_z,sim_com_x,sim_com_y,sim_com_z,ref_dcm_x,ref_dcm_y,ref_dcm_z,sim_dcm_x,"
              "sim_dcm_y,sim_dcm_z,ref_vrp_x,ref_vrp_y,ref_vrp_z,des_vrp_x,des_vrp_y,des_vrp_z,lfoot_fx,lfoot_fy,"
              "lfoot_fz,rfoot_fx,rfoot_fy,rfoot_fz,tau_a,tau_b");
-  BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 5);
+  BOOST_TEST(std::count(csv.begin(), csv.end(), '\n') == 6);  // header, 4 ticks, the provenance line
+  BOOST_TEST(csv.find("\n# walkrun provenance: scenario none, walkrun ") != std::string::npos);
   const nlohmann::json j = simulation_json(r, summarize(r), "s.yaml", "r.urdf", {"snapshots/walk_to_run.png"}, "");
   for (const char* key : {"rms_mm", "max_mm", "peak_torque", "fell", "realtime_factor", "qp", "snapshots"})
     BOOST_TEST(j.contains(key), key);

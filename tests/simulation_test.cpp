@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "walkrun/core/provenance.h"
 #include "walkrun/core/planner.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/sim/qp_solver.h"
@@ -102,7 +103,11 @@ BOOST_AUTO_TEST_CASE(thesis_scenario_from_standing_to_standing_within_the_thesis
                         "des_vrp_z,lfoot_fx,lfoot_fy,lfoot_fz,rfoot_fx,rfoot_fy,rfoot_fz,tau_",
                         0) == 0);
   for (const std::string& j : r.joint_names) BOOST_TEST(text.substr(0, text.find('\n')).find(",tau_" + j) != std::string::npos);
-  BOOST_TEST(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) == r.ticks.size() + 1);
+  // The header, one row per tick, and the provenance line naming the plan's scenario.
+  BOOST_TEST(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) == r.ticks.size() + 2);
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  BOOST_TEST(parse_provenance_comment(last.substr(0, last.size() - 1)).value().scenario_hash ==
+             plan.constants().scenario_hash);
 }
 
 BOOST_AUTO_TEST_CASE(a_plan_the_robot_cannot_follow_is_a_fall_not_a_crash) {

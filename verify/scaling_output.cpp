@@ -1,6 +1,7 @@
 // The output of the sparse-solve scaling study (issue 7): scaling.csv (one row per size and method) and
 // scaling.json (options, sizes with their stages and methods, fits, machine).
 #include "walkrun/verify/scaling.h"
+#include "walkrun/io/provenance_json.h"
 
 #include <cstdio>
 #include <ostream>
@@ -56,6 +57,7 @@ void write_scaling_csv(const ScalingStudy& study, std::ostream& out) {
       }
       out << '\n';
     }
+  out << provenance_comment(current_provenance(0)) << '\n';  // a study of generated scenarios, no one scenario
 }
 
 nlohmann::json scaling_json(const ScalingStudy& study) {
@@ -138,6 +140,7 @@ nlohmann::json scaling_json(const ScalingStudy& study) {
                   {"load_average_before", study.load_before},
                   {"load_average_after", study.load_after},
                   {"first_touch_gb_per_s", study.first_touch_gb_per_s}};
+  j["provenance"] = provenance_json(current_provenance(0));
   return j;
 }
 

@@ -2,6 +2,7 @@
 // polynomial helpers, the error measures (symbolic.cpp's file comment) and the leg-force bound shared by the
 // stance checks. Declarations and the recorder/sampler classes are in symbolic_internal.h.
 #include "symbolic_internal.h"
+#include "walkrun/core/format.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,5 @@
 #include "walkrun/verify/verify.h"
+#include "walkrun/io/provenance_json.h"
 
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,7 @@ VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& opti
   const PlanStages st = plan_stages(scenario);
   const Plan plan = build_plan(st);
   rep.solution = st.solution;
+  rep.scenario_hash = plan.constants().scenario_hash;
   rep.certificates = certify(plan);
   if (options.ode) rep.ode = ode_check(plan, options.ode_options);
   if (options.solvers) rep.solvers = solver_check(st.system);
@@ -144,6 +146,7 @@ nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
   j["global_system"] = {{"unknowns", r.solution.unknowns}, {"nonzeros", r.solution.nonzeros},
                         {"solver", to_string(r.solution.solver)}, {"rcond", r.solution.rcond},
                         {"condest", r.solution.condest}};
+  j["provenance"] = provenance_json(current_provenance(r.scenario_hash));
   return j;
 }
 
@@ -275,7 +278,7 @@ nlohmann::json sweep_json(const SweepReport& r) {
   for (const SweepFailure& f : r.failures)
     fails.push_back({{"seed", f.seed}, {"index", f.index}, {"reason", f.reason},
                      {"replay", fmt::format("std::mt19937 rng({}); random_walk_run(rng)", f.seed)}});
-  return {{"count", r.options.count},
+  nlohmann::json out = {{"count", r.options.count},
           {"processes", r.options.shards},
           {"seed", r.options.seed},
           {"planned", r.planned},
@@ -289,6 +292,8 @@ nlohmann::json sweep_json(const SweepReport& r) {
           {"worst", {{"jump", r.worst_jump}, {"condition", r.worst_condition}, {"ode_m", r.worst_ode},
                      {"solver_difference", r.worst_solver}, {"quadrature", r.worst_quadrature}}},
           {"failures", fails}};
+  out["provenance"] = provenance_json(current_provenance(0));  // generated scenarios: no one scenario
+  return out;
 }
 
 }  // namespace walkrun

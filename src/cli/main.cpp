@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "walkrun/core/provenance.h"
 #include "walkrun/io/scenario_yaml.h"
 
 namespace walkrun::cli {
@@ -45,7 +46,7 @@ constexpr const char* kBugReport =
 int main(int argc, char** argv) {
   using namespace walkrun::cli;
   CLI::App app{"walkrun: plans, verifies and simulates humanoid walking, running and the transitions between them"};
-  app.set_version_flag("--version", std::string("walkrun ") + WALKRUN_VERSION + " (" + WALKRUN_GIT_REVISION + ")");
+  app.set_version_flag("--version", std::string("walkrun ") + walkrun::version() + " (" + walkrun::git_revision() + ")");
   app.require_subcommand(1);
   const std::vector<Command> commands = {add_plan_command(app), add_verify_command(app), add_scale_command(app),
                                          add_report_command(app), add_simulate_command(app)};

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "walkrun/core/provenance.h"
 #include "walkrun/io/plan_writer.h"
 #include "walkrun/verify/scaling.h"
 
@@ -65,7 +66,7 @@ int run_scale(const ScaleArgs& a) {
   if (tty) std::cerr << "\r\033[K" << std::flush;
 
   nlohmann::json json = scaling_json(study);
-  json["walkrun"] = {{"version", WALKRUN_VERSION}, {"git_revision", WALKRUN_GIT_REVISION}};
+  json["walkrun"] = {{"version", version()}, {"git_revision", git_revision()}};
   json["machine"]["allocator"] = "glibc, freed memory retained (M_MMAP_MAX 0, M_TRIM_THRESHOLD INT_MAX)";
   const std::filesystem::path out_dir = a.out;
   make_output_dir(out_dir);

@@ -1,4 +1,5 @@
 #include "walkrun/core/dcm_tracking.h"
+#include "walkrun/core/format.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/provenance.h"
 
 namespace walkrun {
 
@@ -19,6 +20,7 @@ PlanConstants constants_of(const Scenario& scenario) {
   c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
   c.foot_length = scenario.robot.foot_length;
   c.foot_width = scenario.robot.foot_width;
+  c.scenario_hash = scenario_content_hash(scenario);
   return c;
 }
 

@@ -1,5 +1,7 @@
 #include "walkrun/io/plan_writer.h"
 
+#include "walkrun/io/provenance_json.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -71,6 +73,7 @@ void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out) {
     line += '\n';
     out << line;
   }
+  out << provenance_comment(current_provenance(plan.constants().scenario_hash)) << '\n';
 }
 
 nlohmann::json plan_json(const Plan& plan) {
@@ -90,6 +93,7 @@ nlohmann::json plan_json(const Plan& plan) {
                       {"support", support}});
   }
   j["phases"] = std::move(phases);
+  j["provenance"] = provenance_json(current_provenance(plan.constants().scenario_hash));
   return j;
 }
 

@@ -1,4 +1,5 @@
 #include "walkrun/io/scenario_yaml.h"
+#include "walkrun/core/format.h"
 
 
 #include <yaml-cpp/yaml.h>

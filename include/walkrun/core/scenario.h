@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "walkrun/core/errors.h"
-#include "walkrun/core/format.h"  // TODO(issue 13): remove once every user includes format.h itself
 
 namespace walkrun {
 

@@ -5,6 +5,7 @@
 /// phases through evaluate_segment().
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <variant>
 
 #include "walkrun/core/dcm_walking.h"
@@ -19,6 +20,8 @@ struct PlanConstants {
   double b = 0.0;            ///< √(Δz_vrp/g) (s), (3.5)
   double foot_length = 0.0;  ///< sole length along x (m)
   double foot_width = 0.0;   ///< sole width along y (m)
+  /// scenario_content_hash() of the scenario planned (walkrun/core/provenance.h); 0 for a plan of no scenario.
+  std::uint64_t scenario_hash = 0;
 };
 
 /// A walking transition phase: the closed forms (5.54)/(5.55) with its waypoints.

@@ -19,10 +19,12 @@ namespace walkrun {
 /// @throws std::invalid_argument if dt is not positive and finite
 [[nodiscard]] std::vector<double> sample_times(double duration, double dt);
 
-/// Writes trajectory.csv: the header and one row per sample time, numbers with 17 significant digits.
+/// Writes trajectory.csv: the header, one row per sample time (numbers with 17 significant digits) and, last, the
+/// provenance line `# walkrun provenance: …` (walkrun/core/provenance.h).
 void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
 
-/// plan.json content: b, mass, gravity, duration and the phases with their supports.
+/// plan.json content: b, mass, gravity, vrp_height, the sole size, duration, the phases with their supports and
+/// the provenance.
 [[nodiscard]] nlohmann::json plan_json(const Plan& plan);
 
 /// plan.json's `global_system` object: the sizes of the horizontal system (5.46) — `waypoints` N_wp,

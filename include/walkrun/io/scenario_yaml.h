@@ -7,6 +7,7 @@
 #include <string>
 
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 

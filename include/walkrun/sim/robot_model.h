@@ -10,6 +10,7 @@
 #include <utility>
 #include <string>
 #include <vector>
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 

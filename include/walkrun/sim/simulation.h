@@ -61,6 +61,7 @@ struct PoseFrame {
 
 /// The result of a simulation run: immutable value.
 struct SimulationResult {
+  std::uint64_t scenario_hash = 0;        ///< the plan's scenario_content_hash (provenance of sim.csv / sim.json)
   std::vector<std::string> joint_names;   ///< actuated joints in RobotModel order
   std::vector<double> torque_limits;      ///< their effort limits (N m)
   std::vector<SimulationTick> ticks;      ///< plan time ≥ 0 only

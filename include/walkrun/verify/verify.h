@@ -42,6 +42,7 @@ struct VerifyReport {
   std::vector<SymbolicCheck> symbolic;
   VerifyOptions options;
   GlobalSolution solution;       ///< the production solve's figures (size, non-zeros, rcond, condest)
+  std::uint64_t scenario_hash = 0;  ///< the plan's scenario_content_hash (verify.json's provenance)
   [[nodiscard]] bool passed() const;
   /// Names of the failed checks (empty when passed).
   [[nodiscard]] std::vector<std::string> failures() const;
