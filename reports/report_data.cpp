@@ -548,7 +548,7 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     d.mass = d.scenario->robot.mass;
     d.gravity = d.scenario->robot.gravity;
     d.duration = d.plan->duration();
-    for (const PlanPhase& p : d.plan->phases()) d.phases.push_back({p.t0, p.t1, p.gait, p.kind, p.support});
+    for (const PlanPhase& p : d.plan->phases()) d.phases.push_back({p.t0, p.t1, p.gait, p.kind, {p.support.begin(), p.support.end()}});
   }
   if (!d.has_plan() && !d.verify_json && d.scaling.empty() && !d.sim)
     throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json, scaling.csv or "

@@ -88,7 +88,7 @@ BOOST_AUTO_TEST_CASE(walk_run_walk_phases_stances_and_focus) {
   const TimelinePhase& last_ss = tl.phases[tl.walks[0].first_phase + 6];
   BOOST_TEST((last_ss.kind == PhaseKind::single_support));
   BOOST_TEST(*last_ss.duration == s.walking.single_support - Ts);
-  BOOST_TEST((last_ss.support_feet == std::vector<Foot>{Foot::left}));
+  BOOST_TEST((last_ss.support_feet == SupportFeet{Foot::left}));
   // Run: N = 2 + 2 stances; the walk-to-run stance continues on that foot, the run-to-walk stance is on the
   // next walk's first footstep.
   const RunningStances& rs = tl.runs[0];

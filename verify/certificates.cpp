@@ -45,7 +45,7 @@ double Certificates::worst_jump(const std::string& q) const {
   return m;
 }
 
-std::vector<Eigen::Vector2d> support_polygon(const std::vector<Eigen::Vector3d>& centres, double length, double width) {
+std::vector<Eigen::Vector2d> support_polygon(std::span<const Eigen::Vector3d> centres, double length, double width) {
   std::vector<Eigen::Vector2d> pts;
   for (const Eigen::Vector3d& c : centres)
     for (double sx : {-0.5, 0.5})

@@ -74,6 +74,7 @@ std::vector<PlanPhase> schedule_phases(const Timeline& tl, const VerticalPlan& v
 FootTrack build_foot_track(const std::vector<PlanPhase>& phases, Foot foot, const Eigen::Vector3d& start,
                            double swing_height) {
   FootTrack track(start);
+  track.reserve(phases.size() / 2 + 1);  // a swing spans at least one phase without this foot and ends at a contact
   Eigen::Vector3d at = start;
   double lift = 0.0;
   bool airborne = false;

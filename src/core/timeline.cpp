@@ -153,8 +153,6 @@ class Builder {
     p.gait = gait;
     p.kind = kind;
     p.sequence = sequence;
-    p.support_feet.reserve(contacts.size());
-    p.support.reserve(contacts.size());
     for (const auto& [foot, at] : contacts) {
       p.support_feet.push_back(foot);
       p.support.push_back(at);

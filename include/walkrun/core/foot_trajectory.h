@@ -58,6 +58,8 @@ class FootTrack {
   void add_swing(double t0, const Eigen::Vector3d& to, double apex_z, double duration);
   /// The foot state at plan time t (clamped: standing before the first and after the last swing).
   [[nodiscard]] FootState state(double t) const;
+  /// Reserves room for this many swings (an optimisation only).
+  void reserve(std::size_t swings) { swings_.reserve(swings); }
   /// The foothold at the start of the track (m).
   [[nodiscard]] const Eigen::Vector3d& start_position() const { return start_; }
   /// The foothold at the end of the track (m).

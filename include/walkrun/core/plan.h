@@ -14,6 +14,7 @@
 #include "walkrun/core/foot_trajectory.h"
 #include "walkrun/core/scenario.h"
 #include "walkrun/core/segment.h"
+#include "walkrun/core/support.h"
 
 namespace walkrun {
 
@@ -23,8 +24,8 @@ struct PlanPhase {
   double t1 = 0.0;
   Gait gait = Gait::walk;
   PhaseKind kind = PhaseKind::double_support;
-  std::vector<Eigen::Vector3d> support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
-  std::vector<Foot> support_feet;        ///< which foot each `support` entry is
+  SupportPositions support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
+  SupportFeet support_feet;  ///< which foot each `support` entry is
   std::size_t sequence = 0;              ///< index of the scenario sequence the phase belongs to
   std::optional<Eigen::Vector3d> focus;  ///< stance: the leg-force focus point (m), (4.21)/(4.24)
   std::optional<double> apex_target;     ///< flight: the desired apex height z_apex,des (m), (4.10)

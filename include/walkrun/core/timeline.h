@@ -15,6 +15,7 @@
 
 #include "walkrun/core/dcm_walking.h"
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/support.h"
 
 namespace walkrun {
 
@@ -22,8 +23,8 @@ namespace walkrun {
 struct TimelinePhase {
   Gait gait = Gait::walk;
   PhaseKind kind = PhaseKind::double_support;
-  std::vector<Eigen::Vector3d> support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
-  std::vector<Foot> support_feet;        ///< which foot each `support` entry is
+  SupportPositions support;  ///< sole centres in contact (m): 2 in double support, 1 in single support/stance
+  SupportFeet support_feet;  ///< which foot each `support` entry is
   std::size_t sequence = 0;              ///< index of the scenario sequence the phase belongs to
   /// T (s): T_DS, T_SS (shortened by (8.1)/(8.2) next to a run), `transfer`, T_s; none for a flight, whose
   /// T_f is the vertical plan's (4.5).

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,7 +57,12 @@ struct Certificates {
 [[nodiscard]] double signed_distance_to_polygon(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& hull);
 /// Convex hull (counter-clockwise, Andrew's monotone chain) of the corners of axis-aligned soles centred at
 /// `centres` with the given length (x) and width (y).
-[[nodiscard]] std::vector<Eigen::Vector2d> support_polygon(const std::vector<Eigen::Vector3d>& centres, double length,
+[[nodiscard]] std::vector<Eigen::Vector2d> support_polygon(std::span<const Eigen::Vector3d> centres, double length,
                                                            double width);
+/// @copydoc support_polygon(std::span<const Eigen::Vector3d>, double, double)
+[[nodiscard]] inline std::vector<Eigen::Vector2d> support_polygon(const std::vector<Eigen::Vector3d>& centres,
+                                                                  double length, double width) {
+  return support_polygon(std::span<const Eigen::Vector3d>(centres), length, width);
+}
 
 }  // namespace walkrun
