@@ -117,11 +117,16 @@ PlanSample Plan::evaluate(double t) const {
 }
 
 PlanSamples Plan::sample(std::span<const double> times) const {
+  PlanSamples out;
+  sample(times, out);
+  return out;
+}
+
+void Plan::sample(std::span<const double> times, PlanSamples& out) const {
   const auto n = static_cast<Eigen::Index>(times.size());
   for (std::size_t k = 0; k < times.size(); ++k)
     if (std::isnan(times[k]))
       throw std::invalid_argument("Plan::sample: expected times, got NaN at index " + std::to_string(k));
-  PlanSamples out;
   out.times.resize(n);
   for (PlanSamples::Rows3* m : {&out.com, &out.com_velocity, &out.com_acceleration, &out.dcm, &out.dcm_velocity,
                                 &out.vrp, &out.ecmp, &out.leg_force, &out.left_foot, &out.left_foot_velocity,
@@ -160,7 +165,6 @@ PlanSamples Plan::sample(std::span<const double> times) const {
     out.phase[static_cast<std::size_t>(k)] = l.standing ? PhaseKind::stand : s.phase;
     out.phase_index(k) = static_cast<int>(l.index);
   }
-  return out;
 }
 
 PlanSample PlanSamples::row(Eigen::Index k) const {

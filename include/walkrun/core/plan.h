@@ -51,7 +51,7 @@ struct PlanSample {
 
 /// A plan sampled at many times: row k of every matrix is the state at times(k), as PlanSample holds it.
 struct PlanSamples {
-  using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+  using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // row k contiguous, as NumPy (n, 3)
   Eigen::VectorXd times;                          ///< t (s), n
   Rows3 com, com_velocity, com_acceleration;      ///< x, ẋ, ẍ (m, m/s, m/s²), n×3
   Rows3 dcm, dcm_velocity;                        ///< ξ, ξ̇ (m, m/s), n×3
@@ -94,6 +94,11 @@ class Plan {
   /// increasing order are located by a forward scan, others by bisection.
   /// @throws std::invalid_argument if a time is NaN (naming its index)
   [[nodiscard]] PlanSamples sample(std::span<const double> times) const;
+  /// As sample(times), into `out`, whose storage is reused when it already has times.size() rows: fresh memory
+  /// costs a page fault per 4 KiB on first touch (≈ 0.9 µs per sample of 370 bytes on the project's VM, ten times the
+  /// evaluation itself; docs/performance.md), so a caller that samples repeatedly keeps one PlanSamples.
+  /// @throws std::invalid_argument if a time is NaN (naming its index); `out` is then unchanged
+  void sample(std::span<const double> times, PlanSamples& out) const;
 
   [[nodiscard]] double duration() const { return phases_.back().t1; }
   [[nodiscard]] const PlanConstants& constants() const { return constants_; }
