@@ -130,6 +130,11 @@ BOOST_AUTO_TEST_CASE(timed_phases_take_the_flights_and_feet_swing_through_them) 
   vp.runs[0].flights = {0.1, 0.2, 0.3};
   vp.runs[0].apex_targets = {0.91, 0.92, 0.93};
   const std::vector<PlanPhase> timed = schedule_phases(tl, vp);
+  // A vertical plan of another timeline is refused, not read past its end.
+  BOOST_CHECK_THROW((void)schedule_phases(tl, VerticalPlan{}), std::invalid_argument);
+  VerticalPlan short_run = vp;
+  short_run.runs[0].flights.pop_back();
+  BOOST_CHECK_THROW((void)schedule_phases(tl, short_run), std::invalid_argument);
   double known = 0.0;
   for (const TimelinePhase& p : tl.phases) known += p.duration.value_or(0.0);
   BOOST_TEST(timed.back().t1 == known + 0.6, boost::test_tools::tolerance(1e-14));  // sums of ~20 rounded terms

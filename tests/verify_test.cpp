@@ -1,6 +1,9 @@
 // The verification suite end to end: verify.json has every figure; sweeps are reproducible and replayable.
 #include <boost/test/unit_test.hpp>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/verify/random_scenario.h"
@@ -41,4 +44,23 @@ BOOST_AUTO_TEST_CASE(sweeps_are_reproducible_and_their_scenarios_replay) {
   BOOST_TEST(back.sequences.size() == s.sequences.size());
   BOOST_TEST((back.sequences.back().footsteps.back().position - s.sequences.back().footsteps.back().position).norm() == 0.0);
   BOOST_TEST(back.running->focus_depth == s.running->focus_depth);
+}
+
+BOOST_AUTO_TEST_CASE(a_sweep_journals_the_scenario_in_progress_and_clears_it_at_the_end) {
+  // The journal is what is left to replay when a scenario aborts the process; a sweep that ends removes it.
+  const std::filesystem::path journal =
+      std::filesystem::temp_directory_path() / ("walkrun-journal-" + std::to_string(::getpid()) + ".yaml");
+  SweepOptions o;
+  o.count = 3;
+  o.seed = 7;
+  o.ode_every = 0;
+  o.solvers_every = 0;
+  o.journal = journal;
+  std::ofstream(journal) << "stale";  // a journal left by an earlier, aborted sweep is replaced, then removed
+  const SweepReport r = run_sweep(o);
+  BOOST_TEST(r.planned == 3);
+  BOOST_TEST(!std::filesystem::exists(journal));
+  BOOST_TEST(r.failures.empty());
+  // The provenance of a sweep names no one scenario.
+  BOOST_TEST(sweep_json(r).at("provenance").at("scenario").get<std::string>() == "none");
 }

@@ -118,7 +118,9 @@ WalkingPreview walking_preview(std::span<const WalkingPhase> phases) {
 }
 
 WaypointMatrix WalkingPreview::dcm(const WaypointMatrix& vrp, const Eigen::RowVector3d& dcm_terminal) const {
-  WALKRUN_CHECK(vrp.rows() == A_xi.rows(), "preview size mismatch");
+  if (vrp.rows() != A_xi.rows())
+    throw std::invalid_argument("WalkingPreview::dcm: expected " + std::to_string(A_xi.rows()) + " VRP waypoints, got " +
+                                std::to_string(vrp.rows()));
   const Eigen::Index n = A_xi.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   return (I - A_xi).partialPivLu().solve(A_ab * vrp + a_tc * dcm_terminal);  // (5.32)
@@ -126,7 +128,10 @@ WaypointMatrix WalkingPreview::dcm(const WaypointMatrix& vrp, const Eigen::RowVe
 
 WaypointMatrix WalkingPreview::com(const WaypointMatrix& vrp, const WaypointMatrix& dcm,
                                    const Eigen::RowVector3d& com_initial) const {
-  WALKRUN_CHECK(vrp.rows() == B_x.rows() && dcm.rows() == B_x.rows(), "preview size mismatch");
+  if (vrp.rows() != B_x.rows() || dcm.rows() != B_x.rows())
+    throw std::invalid_argument("WalkingPreview::com: expected " + std::to_string(B_x.rows()) +
+                                " VRP and DCM waypoints, got " + std::to_string(vrp.rows()) + " and " +
+                                std::to_string(dcm.rows()));
   const Eigen::Index n = B_x.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   return (I - B_x).partialPivLu().solve(B_xi * dcm + B_ab * vrp + b_ic * com_initial);  // (5.36)

@@ -23,9 +23,11 @@ struct Assembly {
 }  // namespace
 
 GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, const PlanConstants& c) {
-  WALKRUN_CHECK(tl.walks.size() == tl.runs.size() + 1 && vp.walks.size() == tl.walks.size() &&
-                    vp.runs.size() == tl.runs.size(),
-                "walks and runs alternate");
+  if (!(tl.walks.size() == tl.runs.size() + 1 && vp.walks.size() == tl.walks.size() && vp.runs.size() == tl.runs.size()))
+    throw std::invalid_argument("assemble_global_system: expected a timeline of alternating walks and runs and its "
+                                "vertical plan, got " + std::to_string(tl.walks.size()) + " walks, " +
+                                std::to_string(tl.runs.size()) + " runs and a vertical plan of " +
+                                std::to_string(vp.walks.size()) + " walks, " + std::to_string(vp.runs.size()) + " runs");
   GlobalSystem sys;
   GlobalLayout& L = sys.layout;
   L.walks.reserve(tl.walks.size());
@@ -177,7 +179,9 @@ BorderedSystem bordered_system(const GlobalSystem& sys) {
   out.rhs.setZero(m, 2);
   const Eigen::SparseMatrix<double>& G = sys.G;
   const Eigen::SparseMatrix<double>& T = sys.T;
-  WALKRUN_CHECK(G.isCompressed() && T.isCompressed(), "G and T are compressed by assemble_global_system");
+  if (!G.isCompressed() || !T.isCompressed() || G.rows() != n || G.cols() != n || T.rows() != n)
+    throw std::invalid_argument("bordered_system: expected the compressed G (N_wp²) and T (N_wp rows) of "
+                                "assemble_global_system");
   Eigen::SparseMatrix<double>& K = out.matrix;
   K.resize(m, m);
   K.reserve(G.nonZeros() + n + 2 + T.col(L.free_targets[0]).nonZeros() + T.col(L.free_targets[1]).nonZeros());

@@ -32,7 +32,9 @@ PlanConstants plan_constants(const Scenario& scenario) {
 }
 
 std::vector<PlanPhase> schedule_phases(const Timeline& tl, const VerticalPlan& vp) {
-  WALKRUN_CHECK(vp.runs.size() == tl.runs.size(), "one vertical run per timeline run");
+  if (vp.runs.size() != tl.runs.size())
+    throw std::invalid_argument("schedule_phases: expected the vertical plan of this timeline (" +
+                                std::to_string(tl.runs.size()) + " runs), got one of " + std::to_string(vp.runs.size()));
   std::vector<PlanPhase> out(tl.phases.size());
   for (std::size_t q = 0; q < tl.phases.size(); ++q) {
     const TimelinePhase& p = tl.phases[q];
@@ -47,7 +49,9 @@ std::vector<PlanPhase> schedule_phases(const Timeline& tl, const VerticalPlan& v
   for (std::size_t r = 0; r < tl.runs.size(); ++r) {
     const RunningStances& rs = tl.runs[r];
     const RunVertical& rv = vp.runs[r];
-    WALKRUN_CHECK(rv.flights.size() + 1 == rs.size(), "one flight between consecutive stances");
+    if (rv.flights.size() + 1 != rs.size() || rv.apex_targets.size() + 1 != rs.size())
+      throw std::invalid_argument("schedule_phases: expected " + std::to_string(rs.size() - 1) + " flights in run " +
+                                  std::to_string(r) + ", got " + std::to_string(rv.flights.size()));
     for (std::size_t i = 0; i < rs.size(); ++i) {
       PlanPhase& stance = out[rs.first_phase + 2 * i];
       WALKRUN_CHECK(stance.kind == PhaseKind::stance, "stance phase index");

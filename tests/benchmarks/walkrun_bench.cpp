@@ -45,13 +45,19 @@ void sample_walk_plan(benchmark::State& state) {
 }
 BENCHMARK(sample_walk_plan)->Repetitions(20)->ReportAggregatesOnly(true);
 
+/// n times spread evenly over the plan, both ends included.
+std::vector<double> spread_times(const walkrun::Plan& plan, std::size_t n) {
+  std::vector<double> times(n);
+  for (std::size_t k = 0; k < n; ++k) times[k] = plan.duration() * static_cast<double>(k) / static_cast<double>(n - 1);
+  return times;
+}
+
 /// Plan::sample of 10⁵ times spread over the thesis plan into a reused PlanSamples, reported per sample (compare with
 /// sample_thesis_evaluate: one Plan::evaluate per time over the same times into a reused vector; and
 /// sample_thesis_fresh: into new memory each time).
 void sample_thesis_batch(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
-  std::vector<double> times(100000);
-  for (std::size_t k = 0; k < times.size(); ++k) times[k] = plan.duration() * static_cast<double>(k) / (times.size() - 1);
+  const std::vector<double> times = spread_times(plan, 100000);
   walkrun::PlanSamples out;
   for (auto _ : state) {
     plan.sample(times, out);
@@ -64,8 +70,7 @@ BENCHMARK(sample_thesis_batch)->Repetitions(10)->ReportAggregatesOnly(true)->Uni
 /// As sample_thesis_batch, returning a new PlanSamples each time (its 34 MB are touched for the first time).
 void sample_thesis_fresh(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
-  std::vector<double> times(100000);
-  for (std::size_t k = 0; k < times.size(); ++k) times[k] = plan.duration() * static_cast<double>(k) / (times.size() - 1);
+  const std::vector<double> times = spread_times(plan, 100000);
   for (auto _ : state) benchmark::DoNotOptimize(plan.sample(times));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(times.size()));
 }
@@ -74,8 +79,7 @@ BENCHMARK(sample_thesis_fresh)->Repetitions(10)->ReportAggregatesOnly(true)->Uni
 /// The same 10⁵ times through one Plan::evaluate each, into a PlanSample each (the pre-sample() path).
 void sample_thesis_evaluate(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
-  std::vector<double> times(100000);
-  for (std::size_t k = 0; k < times.size(); ++k) times[k] = plan.duration() * static_cast<double>(k) / (times.size() - 1);
+  const std::vector<double> times = spread_times(plan, 100000);
   std::vector<walkrun::PlanSample> out(times.size());
   for (auto _ : state) {
     for (std::size_t k = 0; k < times.size(); ++k) out[k] = plan.evaluate(times[k]);

@@ -110,8 +110,10 @@ struct WalkingPreview {
   Eigen::VectorXd b_ic;   ///< b_IC = e_1, (5.10)
 
   /// ξ_wp from the dense form (5.32) (solves with I − A_ξ; never inverts explicitly).
+  /// @throws std::invalid_argument if vrp has another number of rows than the preview
   [[nodiscard]] WaypointMatrix dcm(const WaypointMatrix& vrp, const Eigen::RowVector3d& dcm_terminal) const;
   /// x_wp from the dense form (5.36).
+  /// @throws std::invalid_argument if vrp or dcm has another number of rows than the preview
   [[nodiscard]] WaypointMatrix com(const WaypointMatrix& vrp, const WaypointMatrix& dcm,
                                    const Eigen::RowVector3d& com_initial) const;
 };

@@ -74,6 +74,7 @@ struct GlobalSystem {
 /// Assembles G, T and X_target from the timeline and the vertical plan (which fixes every stance's p_z and
 /// flight time, hence the maps (5.24)).
 /// @throws PlanningError (naming the sequence and stance) for a degenerate stance map
+/// @throws std::invalid_argument if the vertical plan is not the timeline's
 [[nodiscard]] GlobalSystem assemble_global_system(const Timeline& timeline, const VerticalPlan& vertical,
                                                   const PlanConstants& constants);
 
@@ -96,6 +97,7 @@ struct BorderedSystem {
   Eigen::SparseMatrix<double> matrix;                 ///< (N_wp + 2)²
   Eigen::Matrix<double, Eigen::Dynamic, 2> rhs;      ///< (N_wp + 2) × 2
 };
+/// @throws std::invalid_argument if G or T are not the compressed matrices assemble_global_system() makes
 [[nodiscard]] BorderedSystem bordered_system(const GlobalSystem& system);
 
 /// The reusable workspace of the global solve (Pinocchio's Model/Data split): it keeps the factorisation of the

@@ -41,6 +41,7 @@ struct PlanStages {
 
 /// The timed phases: t0 = 0, t_{q+1} = t_q + T_q over the timeline's phases, T_f of each flight from the vertical
 /// plan; each stance carries its focus point, each flight its apex target.
+/// @throws std::invalid_argument if the vertical plan is not the timeline's (other run or flight counts)
 [[nodiscard]] std::vector<PlanPhase> schedule_phases(const Timeline& timeline, const VerticalPlan& vertical);
 
 /// The reference track of one foot (6.5) over timed phases: the foot stands where it is in contact and swings
