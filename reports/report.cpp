@@ -332,7 +332,18 @@ class PdfWriter {
     for (const auto& [k, val] : std::vector<std::pair<std::string, std::string>>{
              {"scenario", hd.scenario}, {"walkrun", hd.version}, {"date", hd.date}, {"read", hd.sources}}) {
       text(0.05, y, k, 3.2);
-      text(0.18, y, u8cut(val, 120), 3.2);
+      // Wrapped at spaces to ≈ 95 characters a line (the page is ≈ 100 wide at this size), at most three lines.
+      std::string rest = val;
+      for (int line = 0; line < 3 && !rest.empty(); ++line) {
+        std::size_t cut = rest.size();
+        if (u8len(rest) > 95) {
+          cut = rest.rfind(' ', 95);
+          if (cut == std::string::npos || cut == 0) cut = 95;
+        }
+        text(0.18, y, line == 2 ? u8cut(rest, 95) : rest.substr(0, cut), 3.2);
+        rest = cut < rest.size() ? rest.substr(cut + 1) : std::string();
+        if (!rest.empty()) y -= 0.03;
+      }
       y -= 0.045;
     }
     y_ = y - 0.03;

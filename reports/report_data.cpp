@@ -502,8 +502,8 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
       throw ReportInputError(sp->string() + ": expected the scenario " + dir.string() + "'s files were made from (" +
                              format_scenario_hash(recorded_scenario) + "), got a scenario whose content is " +
                              format_scenario_hash(now) + " — it changed since; run walkrun plan/verify/simulate again");
-    d.sources.push_back(sp->filename().string() + " (re-planned: its content " + format_scenario_hash(now) +
-                        (recorded_scenario != 0 ? " matches the files'" : "; the files name no scenario") + ")");
+    d.sources.push_back(sp->filename().string() +
+                        (recorded_scenario != 0 ? " (re-planned, same content hash)" : " (re-planned)"));
     try {
       d.stages = plan_stages(*d.scenario);
     } catch (const PlanningError& e) {
