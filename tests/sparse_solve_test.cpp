@@ -2,6 +2,8 @@
 #include <boost/test/unit_test.hpp>
 #include <Eigen/Dense>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "walkrun/core/sparse_solve.h"
 
@@ -71,4 +73,34 @@ BOOST_AUTO_TEST_CASE(bad_input_and_singular_matrices_are_errors) {
   num.insert(1, 1) = 4.0;
   for (SparseSolver s : {SparseSolver::klu, SparseSolver::umfpack})
     BOOST_CHECK_THROW((void)solve_sparse(num, Eigen::MatrixXd::Ones(2, 1), s), std::runtime_error);
+}
+
+BOOST_AUTO_TEST_CASE(concurrent_solves_give_the_serial_results_bit_for_bit) {
+  // Eight threads share one factorisation; each solves its own right-hand sides 200 times (issue 15: before the
+  // const members serialised, KLU's scratch inside the factorisation made most concurrent results wrong).
+  std::mt19937 rng(15);
+  const Eigen::SparseMatrix<double> a = random_matrix(rng, 60);
+  for (SparseSolver solver : {SparseSolver::klu, SparseSolver::umfpack}) {
+    SparseFactorization f(a, solver);
+    f.factor();
+    std::vector<Eigen::MatrixXd> rhs, serial;
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int k = 0; k < 8; ++k) {
+      rhs.push_back(Eigen::MatrixXd::NullaryExpr(60, 2, [&] { return u(rng); }));
+      serial.push_back(f.solve(rhs.back()));
+    }
+    const double rcond = f.rcond(), condest = f.condest();
+    std::vector<int> wrong(8, 0);
+    std::vector<std::thread> threads;
+    for (int k = 0; k < 8; ++k)
+      threads.emplace_back([&, k] {
+        for (int rep = 0; rep < 200; ++rep) {
+          if (!(f.solve(rhs[static_cast<std::size_t>(k)]).array() == serial[static_cast<std::size_t>(k)].array()).all())
+            ++wrong[static_cast<std::size_t>(k)];
+          if (rep % 50 == 0 && (f.rcond() != rcond || f.condest() != condest)) ++wrong[static_cast<std::size_t>(k)];
+        }
+      });
+    for (std::thread& t : threads) t.join();
+    for (int k = 0; k < 8; ++k) BOOST_TEST(wrong[static_cast<std::size_t>(k)] == 0, to_string(solver) << " thread " << k);
+  }
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -20,8 +21,11 @@ struct SparseFactorization::Impl {
   SparseSolver solver = SparseSolver::klu;
   Csc a;
   // KLU. The C interface takes non-const pointers but does not modify Ap, Ai, Ax; klu_solve, klu_rcond and
-  // klu_condest write status fields of klu_common, hence `mutable`.
+  // klu_condest write status fields of klu_common and use scratch inside the numeric object (Numeric->Xwork), so
+  // the const members serialise on `mutex` (four threads solving with one factorisation without it gave 10 204 wrong
+  // results of 12 000, issue 15).
   mutable klu_common common{};
+  mutable std::mutex mutex;
   klu_symbolic* symbolic = nullptr;
   klu_numeric* numeric = nullptr;
   // UMFPACK.
@@ -120,6 +124,7 @@ void SparseFactorization::factor() {
 
 Eigen::MatrixXd SparseFactorization::solve(const Eigen::MatrixXd& b) const {
   Impl& m = *impl_;
+  const std::lock_guard<std::mutex> lock(m.mutex);
   if (!m.factored()) throw std::logic_error("SparseFactorization::solve: factor() first");
   if (b.rows() != m.a.rows())
     throw std::invalid_argument("solve_sparse: expected " + std::to_string(m.a.rows()) + " right-hand-side rows, got " +
@@ -163,6 +168,7 @@ Eigen::Index SparseFactorization::factor_nonzeros() const {
 
 double SparseFactorization::rcond() const {
   Impl& m = *impl_;
+  const std::lock_guard<std::mutex> lock(m.mutex);
   if (m.numeric != nullptr) {
     klu_rcond(m.symbolic, m.numeric, &m.common);
     return m.common.rcond;
@@ -173,6 +179,7 @@ double SparseFactorization::rcond() const {
 
 double SparseFactorization::condest() const {
   Impl& m = *impl_;
+  const std::lock_guard<std::mutex> lock(m.mutex);
   if (m.numeric == nullptr) return -1.0;
   klu_condest(m.ap(), m.ax(), m.symbolic, m.numeric, &m.common);
   return m.common.condest;
@@ -180,6 +187,7 @@ double SparseFactorization::condest() const {
 
 std::size_t SparseFactorization::peak_memory_bytes() const {
   const Impl& m = *impl_;
+  const std::lock_guard<std::mutex> lock(m.mutex);
   if (m.solver == SparseSolver::klu) return m.common.mempeak;
   if (m.umf_symbolic == nullptr) return 0;
   const double unit = m.info[UMFPACK_SIZE_OF_UNIT];

@@ -32,6 +32,9 @@ struct SparseSolution {
 /// A sparse direct LU of one matrix in the three steps of the solver — symbolic analysis (fill-reducing
 /// ordering), numeric factorisation, solve — so that each step can be timed (the scaling study, issue 7) and
 /// the factors reused for any number of right-hand sides. solve_sparse() is analyze + factor + solve.
+/// The const members may be called from several threads at once (they serialise on an internal mutex: KLU keeps
+/// its solve scratch inside the factorisation); analyze(), factor() and set_values() may not run concurrently with
+/// anything else on the same object.
 class SparseFactorization {
  public:
   /// Keeps a compressed copy of A (the factorisation and KLU's refinement step read it).
