@@ -52,14 +52,23 @@ std::vector<PlanPhase> schedule_phases(const Timeline& tl, const VerticalPlan& v
     if (rv.flights.size() + 1 != rs.size() || rv.apex_targets.size() + 1 != rs.size())
       throw std::invalid_argument("schedule_phases: expected " + std::to_string(rs.size() - 1) + " flights in run " +
                                   std::to_string(r) + ", got " + std::to_string(rv.flights.size()));
+    // A Timeline from build_timeline() always has stance, flight, …, stance from first_phase on; one put together
+    // by hand may not, and is refused rather than read past its end.
+    if (rs.first_phase + 2 * rs.size() - 1 > out.size() || rs.focus.size() != rs.size())
+      throw std::invalid_argument("schedule_phases: expected run " + std::to_string(r) + "'s " +
+                                  std::to_string(rs.size()) + " stances and focus points within the timeline's " +
+                                  std::to_string(out.size()) + " phases");
     for (std::size_t i = 0; i < rs.size(); ++i) {
       PlanPhase& stance = out[rs.first_phase + 2 * i];
-      WALKRUN_CHECK(stance.kind == PhaseKind::stance, "stance phase index");
+      const bool flight_follows = i + 1 < rs.size();
+      if (stance.kind != PhaseKind::stance ||
+          (flight_follows && (out[rs.first_phase + 2 * i + 1].kind != PhaseKind::flight ||
+                              tl.phases[rs.first_phase + 2 * i + 1].duration)))
+        throw std::invalid_argument("schedule_phases: expected stance and flight phases for run " +
+                                    std::to_string(r) + " at phase " + std::to_string(rs.first_phase + 2 * i));
       stance.focus = rs.focus[i];
-      if (i + 1 == rs.size()) break;
+      if (!flight_follows) break;
       PlanPhase& flight = out[rs.first_phase + 2 * i + 1];
-      WALKRUN_CHECK(flight.kind == PhaseKind::flight && !tl.phases[rs.first_phase + 2 * i + 1].duration,
-                    "flight phase index");
       flight.t1 = rv.flights[i];  // T_f,i (4.5)
       flight.apex_target = rv.apex_targets[i];
     }
