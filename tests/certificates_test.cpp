@@ -59,6 +59,7 @@ BOOST_AUTO_TEST_CASE(certificates_read_the_robot_from_the_plan) {
   const double full = certify(plan).feasibility.min_ecmp_margin, half = certify(shrunk).feasibility.min_ecmp_margin;
   // Halving the length moves every sole edge 0.25·0.22 = 0.055 m in along x: the margin drops by at most that.
   BOOST_TEST(half < full);
+  // 1e-12 m: the two margins are O(0.1 m) distances computed in double, each good to ≈ 1e-16 m.
   BOOST_TEST(full - half <= 0.25 * plan.constants().foot_length + 1e-12);
 }
 

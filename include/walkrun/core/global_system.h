@@ -102,8 +102,8 @@ struct BorderedSystem {
 
 /// The reusable workspace of the global solve (Pinocchio's Model/Data split): it keeps the factorisation of the
 /// last bordered system, so that a system with the same sparsity pattern — the same scenario structure planned
-/// again, or replanned — skips KLU's symbolic analysis (BTF + AMD, a third of a thesis-sized plan) and only
-/// refactors. Results are bit-identical to a fresh solve (KLU's ordering depends on the pattern alone; the numeric
+/// again, or replanned — skips KLU's symbolic analysis (BTF + AMD: 117k of the 864k instructions a thesis plan
+/// took before, callgrind) and only refactors. Results are bit-identical to a fresh solve (KLU's ordering depends on the pattern alone; the numeric
 /// factorisation is redone with pivoting). One per thread: solve() modifies the workspace.
 class GlobalSolver {
  public:
