@@ -213,18 +213,28 @@ std::vector<Table> make_tables(const ReportData& d) {
     }
     if (v.contains("feasibility")) {
       const auto& f = v["feasibility"];
-      Table t{"feasibility", "Verification", "Feasibility", "", {"figure", "value", "where", "result"}, {}, {}};
-      for (const auto& x : f.value("min_vertical_force", nlohmann::json::array())) {
-        t.rows.push_back({"min vertical leg force (N)", fmt::format("{:.3g}", x.value("min_vertical_force_N", 0.0)), str(x, "where"), pass_text(status(x))});
+      Table t{"feasibility", "Verification", "Feasibility for the robot planned for",
+              "Per kind the worst phase (least slack to its bound), then every failing one; sampled plan states "
+              "(201 per phase).",
+              {"figure", "value", "bound", "where", "worst at t (s)", "result"}, {}, {}};
+      auto row = [&t](const nlohmann::json& x) {
+        const std::string sense = str(x, "sense") == "at_least" ? "≥ " : "≤ ";
+        t.rows.push_back({str(x, "name"), num(x, "value") + " " + str(x, "unit").substr(0, str(x, "unit").find(' ')),
+                          sense + num(x, "bound"), str(x, "where"), x.contains("time") ? num(x, "time") : "–",
+                          pass_text(status(x))});
         t.status.push_back(status(x));
+      };
+      for (const char* kind : {"support", "friction", "unilateral", "takeoff", "leg_reach", "clearance"}) {
+        if (!f.contains(kind)) continue;
+        const auto& k = f[kind];
+        if (k.contains("worst") && k["worst"].is_object()) row(k["worst"]);
+        for (const auto& x : k.value("all", nlohmann::json::array()))
+          if (!x.value("passed", true) && x != k["worst"]) row(x);
       }
-      t.rows.push_back({"friction coefficient needed", num(f, "max_friction_ratio", false), str(f, "max_friction_where"), ""});
-      t.status.push_back(0);
-      t.rows.push_back({"min eCMP margin in the support polygon (m)", num(f, "min_ecmp_margin_m", false), str(f, "min_ecmp_where"), ""});
-      t.status.push_back(0);
       for (const auto& x : f.value("computed_waypoints", nlohmann::json::array())) {
-        const bool in = x.value("inside", true);
-        t.rows.push_back({"computed waypoint margin (m)", num(x, "margin_m", false), str(x, "where"), in ? "inside" : "outside"});
+        const bool in = x.value("passed", true);
+        t.rows.push_back({str(x, "name"), num(x, "value"), "≥ 0", str(x, "where"), x.contains("time") ? num(x, "time") : "–",
+                          in ? "inside" : "outside"});
         t.status.push_back(in ? 1 : -1);
       }
       tables.push_back(std::move(t));

@@ -2,6 +2,9 @@
 // support polygons and signed distances against hand-computed cases.
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "test_support.h"
 #include "walkrun/core/planner.h"
 #include "walkrun/io/scenario_yaml.h"
@@ -22,9 +25,17 @@ BOOST_AUTO_TEST_CASE(shipped_scenarios_are_certified) {
       std::size_t expected = 8;
       for (const RunningStances& rs : st.timeline.runs) expected += 8 + 2 * rs.size() - 1;
       BOOST_TEST(c.conditions.size() == expected);
-      BOOST_TEST(c.feasibility.max_friction_ratio >= 0.0);
-      BOOST_TEST(c.feasibility.max_friction_ratio < 1.0);  // a humanoid on a dry floor has μ ≈ 0.6–1
-      BOOST_TEST(c.feasibility.computed_waypoints.size() == 2u);
+      std::size_t contact = 0, flights = 0;
+      for (const PlanPhase& p : plan.phases()) (p.kind == PhaseKind::flight ? flights : contact) += 1;
+      const Feasibility& f = c.feasibility;
+      BOOST_TEST(f.support.size() == contact);
+      BOOST_TEST(f.friction.size() == contact);
+      BOOST_TEST(f.leg_reach.size() == contact);
+      BOOST_TEST(f.unilateral.size() == contact + flights);
+      BOOST_TEST(f.takeoff.size() == 2 * flights);
+      BOOST_TEST(f.clearance.size() >= 2u);  // at least one swing of each foot
+      BOOST_TEST(worst(f.friction)->value < 1.0);  // a humanoid on a dry floor has μ ≈ 0.6–1
+      BOOST_TEST(f.computed_waypoints.size() == 2u);
     }
   }
 }
@@ -56,7 +67,8 @@ BOOST_AUTO_TEST_CASE(certificates_read_the_robot_from_the_plan) {
   PlanConstants small = plan.constants();
   small.foot_length *= 0.5;
   const Plan shrunk(small, plan.phases(), plan.segments(), plan.left_foot(), plan.right_foot());
-  const double full = certify(plan).feasibility.min_ecmp_margin, half = certify(shrunk).feasibility.min_ecmp_margin;
+  const double full = worst(certify(plan).feasibility.support)->value,
+               half = worst(certify(shrunk).feasibility.support)->value;
   // Halving the length moves every sole edge 0.25·0.22 = 0.055 m in along x: the margin drops by at most that.
   BOOST_TEST(half < full);
   // 1e-12 m: the two margins are O(0.1 m) distances computed in double, each good to ≈ 1e-16 m.
@@ -74,4 +86,107 @@ BOOST_AUTO_TEST_CASE(support_polygons_and_signed_distances) {
   BOOST_TEST(signed_distance_to_polygon({0.4, 0.55}, hull) == -0.5, boost::test_tools::tolerance(1e-12));  // 3-4-5 corner
   // A diagonal stance: the hull of two offset soles has 6 vertices.
   BOOST_TEST(support_polygon({{0, 0.1, 0}, {0.3, -0.1, 0}}, 0.2, 0.1).size() == 6u);
+}
+
+namespace {
+
+/// The failed feasibility certificates of a scenario's plan, by name.
+std::vector<std::string> infeasible(const Scenario& s) {
+  const Certificates c = certify(make_plan(s));
+  std::vector<std::string> out;
+  for (const std::vector<CertifiedValue>* list : c.feasibility.lists())
+    for (const CertifiedValue& f : *list)
+      if (!f.passed() && std::find(out.begin(), out.end(), f.name) == out.end()) out.push_back(f.name);
+  return out;
+}
+
+Scenario walk() { return load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "walk.yaml"); }
+
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_too_short_weight_shift_puts_the_ecmp_outside_the_soles) {
+  // Issue 14's example: walk.yaml with transfer 0.02 s. The stand-to-walk waypoint that brings the DCM onto the
+  // first support in 2·0.02 s lies a metre outside the feet; the leg force then needs μ ≈ 1.4.
+  Scenario s = walk();
+  s.walking.transfer = 0.02;
+  const Certificates c = certify(make_plan(s));
+  BOOST_TEST(!c.passed());
+  const CertifiedValue* w = worst(c.feasibility.support);
+  BOOST_TEST(w->value < -1.0);  // measured −1.0436 m (issue 14)
+  BOOST_TEST(w->phase <= 1);    // the two transfer phases, at the computed waypoint between them
+  BOOST_TEST(std::isfinite(w->time));
+  BOOST_TEST(!worst(c.feasibility.friction)->passed());
+  // 0.1 s: still 5.6 cm outside (measured −0.0563 m).
+  s.walking.transfer = 0.1;
+  BOOST_TEST(contains(infeasible(s), "eCMP support margin"));
+  s.walking.transfer = 0.4;  // the shipped value
+  BOOST_TEST(infeasible(s).empty());
+}
+
+BOOST_AUTO_TEST_CASE(each_robot_limit_can_fail) {
+  {
+    Scenario s = walk();
+    s.robot.support_margin = 0.049;  // the foot-centre eCMP is 0.05 m inside the 0.10 m wide sole
+    BOOST_TEST(infeasible(s).empty());
+    s.walking.ecmp = EcmpPlacement::heel_to_toe;
+    s.walking.heel_to_toe = 0.08;  // waypoints 0.03 m from the heel and toe edges of the 0.22 m sole
+    s.robot.support_margin = 0.02;
+    BOOST_TEST(infeasible(s).empty());
+    s.walking.heel_to_toe = 0.105;  // 0.005 m from the edges: below the margin
+    BOOST_TEST(contains(infeasible(s), "eCMP support margin"));
+  }
+  {
+    Scenario s = walk();
+    s.robot.friction = 0.1;  // walking needs 0.162 (measured)
+    BOOST_TEST((infeasible(s) == std::vector<std::string>{"friction ratio |F_xy|/F_z"}));
+  }
+  {
+    Scenario s = walk();
+    s.robot.leg_length = 0.86;  // the CoM is 0.85 m above the soles and up to 0.87 m from them (measured)
+    BOOST_TEST((infeasible(s) == std::vector<std::string>{"leg reach |x − sole|"}));
+  }
+  {
+    // A foot that later steps back onto a 0.3 m stone it first swung over at 0.08 m swing height: the first swing
+    // passes through it.
+    const Scenario s = parse_scenario(R"(
+robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}, leg_length: 2.0}
+walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: foot_center}
+start:   {left: [0.0, 0.1, 0.0], right: [0.0, -0.1, 0.0]}
+sequences:
+  - gait: walk
+    footsteps:
+      - {foot: left,  at: [0.5,  0.1, 0.0]}
+      - {foot: right, at: [0.5, -0.1, 0.0]}
+      - {foot: left,  at: [0.25, 0.1, 0.3]}
+      - {foot: right, at: [0.25, -0.1, 0.3]}
+)");
+    const std::vector<std::string> bad = infeasible(s);
+    BOOST_TEST(contains(bad, "swing clearance"));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(apex_and_focus_are_measured_not_recomputed) {
+  // The apex target and the focus point a plan carries are compared with what its sampled states do: moving either
+  // by 1 µm (the planner's formulas unchanged) fails exactly that certificate.
+  const Plan plan = make_plan(load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml"));
+  for (const char* which : {"apex", "focus"}) {
+    std::vector<PlanPhase> ph = plan.phases();
+    for (PlanPhase& p : ph) {
+      if (std::string(which) == "apex" && p.apex_target) { *p.apex_target += 1e-6; break; }
+      if (std::string(which) == "focus" && p.focus) { p.focus->x() += 1e-6; break; }
+    }
+    const Plan moved(plan.constants(), ph, plan.segments(), plan.left_foot(), plan.right_foot());
+    const Certificates c = certify(moved);
+    std::vector<std::string> failed;
+    for (const CertifiedValue* f : c.failed()) failed.push_back(f->name);
+    BOOST_TEST_CONTEXT(which) {
+      BOOST_TEST((failed == std::vector<std::string>{which}));
+      for (const CertifiedValue* f : c.failed())  // 1 µm off, measured to ≪ 1e-9 m
+        BOOST_TEST(std::abs(f->value - 1e-6) <= 1e-9);
+    }
+  }
 }

@@ -155,7 +155,9 @@ BOOST_AUTO_TEST_CASE(unreachable_apex_names_stance_target_and_lowest_reachable) 
 }
 
 /// A 7-stance run over stepping stones of different heights (floors per stance, (4.10)) with a focus 0.3 m deep.
-Scenario stones_scenario() { return walk_run_walk(5, {0.0, 0.05, 0.12, 0.06, -0.04, 0.0, 0.0}, 0.3); }
+// Up 5 and 7 cm, then down 2, 4 and 2 cm: a step down is plannable while the apex target above the lower stone
+// (4.10) stays above the takeoff height (a rising takeoff); 10 cm down from 0.06 m would take off falling.
+Scenario stones_scenario() { return walk_run_walk(5, {0.0, 0.05, 0.12, 0.10, 0.06, 0.04, 0.0}, 0.3); }
 
 BOOST_AUTO_TEST_CASE(sequence_meets_every_boundary_condition) {
  for (const Scenario& sc : {walk_run_walk(4), stones_scenario()}) {

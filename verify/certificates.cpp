@@ -8,7 +8,6 @@
 #include <limits>
 
 #include "walkrun/core/quadrature.h"
-#include "walkrun/core/running.h"
 
 namespace walkrun {
 
@@ -26,16 +25,220 @@ std::string boundary_name(const std::vector<PlanPhase>& ph, std::size_t i) {
                      to_string(ph[i + 1].gait), to_string(ph[i + 1].kind), ph[i].t1);
 }
 
+/// Golden-section search for the minimum of f on [a, b] (f unimodal there): 80 steps shrink the bracket by
+/// 0.618⁸⁰ ≈ 2e-17, below the resolution of t, so the result is the sampled figure's minimum to rounding.
+template <class F>
+std::pair<double, double> golden_minimum(F f, double a, double b) {
+  constexpr double r = 0.6180339887498949;
+  double c = b - r * (b - a), d = a + r * (b - a), fc = f(c), fd = f(d);
+  for (int k = 0; k < 80 && b - a > 0.0; ++k) {
+    if (fc <= fd) {
+      b = d, d = c, fd = fc, c = b - r * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd, d = a + r * (b - a), fd = f(d);
+    }
+  }
+  const double t = 0.5 * (a + b);
+  return {t, f(t)};
+}
+
+/// Samples per phase (equally spaced, both ends included).
+constexpr int kSamples = 200;
+
+/// The minimum of f(t) over phase-local times [0, T]: the least of kSamples + 1 samples, refined by a golden-section
+/// search between its neighbours. Returns (t, f(t)).
+template <class F>
+std::pair<double, double> sampled_minimum(F f, double T) {
+  int best = 0;
+  double fbest = f(0.0);
+  for (int k = 1; k <= kSamples; ++k) {
+    const double v = f(T * k / kSamples);
+    if (!(v >= fbest)) best = k, fbest = v;  // NaN wins: it must surface
+  }
+  if (std::isnan(fbest)) return {T * best / kSamples, fbest};
+  const double a = T * std::max(best - 1, 0) / kSamples, b = T * std::min(best + 1, kSamples) / kSamples;
+  const auto [t, v] = golden_minimum(f, a, b);
+  return v < fbest ? std::pair{t, v} : std::pair{T * best / kSamples, fbest};
+}
+
+/// The flight's apex from sampled plan states: the highest CoM over the flight (phase-local time, height).
+std::pair<double, double> sampled_apex(const Plan& plan, std::size_t flight) {
+  const auto [t, negz] =
+      sampled_minimum([&](double tl) { return -plan.evaluate_in_phase(flight, tl).com.z(); }, plan.phases()[flight].duration());
+  return {t, -negz};
+}
+
+/// The least-squares intersection of the stance's sampled leg-force lines with the focus plane z = z_f: the point p
+/// minimising ∫₀ᵀ |p − q(t)|² dt, q(t) = x_xy + (z_f − x_z)·F_xy/F_z, which is the time mean of q (4.21). Computed
+/// with 64 Gauss–Legendre nodes (interior, where F_z > 0) from sampled CoM and leg force.
+Eigen::Vector2d sampled_focus(const Plan& plan, std::size_t stance, double focus_z) {
+  const double T = plan.phases()[stance].duration();
+  const GaussLegendre q = gauss_legendre(64, 0.0, T);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < q.nodes.size(); ++k) {
+    const PlanSample s = plan.evaluate_in_phase(stance, q.nodes[k]);
+    const double fz = s.leg_force.z();
+    const Eigen::Vector2d point = fz > 0.0 ? Eigen::Vector2d(s.com.head<2>() + (focus_z - s.com.z()) / fz * s.leg_force.head<2>())
+                                           : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    mean += q.weights[k] / T * point;
+  }
+  return mean;
+}
+
+std::string phase_name(const PlanPhase& p, std::size_t i) {
+  return fmt::format("phase {} ({} {}, t = {:.6g}–{:.6g} s)", i, to_string(p.gait), to_string(p.kind), p.t0, p.t1);
+}
+
+CertifiedValue figure(std::string name, std::string where, double value, double bound, std::string unit, Sense sense,
+                      double time, std::size_t phase) {
+  CertifiedValue v{std::move(name), std::move(where), value, bound, std::move(unit)};
+  v.sense = sense;
+  v.time = time;
+  v.phase = static_cast<long>(phase);
+  return v;
+}
+
+/// Whether two sole-sized rectangles centred at a and b overlap with positive area (touching edges excluded).
+bool overlap(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double length, double width) {
+  return std::abs(a.x() - b.x()) < length * (1 - 1e-9) && std::abs(a.y() - b.y()) < width * (1 - 1e-9);
+}
+
+/// The swing-clearance certificates (Feasibility::clearance). A swing is a maximal run of phases in which the foot
+/// is not a support. Checked against every stone its sole overlaps, except a third stone that overlaps the swing's
+/// own liftoff or touchdown foothold: two footholds that overlap at different heights are patches of one surface
+/// whose edge the scenario does not describe (a short step onto a slightly lower part of the same floor), so the
+/// sole's height over the other patch says nothing about a collision. For the same reason, when the liftoff and
+/// touchdown footholds overlap each other, the sole is held above the lower of the two over both.
+void certify_clearance(const Plan& plan, const std::vector<Eigen::Vector3d>& stones, std::vector<CertifiedValue>& out) {
+  const std::vector<PlanPhase>& ph = plan.phases();
+  const PlanConstants& c = plan.constants();
+  for (int side = 0; side < 2; ++side) {
+    const Foot foot = side == 0 ? Foot::left : Foot::right;
+    auto position = [&](std::size_t i, double t) {
+      const PlanSample s = plan.evaluate_in_phase(i, t);
+      return side == 0 ? s.left_foot.position : s.right_foot.position;
+    };
+    auto swinging = [&](std::size_t i) {
+      return std::find(ph[i].support_feet.begin(), ph[i].support_feet.end(), foot) == ph[i].support_feet.end();
+    };
+    int count = 0;
+    for (std::size_t i = 0; i < ph.size();) {
+      if (!swinging(i)) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j + 1 < ph.size() && swinging(j + 1)) ++j;
+      const Eigen::Vector3d liftoff = position(i, 0.0), touchdown = position(j, ph[j].duration());
+      // The stones checked, each with the height the sole must stay above while it overlaps it.
+      std::vector<Eigen::Vector3d> passed;
+      const bool short_step = overlap(liftoff, touchdown, c.foot_length, c.foot_width);
+      for (const Eigen::Vector3d& st : stones) {
+        const bool own = (st - liftoff).cwiseAbs().maxCoeff() <= 1e-9 || (st - touchdown).cwiseAbs().maxCoeff() <= 1e-9;
+        if (own) {
+          // A short step whose two footholds overlap: one surface, the sole above the lower of the two.
+          passed.push_back(short_step ? Eigen::Vector3d(st.x(), st.y(), std::min(liftoff.z(), touchdown.z())) : st);
+        } else if (!(overlap(st, liftoff, c.foot_length, c.foot_width) || overlap(st, touchdown, c.foot_length, c.foot_width))) {
+          passed.push_back(st);
+        }
+      }
+      double worst = std::numeric_limits<double>::infinity(), t_worst = ph[i].t0;
+      std::size_t p_worst = i;
+      for (std::size_t p = i; p <= j; ++p)
+        for (int k = 0; k <= kSamples; ++k) {
+          const double t = ph[p].duration() * k / kSamples;
+          const Eigen::Vector3d x = position(p, t);
+          for (const Eigen::Vector3d& st : passed)
+            if (overlap(x, st, c.foot_length, c.foot_width) && !(x.z() - st.z() >= worst))
+              worst = x.z() - st.z(), t_worst = ph[p].t0 + t, p_worst = p;
+        }
+      out.push_back(figure("swing clearance",
+                           fmt::format("{} foot swing {} (t = {:.6g}–{:.6g} s)", to_string(foot), ++count, ph[i].t0, ph[j].t1),
+                           worst, -1e-9, "m", Sense::at_least, t_worst, p_worst));
+      i = j + 1;
+    }
+  }
+}
+
+/// The feasibility certificates (see Feasibility) from sampled plan states.
+void certify_feasibility(const Plan& plan, Feasibility& f) {
+  const std::vector<PlanPhase>& ph = plan.phases();
+  const PlanConstants& c = plan.constants();
+  const double weight = c.mass * c.gravity;
+  // Below 1e-6 of the weight the force's direction is rounding: F_xy and F_z are each good to ≈ 1e-13 N there
+  // (O(10·m) terms of the polynomials times ε), so their ratio would carry an error of 1e-13/(1e-6·m g) ≈ 1e-10.
+  const double tiny_force = 1e-6 * weight;
+  // Stones: a sole-sized rectangle at every foothold of the plan (the terrain walkrun knows).
+  std::vector<Eigen::Vector3d> stones;
+  for (const PlanPhase& p : ph)
+    for (const Eigen::Vector3d& s : p.support)
+      if (std::none_of(stones.begin(), stones.end(), [&](const Eigen::Vector3d& x) { return x == s; })) stones.push_back(s);
+
+  for (std::size_t i = 0; i < ph.size(); ++i) {
+    const PlanPhase& p = ph[i];
+    const double T = p.duration();
+    const std::string where = phase_name(p, i);
+    auto at = [&](int k) { return T * k / kSamples; };
+    if (p.kind == PhaseKind::flight) {
+      const auto [tf, negf] = sampled_minimum([&](double t) { return -plan.evaluate_in_phase(i, t).leg_force.norm(); }, T);
+      f.unilateral.push_back(figure("flight leg force", where, -negf, 1e-9 * c.mass, "N", Sense::at_most, p.t0 + tf, i));
+      f.takeoff.push_back(figure("takeoff vertical velocity", where, plan.evaluate_in_phase(i, 0.0).com_velocity.z(), 1e-9,
+                                 "m/s", Sense::at_least, p.t0, i));
+      f.takeoff.push_back(figure("touchdown vertical velocity", where, plan.evaluate_in_phase(i, T).com_velocity.z(), 1e-9,
+                                 "m/s", Sense::at_most, p.t1, i));
+      continue;
+    }
+    // Contact phase: unilateral force, friction cone, CoP in the support polygon, leg reach.
+    const auto [tz, fz] = sampled_minimum([&](double t) { return plan.evaluate_in_phase(i, t).leg_force.z(); }, T);
+    f.unilateral.push_back(figure("vertical leg force", where, fz, -1e-9 * c.mass, "N", Sense::at_least, p.t0 + tz, i));
+    const std::vector<Eigen::Vector2d> polygon = support_polygon(p.support, c.foot_length, c.foot_width);
+    double ratio = 0.0, t_ratio = p.t0, margin = std::numeric_limits<double>::infinity(), t_margin = p.t0;
+    for (int k = 0; k <= kSamples; ++k) {
+      const PlanSample s = plan.evaluate_in_phase(i, at(k));
+      const Eigen::Vector3d& F = s.leg_force;
+      if (!(F.z() >= tiny_force) && !std::isnan(F.z())) continue;
+      const double r = F.head<2>().norm() / F.z();
+      if (!(r <= ratio)) ratio = r, t_ratio = s.t;
+      const Eigen::Vector2d cop = p.gait == Gait::walk
+                                      ? Eigen::Vector2d(s.ecmp.head<2>())
+                                      : Eigen::Vector2d(s.com.head<2>() - (s.com.z() - p.support.front().z()) / F.z() * F.head<2>());
+      const double m = signed_distance_to_polygon(cop, polygon);
+      if (!(m >= margin)) margin = m, t_margin = s.t;
+    }
+    f.friction.push_back(figure("friction ratio |F_xy|/F_z", where, ratio, c.friction, "", Sense::at_most, t_ratio, i));
+    f.support.push_back(figure(p.gait == Gait::walk ? "eCMP support margin" : "CoP support margin", where, margin,
+                               c.support_margin, "m", Sense::at_least, t_margin, i));
+    double reach = 0.0, t_reach = p.t0;
+    for (const Eigen::Vector3d& sole : p.support) {
+      const auto [t, negd] = sampled_minimum([&](double tl) { return -(plan.evaluate_in_phase(i, tl).com - sole).norm(); }, T);
+      if (!(-negd <= reach)) reach = -negd, t_reach = p.t0 + t;
+    }
+    f.leg_reach.push_back(figure("leg reach |x − sole|", where, reach, c.leg_length, "m", Sense::at_most, t_reach, i));
+  }
+  certify_clearance(plan, stones, f.clearance);
+}
+
 }  // namespace
 
-bool Certificates::passed() const {
-  for (const CertifiedValue& f : jumps)
-    if (!f.passed()) return false;
-  for (const CertifiedValue& f : conditions)
-    if (!f.passed()) return false;
-  for (const CertifiedValue& f : feasibility.min_vertical_force)
-    if (!f.passed()) return false;
-  return true;
+bool Certificates::passed() const { return failed().empty(); }
+
+std::vector<const CertifiedValue*> Certificates::failed() const {
+  std::vector<const CertifiedValue*> out;
+  auto scan = [&out](const std::vector<CertifiedValue>& list) {
+    for (const CertifiedValue& f : list)
+      if (!f.passed()) out.push_back(&f);
+  };
+  scan(jumps);
+  scan(conditions);
+  for (const std::vector<CertifiedValue>* list : feasibility.lists()) scan(*list);
+  return out;
+}
+
+const CertifiedValue* worst(const std::vector<CertifiedValue>& list) {
+  const CertifiedValue* w = nullptr;
+  for (const CertifiedValue& f : list)
+    if (w == nullptr || !(f.slack() >= w->slack())) w = &f;  // a NaN slack is the worst
+  return w;
 }
 
 double Certificates::worst_jump(const std::string& q) const {
@@ -135,29 +338,22 @@ Certificates certify(const Plan& plan) {
     cond("⑥ ẋ_TO = (ξ_1,w − x_1,w)/b (5.20)", z, to.com_velocity - (walk_start.dcm - walk_start.com) / b, "m/s");
     cond("⑧ ẍ_TO = (x_1,w − v_1,w)/b² (5.6)/(5.22)", z,
          to.com_acceleration - (walk_start.com - walk_start.vrp) / (b * b), "m/s²");
-    // Apex per flight (4.10)/(4.11) and the mean force-line intersection per stance (4.21)/(4.24).
+    // Apex per flight (4.10) and the mean force-line intersection per stance (4.21)/(4.24), both from sampled
+    // plan states — not by the planner's (4.11) or its focus_intersection().
     for (std::size_t p = w2r, i = 0; p <= r2w; p += 2, ++i) {
       if (p < r2w) {
-        const PlanSample s = plan.evaluate_in_phase(p + 1, 0.0);
-        const double apex = apex_height(s.com.z(), s.com_velocity.z(), g);
-        out.conditions.push_back({"apex", fmt::format("run {} flight {} (t = {:.6g} s)", r, i + 1, ph[p + 1].t0),
-                                  std::abs(apex - ph[p + 1].apex_target.value()), kJump, "m"});
+        const auto [t_apex, z_apex] = sampled_apex(plan, p + 1);
+        CertifiedValue v{"apex", fmt::format("run {} flight {} (t = {:.6g} s)", r, i + 1, ph[p + 1].t0),
+                         std::abs(z_apex - ph[p + 1].apex_target.value()), kJump, "m"};
+        v.time = ph[p + 1].t0 + t_apex;
+        v.phase = static_cast<long>(p + 1);
+        out.conditions.push_back(v);
       }
-      const StanceSegment& seg = std::get<StanceSegment>(plan.segments()[p]);
       const Eigen::Vector3d& focus = ph[p].focus.value();
-      const double T = ph[p].duration(), zf = focus.z();
-      // 64 Gauss–Legendre nodes: the intersection is smooth inside the stance (bounded at the ends, see (4.21));
-      // the planner's rules are 8/32 nodes, so this is an independent evaluation.
-      const GaussLegendre q = gauss_legendre(64, 0.0, T);
-      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (std::size_t k = 0; k < q.nodes.size(); ++k)
-        mean += q.weights[k] / T *
-                Eigen::Vector2d(focus_intersection(seg.x, seg.z, zf, g, q.nodes[k]), focus_intersection(seg.y, seg.z, zf, g, q.nodes[k]));
-      out.conditions.push_back({"focus", fmt::format("run {} stance {} (t = {:.6g} s)", r, i + 1, ph[p].t0),
-                                (mean - focus.head<2>()).cwiseAbs().maxCoeff(), kJump, "m"});
-      out.feasibility.min_vertical_force.push_back(
-          {"min_vertical_force", fmt::format("run {} stance {} (t = {:.6g} s)", r, i + 1, ph[p].t0),
-           -c.mass * min_vertical_force_per_mass(seg.z, T, g), 1e-9 * c.mass, "N (negated: ≤ bound means ≥ −bound)"});
+      CertifiedValue v{"focus", fmt::format("run {} stance {} (t = {:.6g} s)", r, i + 1, ph[p].t0),
+                       (sampled_focus(plan, p, focus.z()) - focus.head<2>()).cwiseAbs().maxCoeff(), kJump, "m"};
+      v.phase = static_cast<long>(p);
+      out.conditions.push_back(v);
     }
   }
   // Rest at both ends (5.48)/(5.49).
@@ -169,33 +365,7 @@ Certificates certify(const Plan& plan) {
     out.conditions.push_back({"rest ẍ = 0", where, norm_inf(s.com_acceleration), kJump, "m/s²"});
   }
 
-  // Feasibility: friction needed and the eCMP in the support polygon.
-  Feasibility& f = out.feasibility;
-  f.min_ecmp_margin = std::numeric_limits<double>::infinity();
-  const double weight = c.mass * g;
-  for (std::size_t i = 0; i < ph.size(); ++i) {
-    if (ph[i].kind == PhaseKind::flight) continue;
-    // The support polygon is fixed within a phase: build it once, not per sample.
-    const std::vector<Eigen::Vector2d> polygon =
-        support_polygon(ph[i].support, c.foot_length, c.foot_width);
-    for (int k = 0; k <= 200; ++k) {
-      const PlanSample s = plan.evaluate_in_phase(i, ph[i].duration() * k / 200.0);
-      if (s.leg_force.z() >= 0.05 * weight) {
-        const double ratio = s.leg_force.head<2>().norm() / s.leg_force.z();
-        if (ratio > f.max_friction_ratio) {
-          f.max_friction_ratio = ratio;
-          f.max_friction_where = fmt::format("phase {} ({}), t = {:.6g} s", i, to_string(ph[i].kind), s.t);
-        }
-      }
-      if (ph[i].gait == Gait::walk && k % 4 == 0) {
-        const double m = signed_distance_to_polygon(s.ecmp.head<2>(), polygon);
-        if (m < f.min_ecmp_margin) {
-          f.min_ecmp_margin = m;
-          f.min_ecmp_where = fmt::format("phase {} ({}), t = {:.6g} s", i, to_string(ph[i].kind), s.t);
-        }
-      }
-    }
-  }
+  certify_feasibility(plan, out.feasibility);
   // The computed stand–walk waypoints of 5.2.5: the VRP between the two transfer phases at the start (waypoint 1
   // of walk 0) and at the end (waypoint N − 2 of the last walk, whose N − 1 phases are the last ones), each inside
   // the standing double-support polygon.
@@ -203,12 +373,13 @@ Certificates certify(const Plan& plan) {
   while (last_walk_phases < ph.size() && ph[ph.size() - 1 - last_walk_phases].gait == Gait::walk) ++last_walk_phases;
   const std::array<std::tuple<std::size_t, std::size_t, std::size_t>, 2> computed{
       {{0, 1, 1}, {runs.size(), last_walk_phases - 1, ph.size() - 1}}};  // walk, waypoint row, phase starting there
+  Feasibility& f = out.feasibility;
   for (const auto& [walk, row, p] : computed) {
     const Eigen::Vector2d xy = plan.evaluate_in_phase(p, 0.0).vrp.head<2>();
     f.computed_waypoints.push_back(
-        {"computed waypoint margin", fmt::format("walk {} waypoint {} at ({:.4f}, {:.4f}) m", walk, row, xy.x(), xy.y()),
-         signed_distance_to_polygon(xy, support_polygon(ph[p].support, c.foot_length, c.foot_width)), 0.0,
-         "m (positive = inside the double-support polygon)"});
+        figure("computed waypoint margin", fmt::format("walk {} waypoint {} at ({:.4f}, {:.4f}) m", walk, row, xy.x(), xy.y()),
+               signed_distance_to_polygon(xy, support_polygon(ph[p].support, c.foot_length, c.foot_width)), 0.0,
+               "m (positive = inside the double-support polygon)", Sense::at_least, ph[p].t0, p));
   }
   return out;
 }

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <fmt/core.h>
 #include <random>
@@ -18,8 +19,18 @@ namespace walkrun {
 namespace {
 
 nlohmann::json figure_json(const CertifiedValue& f) {
-  return {{"name", f.name}, {"where", f.where}, {"value", f.value}, {"bound", f.bound}, {"unit", f.unit},
-          {"passed", f.passed()}};
+  nlohmann::json j = {{"name", f.name}, {"where", f.where}, {"value", f.value}, {"bound", f.bound}, {"unit", f.unit},
+                      {"sense", f.sense == Sense::at_most ? "at_most" : "at_least"}, {"passed", f.passed()}};
+  if (std::isfinite(f.time)) j["time"] = f.time;
+  if (f.phase >= 0) j["phase"] = f.phase;
+  return j;
+}
+
+/// "name at where: value unit (bound …)" for the failures list.
+std::string failure_text(const CertifiedValue& f) {
+  return fmt::format("{} at {}: {:.6g} {} ({} {:.6g}{})", f.name, f.where, f.value, f.unit,
+                     f.sense == Sense::at_most ? "bound ≤" : "bound ≥", f.bound,
+                     std::isfinite(f.time) ? fmt::format(", worst at t = {:.6g} s", f.time) : std::string());
 }
 
 double worst_condition(const Certificates& c) {
@@ -38,11 +49,12 @@ double worst_jump(const Certificates& c) {
 std::vector<std::string> VerifyReport::failures() const {
   std::vector<std::string> out;
   for (const CertifiedValue& f : certificates.jumps)
-    if (!f.passed()) out.push_back("jump " + f.name + " at " + f.where);
+    if (!f.passed()) out.push_back("jump " + failure_text(f));
   for (const CertifiedValue& f : certificates.conditions)
-    if (!f.passed()) out.push_back(f.name + " at " + f.where);
-  for (const CertifiedValue& f : certificates.feasibility.min_vertical_force)
-    if (!f.passed()) out.push_back("pulling leg force at " + f.where);
+    if (!f.passed()) out.push_back(failure_text(f));
+  for (const std::vector<CertifiedValue>* list : certificates.feasibility.lists())
+    for (const CertifiedValue& f : *list)
+      if (!f.passed()) out.push_back("infeasible: " + failure_text(f));
   if (ode) {
     for (const OdePhaseDeviation& p : ode->phases)
       if (!(p.com <= options.ode_phase_bound && p.dcm <= options.ode_phase_bound))
@@ -91,18 +103,19 @@ nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
   j["continuity"] = std::move(jumps);
   j["conditions"] = std::move(conds);
   const Feasibility& fe = r.certificates.feasibility;
-  nlohmann::json fz = nlohmann::json::array(), cw = nlohmann::json::array();
-  for (const CertifiedValue& f : fe.min_vertical_force)
-    fz.push_back({{"where", f.where}, {"min_vertical_force_N", -f.value}, {"bound_N", -f.bound}, {"passed", f.passed()}});
-  for (const CertifiedValue& f : fe.computed_waypoints)
-    cw.push_back({{"where", f.where}, {"margin_m", f.value}, {"inside", f.value >= 0.0}});
-  j["feasibility"] = {{"min_vertical_force", fz},
-                      {"max_friction_ratio", fe.max_friction_ratio},
-                      {"max_friction_where", fe.max_friction_where},
-                      {"friction_note", "max |F_horizontal|/F_z over contact phases where F_z >= 5 % of the weight"},
-                      {"min_ecmp_margin_m", fe.min_ecmp_margin},
-                      {"min_ecmp_where", fe.min_ecmp_where},
-                      {"computed_waypoints", cw}};
+  nlohmann::json feas;
+  const char* names[] = {"support", "friction", "unilateral", "takeoff", "leg_reach", "clearance"};
+  const std::vector<const std::vector<CertifiedValue>*> lists = fe.lists();
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const CertifiedValue& f : *lists[k]) a.push_back(figure_json(f));
+    const CertifiedValue* w = worst(*lists[k]);
+    feas[names[k]] = {{"worst", w != nullptr ? figure_json(*w) : nlohmann::json()}, {"all", std::move(a)}};
+  }
+  nlohmann::json cw = nlohmann::json::array();
+  for (const CertifiedValue& f : fe.computed_waypoints) cw.push_back(figure_json(f));
+  feas["computed_waypoints"] = std::move(cw);
+  j["feasibility"] = std::move(feas);
   if (r.ode) {
     nlohmann::json phases = nlohmann::json::array();
     for (const OdePhaseDeviation& p : r.ode->phases)
@@ -161,11 +174,19 @@ std::string verify_summary(const VerifyReport& r, const std::string& name) {
                    c.worst_jump("dcm"), c.worst_jump("vrp"), c.worst_jump("leg_force"));
   o << fmt::format("  conditions   {} (①–⑧, apex, focus, rest); worst {:.2e} (bound 1e-9)\n", c.conditions.size(),
                    worst_condition(c));
-  double fz = 1e300;
-  for (const CertifiedValue& f : c.feasibility.min_vertical_force) fz = std::min(fz, -f.value);
-  o << fmt::format("  feasibility  min vertical force {:.1f} N, friction needed {:.3f}, eCMP margin {:.4f} m\n",
-                   c.feasibility.min_vertical_force.empty() ? 0.0 : fz, c.feasibility.max_friction_ratio,
-                   c.feasibility.min_ecmp_margin);
+  {
+    const Feasibility& fe = c.feasibility;
+    const char* labels[] = {"support margin", "friction", "unilateral", "takeoff/apex", "leg reach", "clearance"};
+    const std::vector<const std::vector<CertifiedValue>*> lists = fe.lists();
+    std::string line;
+    for (std::size_t k = 0; k < lists.size(); ++k) {
+      const CertifiedValue* w = worst(*lists[k]);
+      if (w == nullptr) continue;
+      line += fmt::format("{}{} {:.4g} {} ({} {:.4g})", line.empty() ? "" : "; ", labels[k], w->value,
+                          w->unit.substr(0, w->unit.find(' ')), w->sense == Sense::at_most ? "≤" : "≥", w->bound);
+    }
+    o << "  feasibility  worst: " << line << '\n';
+  }
   if (r.ode) {
     double com = 0, dcm = 0;
     for (const OdePhaseDeviation& p : r.ode->phases) com = std::max(com, p.com), dcm = std::max(dcm, p.dcm);

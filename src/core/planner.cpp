@@ -20,6 +20,9 @@ PlanConstants constants_of(const Scenario& scenario) {
   c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
   c.foot_length = scenario.robot.foot_length;
   c.foot_width = scenario.robot.foot_width;
+  c.support_margin = scenario.robot.support_margin;
+  c.friction = scenario.robot.friction;
+  c.leg_length = scenario.robot.leg_length;
   c.scenario_hash = scenario_content_hash(scenario);
   return c;
 }

@@ -52,6 +52,9 @@ std::uint64_t scenario_content_hash(const Scenario& s) {
   h.number(s.robot.gravity);
   h.number(s.robot.foot_length);
   h.number(s.robot.foot_width);
+  h.number(s.robot.support_margin);
+  h.number(s.robot.friction);
+  h.number(s.robot.leg_length);
   h.number(s.walking.vrp_height);
   h.number(s.walking.double_support);
   h.number(s.walking.single_support);

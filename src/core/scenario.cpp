@@ -1,5 +1,6 @@
 #include "walkrun/core/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -42,8 +43,17 @@ void require_nonnegative(const char* field, double v) {
   if (!(std::isfinite(v) && v >= 0.0))
     throw ScenarioError(field, "expected a non-negative finite number", format_number(v));
 }
+/// Largest coordinate magnitude of a sole position (m). The certificates hold positions to 1e-9 m, and a
+/// coordinate of magnitude |x| carries a rounding of ε|x| in every formula: at 1e5 m that is 2.2e-11 m, 45 times
+/// below the bound; at 1e7 m (2.2e-9 m) continuity could no longer be certified. 100 km is no limit for a walk.
+constexpr double kMaxCoordinate = 1e5;
+
 void require_finite(const std::string& field, const Eigen::Vector3d& v) {
   if (!v.allFinite()) throw ScenarioError(field, "expected three finite coordinates", vec_str(v));
+  if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+    throw ScenarioError(field, "expected coordinates within ±" + format_number(kMaxCoordinate) +
+                                   " m of the origin (positions are certified to 1e-9 m, which needs ε·|x| below it)",
+                        vec_str(v));
 }
 
 }  // namespace
@@ -53,6 +63,15 @@ void validate(const Scenario& s) {
   require_positive("robot.gravity", s.robot.gravity);
   require_positive("robot.foot.length", s.robot.foot_length);
   require_positive("robot.foot.width", s.robot.foot_width);
+  require_nonnegative("robot.support_margin", s.robot.support_margin);
+  if (!(s.robot.support_margin < 0.5 * std::min(s.robot.foot_length, s.robot.foot_width)))
+    throw ScenarioError("robot.support_margin",
+                        "expected less than half the smaller sole side (" +
+                            format_number(0.5 * std::min(s.robot.foot_length, s.robot.foot_width)) +
+                            " m), so that a single sole keeps a feasible region",
+                        format_number(s.robot.support_margin));
+  require_positive("robot.friction", s.robot.friction);
+  require_positive("robot.leg_length", s.robot.leg_length);
 
   require_positive("walking.vrp_height", s.walking.vrp_height);
   require_positive("walking.double_support", s.walking.double_support);
@@ -99,7 +118,7 @@ void validate(const Scenario& s) {
     for (std::size_t k = 0; k < seq.footsteps.size(); ++k) {
       const Footstep& f = seq.footsteps[k];
       const auto fpath = [&path, k] { return path() + ".footsteps[" + std::to_string(k) + "]"; };
-      if (!f.position.allFinite()) require_finite(fpath() + ".at", f.position);
+      if (!(f.position.allFinite() && f.position.cwiseAbs().maxCoeff() <= kMaxCoordinate)) require_finite(fpath() + ".at", f.position);
       if (previous_foot != nullptr && f.foot == *previous_foot)
         throw ScenarioError(fpath() + ".foot",
                             std::string("expected feet to alternate (the previous footstep is ") +

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/errors.h"
+#include "walkrun/core/format.h"
 
 namespace walkrun {
 
@@ -192,6 +194,21 @@ Timeline build_timeline(const Scenario& s) {
     else b.run(j);
   }
   WALKRUN_CHECK(tl.walks.size() == tl.runs.size() + 1, "walks and runs alternate, starting and ending with a walk");
+  // A step the legs cannot span: in double support the CoM x is within leg_length L of both sole centres a and b,
+  // so |a − b| ≤ |x − a| + |x − b| ≤ 2L (the triangle inequality) — no plan can exist beyond it.
+  for (std::size_t i = 0, ds = 0; i < tl.phases.size(); ++i) {
+    const TimelinePhase& p = tl.phases[i];
+    if (i > 0 && p.sequence != tl.phases[i - 1].sequence) ds = 0;  // numbered within its sequence
+    if (p.kind != PhaseKind::double_support || p.support.size() != 2) continue;
+    ++ds;
+    const double d = (p.support[0] - p.support[1]).norm();
+    if (d > 2.0 * s.robot.leg_length)
+      throw PlanningError(std::nullopt, "double support " + std::to_string(ds),
+                          "expected sole centres at most 2·robot.leg_length = " +
+                              format_number(2.0 * s.robot.leg_length) + " m apart, got " + format_number(d) + " m",
+                          "the CoM reaches both soles only if they are within 2·leg_length of each other")
+          .in_sequence(p.sequence, to_string(p.gait));
+  }
   return tl;
 }
 

@@ -85,13 +85,17 @@ Scenario from_yaml(const YAML::Node& root) {
              {"robot", "walking", "start", "sequences"});
 
   const YAML::Node robot = root["robot"];
-  check_keys(robot, "robot", {"mass", "gravity", "foot"}, {"mass", "gravity", "foot"});
+  check_keys(robot, "robot", {"mass", "gravity", "foot", "support_margin", "friction", "leg_length"},
+             {"mass", "gravity", "foot"});
   s.robot.mass = number(robot["mass"], "robot.mass");
   s.robot.gravity = number(robot["gravity"], "robot.gravity");
   const YAML::Node foot = robot["foot"];
   check_keys(foot, "robot.foot", {"length", "width"}, {"length", "width"});
   s.robot.foot_length = number(foot["length"], "robot.foot.length");
   s.robot.foot_width = number(foot["width"], "robot.foot.width");
+  if (robot["support_margin"]) s.robot.support_margin = number(robot["support_margin"], "robot.support_margin");
+  if (robot["friction"]) s.robot.friction = number(robot["friction"], "robot.friction");
+  if (robot["leg_length"]) s.robot.leg_length = number(robot["leg_length"], "robot.leg_length");
 
   const YAML::Node walking = root["walking"];
   check_keys(walking, "walking", {"vrp_height", "double_support", "single_support", "ecmp", "heel_to_toe", "transfer"},
@@ -184,7 +188,9 @@ std::string vec17(const Eigen::Vector3d& v) { return "[" + format_number(v.x()) 
 std::string scenario_yaml(const Scenario& s) {
   std::string y;
   y += "robot: {mass: " + format_number(s.robot.mass) + ", gravity: " + format_number(s.robot.gravity) +
-       ", foot: {length: " + format_number(s.robot.foot_length) + ", width: " + format_number(s.robot.foot_width) + "}}\n";
+       ", foot: {length: " + format_number(s.robot.foot_length) + ", width: " + format_number(s.robot.foot_width) +
+       "}, support_margin: " + format_number(s.robot.support_margin) + ", friction: " + format_number(s.robot.friction) +
+       ", leg_length: " + format_number(s.robot.leg_length) + "}\n";
   y += "walking: {vrp_height: " + format_number(s.walking.vrp_height) + ", double_support: " + format_number(s.walking.double_support) +
        ", single_support: " + format_number(s.walking.single_support) + ", ecmp: " + to_string(s.walking.ecmp) +
        ", heel_to_toe: " + format_number(s.walking.heel_to_toe) + ", transfer: " + format_number(s.walking.transfer) + "}\n";

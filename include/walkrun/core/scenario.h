@@ -36,6 +36,15 @@ struct RobotParams {
   double gravity = 9.81;       ///< g (m/s²), acting along −z
   double foot_length = 0.22;   ///< sole length along x (m); the sole is centred on each footstep point
   double foot_width = 0.10;    ///< sole width along y (m)
+  /// Least distance the centre of pressure (the eCMP in walking) must keep from the support polygon's edges (m).
+  double support_margin = 0.01;
+  /// Coulomb friction coefficient μ of the floor: the leg force must satisfy |F_xy| ≤ μ F_z (the friction cone;
+  /// the thesis' controller uses the inscribed friction pyramid). 0.8: rubber soles on a dry floor.
+  double friction = 0.8;
+  /// Greatest distance from the CoM to the centre of a sole in contact (m). The default is the straight-leg CoM
+  /// height of the shipped robot (sim/models/toro.urdf with every joint at 0: 0.9614 m above the soles, computed
+  /// from the URDF's link masses and origins by tests/robot_model_test.cpp), rounded down to 0.96 m.
+  double leg_length = 0.96;
 };
 
 /// Walking parameters (ch. 3).

@@ -20,6 +20,9 @@ struct PlanConstants {
   double b = 0.0;            ///< √(Δz_vrp/g) (s), (3.5)
   double foot_length = 0.0;  ///< sole length along x (m)
   double foot_width = 0.0;   ///< sole width along y (m)
+  double support_margin = 0.0;  ///< RobotParams::support_margin (m)
+  double friction = 0.0;        ///< RobotParams::friction μ
+  double leg_length = 0.0;      ///< RobotParams::leg_length (m)
   /// scenario_content_hash() of the scenario planned (walkrun/core/provenance.h); 0 for a plan of no scenario.
   std::uint64_t scenario_hash = 0;
 };

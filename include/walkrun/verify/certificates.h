@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,30 +15,67 @@
 
 namespace walkrun {
 
-/// One certified value: a figure against its bound (value ≤ bound passes).
-struct CertifiedValue {
-  std::string name;      ///< e.g. "com_velocity", "③", "apex"
-  std::string where;     ///< e.g. "boundary 12 (single_support → stance, t = 2.52 s)"
-  double value = 0.0;    ///< the measured figure (SI units; for conditions the ∞-norm over the axes)
-  double bound = 0.0;    ///< the bound it is held to
-  std::string unit;
-  [[nodiscard]] bool passed() const { return value <= bound; }
+/// Which side of its bound a certified value must lie on.
+enum class Sense {
+  at_most,  ///< value ≤ bound passes (errors, jumps, ratios)
+  at_least  ///< value ≥ bound passes (margins, forces, clearances)
 };
 
-/// Feasibility of the plan (informational unless stated).
+/// One certified value: a figure against its bound. NaN never passes.
+struct CertifiedValue {
+  std::string name;      ///< e.g. "com_velocity", "③", "apex", "support margin"
+  std::string where;     ///< e.g. "boundary 12 (single_support → stance, t = 2.52 s)"
+  double value = 0.0;    ///< the measured (worst) figure (SI units; for conditions the ∞-norm over the axes)
+  double bound = 0.0;    ///< the bound it is held to
+  std::string unit;
+  Sense sense = Sense::at_most;
+  /// Plan time of the worst value (s); NaN when the figure has no one time.
+  double time = std::numeric_limits<double>::quiet_NaN();
+  /// Index into Plan::phases() of the worst value; −1 when the figure has no one phase.
+  long phase = -1;
+  [[nodiscard]] bool passed() const { return sense == Sense::at_most ? value <= bound : value >= bound; }
+  /// Distance to the bound on the passing side (negative when failed; NaN for a NaN value).
+  [[nodiscard]] double slack() const { return sense == Sense::at_most ? bound - value : value - bound; }
+};
+
+/// Physical feasibility of the plan for the robot it carries (PlanConstants): each list holds one certificate per
+/// phase (or swing, or flight) with the worst value over its samples, its time and phase. All are part of
+/// Certificates::passed() except `computed_waypoints`.
+///
+/// Samples: 201 per phase, equally spaced, both ends included; minima of smooth figures are refined by a
+/// golden-section search between the neighbours of the worst sample.
 struct Feasibility {
-  /// Minimum vertical leg force m·min(z̈ + g) per stance (N); held to ≥ −1e-9·m (rounding where it vanishes).
-  std::vector<CertifiedValue> min_vertical_force;
-  /// Friction coefficient needed: max |F_horizontal|/F_z over contact phases, at 200 samples per phase where
-  /// F_z ≥ 5 % of the body weight (below that the ratio of two vanishing forces says nothing).
-  double max_friction_ratio = 0.0;
-  std::string max_friction_where;
-  /// Signed distance of the eCMP to the support polygon (convex hull of the soles in contact) during walking,
-  /// minimum over 50 samples per walking phase (m; negative = outside).
-  double min_ecmp_margin = 0.0;
-  std::string min_ecmp_where;
-  /// The computed stand–walk waypoints of 5.2.5 with their margin in the double-support polygon (m).
+  /// Per contact phase: the least signed distance (m, positive inside) of the centre of pressure to the support
+  /// polygon (the convex hull of the soles in contact), at least robot.support_margin. In walking the CoP is the
+  /// eCMP (3.4): the leg force F = m/b²·(x − r_ecmp) passes through it. In a running stance it is where the line
+  /// of the sampled leg force through the CoM meets the sole plane, x_xy − (x_z − z_sole)·F_xy/F_z, at samples
+  /// with F_z ≥ 1e-6·m·g (below that the ratio is rounding: F ≈ 0 at touchdown and takeoff, where no CoP exists).
+  std::vector<CertifiedValue> support;
+  /// Per contact phase: the largest |F_xy|/F_z (friction cone), at most robot.friction; samples with
+  /// F_z ≥ 1e-6·m·g as for `support`.
+  std::vector<CertifiedValue> friction;
+  /// Unilateral contact. Per contact phase: the least vertical leg force F_z (N), at least −1e-9·m N (rounding of
+  /// m(z̈ + g) where it vanishes by construction). Per flight: the largest |F| (N), at most 1e-9·m N (the CoM is
+  /// ballistic: nothing pushes it).
+  std::vector<CertifiedValue> unilateral;
+  /// Per flight: the takeoff vertical velocity ż_TO (m/s), at least 1e-9 m/s (a rising takeoff), and the touchdown
+  /// vertical velocity ż_TD, at most 1e-9 m/s (the apex is reached before touchdown) — together: the apex lies
+  /// inside the flight.
+  std::vector<CertifiedValue> takeoff;
+  /// Per contact phase: the largest distance (m) from the CoM to the centre of a sole in contact, at most
+  /// robot.leg_length.
+  std::vector<CertifiedValue> leg_reach;
+  /// Per swing (a foot out of contact between a liftoff and a touchdown): the least height (m) of the sole above
+  /// the top of every stone (a sole-sized rectangle at each foothold of the plan) its sole overlaps horizontally,
+  /// at least −1e-9 m (it rests on them at liftoff and touchdown).
+  std::vector<CertifiedValue> clearance;
+  /// The computed stand–walk waypoints of 5.2.5 with their margin in the double-support polygon (m); informational
+  /// (the `support` certificate holds the eCMP there to the margin).
   std::vector<CertifiedValue> computed_waypoints;
+  /// The certifying lists above, in order (not computed_waypoints).
+  [[nodiscard]] std::vector<const std::vector<CertifiedValue>*> lists() const {
+    return {&support, &friction, &unilateral, &takeoff, &leg_reach, &clearance};
+  }
 };
 
 /// All certificates of one plan.
@@ -47,10 +85,18 @@ struct Certificates {
   Feasibility feasibility;
   [[nodiscard]] bool passed() const;
   [[nodiscard]] double worst_jump(const std::string& quantity) const;  ///< max value of that quantity's jumps
+  /// Every certificate that failed, in the order jumps, conditions, feasibility.
+  [[nodiscard]] std::vector<const CertifiedValue*> failed() const;
 };
 
+/// The certificate of `list` nearest its bound (least slack), or nullptr for an empty list.
+[[nodiscard]] const CertifiedValue* worst(const std::vector<CertifiedValue>& list);
+
 /// Certifies a plan from the plan alone: its phases (supports, focus points, apex targets), its segments and the
-/// robot constants it carries (mass, g, b, sole size).
+/// robot constants it carries (mass, g, b, sole size, support margin, friction, leg length). Every figure is
+/// computed from sampled plan states (evaluate_in_phase), never by the planner's own formula for it: the apex is
+/// the highest sampled CoM of the flight, the focus point the least-squares intersection of the sampled force lines
+/// with the focus plane, the CoP the sampled force line's foot.
 [[nodiscard]] Certificates certify(const Plan& plan);
 
 /// Signed distance of the point p to the convex polygon `hull` (counter-clockwise vertices), positive inside (m).
