@@ -13,9 +13,9 @@ walkrun_add_library(core
 set_source_files_properties(core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "WALKRUN_VERSION=\"${PROJECT_VERSION}\";WALKRUN_GIT_REVISION=\"${WALKRUN_GIT_REVISION}\"")
 
-# Input and output formats: scenario YAML, trajectory CSV, plan JSON.
+# Input and output formats: scenario YAML, trajectory CSV, plan JSON (written and read back).
 walkrun_add_library(io
-  SOURCES io/scenario_yaml.cpp io/plan_writer.cpp
+  SOURCES io/scenario_yaml.cpp io/plan_writer.cpp io/plan_reader.cpp
   PUBLIC_DEPS walkrun::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
+#include <variant>
 
 namespace walkrun {
 
@@ -76,8 +77,51 @@ void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out) {
   out << provenance_comment(current_provenance(plan.constants().scenario_hash)) << '\n';
 }
 
+namespace {
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json row3(const Eigen::RowVector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+template <int N>
+nlohmann::json coefficients(const Eigen::Matrix<double, N, 1>& c) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int k = 0; k < N; ++k) a.push_back(c(k));
+  return a;
+}
+
+/// The `segment` object of a phase: everything evaluate_segment() reads (docs/formats.md, "plan.json").
+struct SegmentJson {
+  nlohmann::json operator()(const WalkingSegment& s) const {
+    return {{"type", "walking"},          {"interpolation", "linear"},  {"duration", s.phase.duration()},
+            {"b", s.phase.b()},           {"vrp_start", row3(s.vrp_start)}, {"vrp_end", row3(s.vrp_end)},
+            {"dcm_end", row3(s.dcm_end)}, {"com_start", row3(s.com_start)}};
+  }
+  nlohmann::json operator()(const StanceSegment& s) const {
+    return {{"type", "stance"}, {"x", coefficients(s.x)}, {"y", coefficients(s.y)}, {"z", coefficients(s.z)}};
+  }
+  nlohmann::json operator()(const FlightSegment& s) const {
+    return {{"type", "flight"}, {"position", vec3(s.position)}, {"velocity", vec3(s.velocity)}};
+  }
+};
+
+nlohmann::json foot_json(const FootTrack& track) {
+  nlohmann::json swings = nlohmann::json::array();
+  for (const FootTrack::Swing& s : track.swings())
+    swings.push_back({{"t0", s.t0},
+                      {"duration", s.spec.duration},
+                      {"from", vec3(s.spec.from)},
+                      {"to", vec3(s.spec.to)},
+                      {"apex_z", s.spec.apex_z},
+                      {"x", coefficients(s.polynomials.x)},
+                      {"y", coefficients(s.polynomials.y)},
+                      {"z", coefficients(s.polynomials.z)}});
+  return {{"start", vec3(track.start_position())}, {"swings", std::move(swings)}};
+}
+
+}  // namespace
+
 nlohmann::json plan_json(const Plan& plan) {
   nlohmann::json j;
+  j["schema_version"] = kPlanSchemaVersion;
   j["b"] = plan.constants().b;
   j["mass"] = plan.constants().mass;
   j["gravity"] = plan.constants().gravity;
@@ -88,11 +132,23 @@ nlohmann::json plan_json(const Plan& plan) {
   nlohmann::json phases = nlohmann::json::array();
   for (const PlanPhase& p : plan.phases()) {
     nlohmann::json support = nlohmann::json::array();
+    nlohmann::json feet = nlohmann::json::array();
     for (const Eigen::Vector3d& c : p.support) support.push_back({c.x(), c.y(), c.z()});
-    phases.push_back({{"t0", p.t0}, {"t1", p.t1}, {"gait", to_string(p.gait)}, {"phase", to_string(p.kind)},
-                      {"support", support}});
+    for (const Foot f : p.support_feet) feet.push_back(to_string(f));
+    const std::size_t i = phases.size();
+    phases.push_back({{"t0", p.t0},
+                      {"t1", p.t1},
+                      {"gait", to_string(p.gait)},
+                      {"phase", to_string(p.kind)},
+                      {"support", support},
+                      {"support_feet", feet},
+                      {"sequence", p.sequence},
+                      {"focus", p.focus ? vec3(*p.focus) : nlohmann::json(nullptr)},
+                      {"apex_target", p.apex_target ? nlohmann::json(*p.apex_target) : nlohmann::json(nullptr)},
+                      {"segment", std::visit(SegmentJson{}, plan.segments()[i])}});
   }
   j["phases"] = std::move(phases);
+  j["feet"] = {{"left", foot_json(plan.left_foot())}, {"right", foot_json(plan.right_foot())}};
   j["provenance"] = provenance_json(current_provenance(plan.constants().scenario_hash));
   return j;
 }

@@ -23,8 +23,14 @@ namespace walkrun {
 /// provenance line `# walkrun provenance: …` (walkrun/core/provenance.h).
 void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
 
-/// plan.json content: b, mass, gravity, vrp_height, the sole size, duration, the phases with their supports and
-/// the provenance.
+/// The plan.json schema this walkrun writes and load_plan() (walkrun/io/plan_reader.h) reads. Version 1 is the first
+/// with `schema_version`, the segments' coefficients and the foot tracks; older plan.json files carry neither.
+inline constexpr int kPlanSchemaVersion = 1;
+
+/// plan.json content (docs/formats.md): `schema_version`, b, mass, gravity, vrp_height, the sole size, duration, the
+/// phases with their supports, support feet, sequence, focus point, apex target and `segment` (every coefficient
+/// evaluate_segment() reads), `feet` (each foot's start and swings with their Table 6.1 coefficients) and the
+/// provenance. Numbers are written in their shortest round-trip form, so load_plan() rebuilds the Plan bit for bit.
 [[nodiscard]] nlohmann::json plan_json(const Plan& plan);
 
 /// plan.json's `global_system` object: the sizes of the horizontal system (5.46) — `waypoints` N_wp,
