@@ -35,5 +35,11 @@ add_subdirectory(reports)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+# Python bindings (docs/python.md): on when pybind11 and Python 3 (Debian's /usr/bin/python3) are found.
+include(bindings/python/cmake/WalkrunPythonDetect.cmake)
+option(WALKRUN_PYTHON "Build the Python package walkrun into build/python (bindings/python)" ${WALKRUN_PYTHON_DEFAULT})
+if(WALKRUN_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
 
 walkrun_install_package()

@@ -21,10 +21,13 @@ packages=(
   coinor-libipopt-dev
   # reports: PLplot with its cairo drivers (pdfcairo, svgcairo, pngcairo)
   libplplot-dev plplot-driver-cairo
+  # the Python package (bindings/python, docs/python.md), built for Debian's /usr/bin/python3, and its pytest suite
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 if [[ "${1:-}" == "--test" ]]; then
-  # only for the report tests: headless Chromium loads report.html, pdfinfo/pdftoppm read report.pdf
-  packages+=(chromium poppler-utils)
+  # only for the report tests: headless Chromium loads report.html, pdfinfo/pdftoppm read report.pdf;
+  # only for the Python tests: PyYAML reads the shipped scenarios as dicts, matplotlib runs docs/python.md's example
+  packages+=(chromium poppler-utils python3-yaml python3-matplotlib)
 fi
 
 missing=()

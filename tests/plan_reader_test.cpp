@@ -98,6 +98,9 @@ BOOST_AUTO_TEST_CASE(saved_plans_evaluate_bit_for_bit_on_every_shipped_scenario)
       BOOST_TEST(loaded.constants().b == original.constants().b);
       BOOST_TEST(loaded.constants().mass == original.constants().mass);
       BOOST_TEST(loaded.constants().vrp_height == original.constants().vrp_height);
+      BOOST_TEST(loaded.constants().support_margin == original.constants().support_margin);
+      BOOST_TEST(loaded.constants().friction == original.constants().friction);
+      BOOST_TEST(loaded.constants().leg_length == original.constants().leg_length);
       BOOST_TEST(loaded.constants().scenario_hash == original.constants().scenario_hash);
       for (std::size_t i = 0; i < original.phases().size(); ++i) {
         const PlanPhase &a = original.phases()[i], &b = loaded.phases()[i];
@@ -168,6 +171,7 @@ BOOST_AUTO_TEST_CASE(bad_plan_json_names_the_field) {
   expect_refused([](J& j) { j["schema_version"] = 2; }, "schema_version", "(got 2)");
   expect_refused([](J& j) { j["mass"] = -1.0; }, "mass", "expected a positive number");
   expect_refused([](J& j) { j["b"] = "x"; }, "b", "expected a number");
+  expect_refused([](J& j) { j["friction"] = -0.1; }, "friction", "expected a non-negative number");
   expect_refused([](J& j) { j["phases"] = J::array(); }, "phases", "expected at least one phase");
   expect_refused([](J& j) { j["phases"][0]["t0"] = 0.1; }, "phases[0].t0", "expected 0");
   expect_refused([](J& j) { j["phases"][3]["t0"] = j["phases"][3]["t0"].get<double>() + 1e-9; }, "phases[3].t0",

@@ -65,6 +65,11 @@ struct Reader {
   double number(const json& object, const std::string& path, std::string_view key) const {
     return number(member(object, path, key), join(path, key));
   }
+  double nonnegative(const json& object, const std::string& path, std::string_view key) const {
+    const double v = number(object, path, key);
+    if (!(v >= 0.0)) fail(join(path, key), "expected a non-negative number", format_number(v));
+    return v;
+  }
   double positive(const json& object, const std::string& path, std::string_view key) const {
     const double v = number(object, path, key);
     if (!(v > 0.0)) fail(join(path, key), "expected a positive number", format_number(v));
@@ -203,6 +208,9 @@ Plan plan_from_json(const json& j, const std::string& source) {
   c.vrp_height = r.positive(j, "", "vrp_height");
   c.foot_length = r.positive(j, "", "foot_length");
   c.foot_width = r.positive(j, "", "foot_width");
+  c.support_margin = r.nonnegative(j, "", "support_margin");
+  c.friction = r.nonnegative(j, "", "friction");
+  c.leg_length = r.nonnegative(j, "", "leg_length");
   if (j.contains("provenance")) {
     const json& scenario = r.member(r.member(j, "", "provenance"), "provenance", "scenario");
     const std::optional<std::uint64_t> hash =

@@ -128,6 +128,9 @@ nlohmann::json plan_json(const Plan& plan) {
   j["vrp_height"] = plan.constants().vrp_height;
   j["foot_length"] = plan.constants().foot_length;
   j["foot_width"] = plan.constants().foot_width;
+  j["support_margin"] = plan.constants().support_margin;
+  j["friction"] = plan.constants().friction;
+  j["leg_length"] = plan.constants().leg_length;
   j["duration"] = plan.duration();
   nlohmann::json phases = nlohmann::json::array();
   for (const PlanPhase& p : plan.phases()) {

@@ -1,6 +1,8 @@
 # Installs the build tree into WORK_DIR/prefix, then configures, builds and runs tests/consumer against it.
+# Only the C++ part (the default component): the Python package (component `python`) goes to the interpreter's
+# site-packages, an absolute path that --prefix does not move (bindings/python/tests/install_test.cmake tests it).
 file(REMOVE_RECURSE ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix --component Unspecified
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "install failed")

@@ -27,7 +27,8 @@ void write_trajectory_csv(const Plan& plan, double dt, std::ostream& out);
 /// with `schema_version`, the segments' coefficients and the foot tracks; older plan.json files carry neither.
 inline constexpr int kPlanSchemaVersion = 1;
 
-/// plan.json content (docs/formats.md): `schema_version`, b, mass, gravity, vrp_height, the sole size, duration, the
+/// plan.json content (docs/formats.md): `schema_version`, b, mass, gravity, vrp_height, the sole size, the
+/// certificates' robot bounds (support_margin, friction, leg_length), duration, the
 /// phases with their supports, support feet, sequence, focus point, apex target and `segment` (every coefficient
 /// evaluate_segment() reads), `feet` (each foot's start and swings with their Table 6.1 coefficients) and the
 /// provenance. Numbers are written in their shortest round-trip form, so load_plan() rebuilds the Plan bit for bit.

@@ -1,0 +1,84 @@
+// walkrun.simulate: the whole-body simulation of `walkrun simulate` (src/cli/simulate_command.cpp) without files:
+// sim.json's figures and sim.csv's columns as NumPy arrays.
+#include "bindings.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "walkrun/core/planner.h"
+#include "walkrun/sim/robot_model.h"
+#include "walkrun/sim/sim_csv.h"
+#include "walkrun/sim/sim_output.h"
+#include "walkrun/sim/simulation.h"
+
+namespace walkrun::python {
+
+namespace {
+
+/// SimulationOptions from the keyword options of walkrun.simulate; an unknown name is a TypeError.
+SimulationOptions options_of(const py::dict& options) {
+  SimulationOptions o;
+  for (const auto& [key, value] : options) {
+    const std::string k = py::str(key);
+    if (k == "stop_time") {
+      if (!value.is_none()) o.stop_time = value.cast<double>();
+    } else if (k == "settle") o.settle = value.cast<double>();
+    else if (k == "hold") o.hold = value.cast<double>();
+    else if (k == "control_period") o.control_period = value.cast<double>();
+    else if (k == "integrator_accuracy") o.integrator_accuracy = value.cast<double>();
+    else if (k == "contact_fade") o.contact_fade = value.cast<double>();
+    else if (k == "frame_period") o.frame_period = value.cast<double>();
+    else if (k == "max_wall_seconds") o.max_wall_seconds = value.cast<double>();
+    else if (k == "torque_limits") {
+      // As `walkrun simulate --torque-limits`: enforce the URDF limits in the QP (off by default, as the thesis).
+      if (value.cast<bool>()) o.controller.torque_limit_scale = 1.0;
+    } else
+      throw py::type_error("simulate() got an unexpected option '" + k +
+                           "' (options: stop_time, settle, hold, control_period, integrator_accuracy, contact_fade, "
+                           "frame_period, max_wall_seconds, torque_limits)");
+  }
+  return o;
+}
+
+}  // namespace
+
+void init_simulate(py::module_& m) {
+  m.def(
+      "simulate",
+      [](const PlanHandle& p, const std::string& robot_path, const std::string& scenario_name, const py::dict& options) {
+        const std::string robot_file = robot_path.empty() ? toro_urdf_path().string() : robot_path;
+        const SimulationOptions o = options_of(options);
+        SimulationResult r;
+        nlohmann::json summary;
+        {
+          py::gil_scoped_release unlocked;
+          const RobotModel robot = load_robot_model(robot_file);
+          r = simulate(robot, *p.plan, o);
+          summary = simulation_json(r, summarize(r), scenario_name, robot_file, {}, "");
+        }
+        // sim.csv's columns: kSimulationCsvColumns, then tau_<joint> per actuated joint.
+        const auto n = static_cast<py::ssize_t>(r.ticks.size());
+        py::dict columns;
+        std::vector<py::array_t<double>> cols;
+        const std::size_t fixed = kSimulationCsvColumns.size(), joints = r.joint_names.size();
+        for (std::size_t c = 0; c < fixed + joints; ++c) cols.emplace_back(n);
+        std::vector<double*> ptr;
+        for (auto& a : cols) ptr.push_back(a.mutable_data());
+        for (py::ssize_t k = 0; k < n; ++k) {
+          const SimulationTick& t = r.ticks[static_cast<std::size_t>(k)];
+          std::size_t c = 0;
+          ptr[c++][k] = t.t;
+          for (const Eigen::Vector3d* v : {&t.ref_com, &t.sim_com, &t.ref_dcm, &t.sim_dcm, &t.ref_vrp, &t.des_vrp,
+                                           &t.left_force, &t.right_force})
+            for (int i = 0; i < 3; ++i) ptr[c++][k] = (*v)(i);
+          for (std::size_t j = 0; j < joints; ++j) ptr[c++][k] = t.torques(static_cast<Eigen::Index>(j));
+        }
+        for (std::size_t c = 0; c < fixed; ++c) columns[py::str(std::string(kSimulationCsvColumns[c]))] = cols[c];
+        for (std::size_t j = 0; j < joints; ++j) columns[py::str("tau_" + r.joint_names[j])] = cols[fixed + j];
+        return py::make_tuple(to_python(summary), columns, r.joint_names);
+      },
+      py::arg("plan"), py::arg("robot"), py::arg("scenario_name"), py::arg("options"),
+      "Simulates a plan (walkrun::simulate); returns (sim.json dict, sim.csv columns dict, joint names).");
+}
+
+}  // namespace walkrun::python

@@ -1,0 +1,86 @@
+"""walkrun.verify (plan certificates; the full suite of a scenario) against `walkrun verify`'s verify.json, and a
+short walkrun.simulate against `walkrun simulate`'s sim.csv / sim.json."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import walkrun
+from conftest import OUT, SCENARIO_DIR, SCENARIOS, cli_plan, read_json, run_cli
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda p: p.stem)
+def test_plan_certificates_equal_the_cli_verify_json(scenario):
+    out = OUT / "cli-verify" / scenario.stem
+    r = run_cli("verify", scenario, "--out", out, check=False)
+    assert r.returncode in (0, 1), r.stderr
+    cli = read_json(out / "verify.json")
+    v = walkrun.verify(walkrun.plan(scenario))
+    assert v.figures() and len(v.continuity) == len(cli["continuity"])
+    # The same certify() on the same plan: every figure, bound and verdict is identical (JSON keeps every bit).
+    assert v.continuity == cli["continuity"]
+    assert v.conditions == cli["conditions"]
+    assert v.feasibility == cli["feasibility"]
+    for f in v.figures():
+        assert f["passed"] == (f["value"] <= f["bound"]), f
+    certificate_failures = [f for f in v.failures]
+    assert v.passed == (not certificate_failures)
+    # The CLI's verdict adds the cross-checks; the certificates' failures are among its failures.
+    assert set(v.failures) <= set(cli["failures"])
+
+
+def test_verify_fails_a_broken_plan(tmp_path):
+    plan = walkrun.plan(SCENARIO_DIR / "thesis.yaml")
+    assert walkrun.verify(plan).passed
+    doc = json.loads(plan.to_json())
+    k = next(i for i, p in enumerate(doc["phases"]) if p["phase"] == "stance")
+    doc["phases"][k]["segment"]["x"][0] += 1e-3  # a 1 mm jump of the CoM into this stance
+    (tmp_path / "broken.json").write_text(json.dumps(doc))
+    v = walkrun.verify(walkrun.load_plan(tmp_path / "broken.json"))
+    assert not v.passed
+    assert any(f.startswith("jump com ") for f in v.failures), v.failures
+    jump = max(f["value"] for f in v.continuity if f["name"] == "com")
+    assert math.isclose(jump, 1e-3, rel_tol=1e-9), jump  # the jump is the 1 mm, to rounding of ~1 m positions
+    with pytest.raises(TypeError):
+        bool(v)
+
+
+def test_verify_scenario_runs_the_cross_checks():
+    v = walkrun.verify(SCENARIO_DIR / "walk.yaml", symbolic=False, solvers=False)
+    assert v.passed, v.failures
+    assert "ode" in v.report and v.report["ode"]["phases"]
+    assert all(p["passed"] for p in v.report["ode"]["phases"])
+    assert v.report["symbolic"] == []
+    with pytest.raises(TypeError):
+        walkrun.verify(SCENARIO_DIR / "walk.yaml", odd=True)
+    with pytest.raises(TypeError):
+        walkrun.verify(walkrun.plan(SCENARIO_DIR / "walk.yaml"), ode=False)
+
+
+# Not compared: wall-clock figures, which differ from run to run.
+TIMING_KEYS = {"wall_s", "realtime_factor", "qp", "tick_us", "scenario", "provenance", "snapshots", "animation"}
+
+
+def test_short_simulation_equals_the_cli():
+    scenario = SCENARIO_DIR / "walk.yaml"
+    out = OUT / "cli-simulate" / "walk"
+    run_cli("simulate", scenario, "--stop", "0.3", "--no-render", "--out", out)
+    sim = walkrun.simulate(scenario, stop_time=0.3)
+    assert not sim.fell
+    lines = (out / "sim.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [l.split(",") for l in lines[1:] if not l.startswith("#")]
+    assert list(sim.columns) == header
+    assert header[-1].startswith("tau_") and len(sim.joint_names) == sum(h.startswith("tau_") for h in header)
+    assert len(rows) == len(sim["t"]) and sim["t"][-1] == pytest.approx(0.3, abs=1e-3)  # 1 kHz ticks up to 0.3 s
+    for i, name in enumerate(header):
+        # The CLI prints the shortest round-trip form; the simulation is deterministic (same code, same inputs,
+        # one thread), so every value is the same double.
+        assert np.array_equal(sim[name], np.array([float(r[i]) for r in rows])), name
+    cli = read_json(out / "sim.json")
+    for key in cli:
+        if key not in TIMING_KEYS:
+            assert sim.summary[key] == cli[key], key
+    with pytest.raises(TypeError, match="unexpected option 'stop'"):
+        walkrun.simulate(scenario, stop=0.3)
