@@ -4,9 +4,9 @@ times, in one run of one process, interleaved round by round. Prints medians and
     PYTHONPATH=build/python /usr/bin/python3 bindings/python/benchmarks/sample_benchmark.py [--repeats 11]
 
 Four measurements on scenarios/thesis.yaml, 10^6 times spread evenly over the plan (both ends included):
-  cpp_fresh    C++ Plan::sample(times) returning a new PlanSamples (timed in C++, walkrun._walkrun._time_cpp_sample)
+  cpp_fresh    C++ Plan::sample(times) returning a new PlanSamples (timed in C++: walkrun._walkrun._time_cpp_sample)
   python_fresh Python plan.sample(times): a new walkrun.Samples each call (time.perf_counter around the call)
-  cpp_reuse    C++ Plan::sample(times, out) into one PlanSamples kept across calls
+  cpp_reuse    C++ Plan::sample(times, out) into one PlanSamples kept across calls (timed in C++)
   python_reuse Python plan.sample(times, out=s) into one walkrun.Samples kept across calls
 A fresh result's previous one is freed outside the timing on both sides.
 """
@@ -40,19 +40,19 @@ def main():
     times = plan.duration * np.arange(a.n) / (a.n - 1)
     res = {k: [] for k in ("cpp_fresh", "python_fresh", "cpp_reuse", "python_reuse")}
     kept = plan.sample(times)  # warm-up, and the storage python_reuse overwrites
-    _walkrun._time_cpp_sample(plan, times, 1, True)
+    kept_cpp = plan.sample(times)  # the storage cpp_reuse overwrites (from C++, without Python in the timing)
     for _ in range(a.repeats):
-        res["cpp_fresh"] += _walkrun._time_cpp_sample(plan, times, 1, False)
+        res["cpp_fresh"] += _walkrun._time_cpp_sample(plan, times, 1)
         t0 = time.perf_counter()
         s = plan.sample(times)
         res["python_fresh"].append(time.perf_counter() - t0)
         del s
-        res["cpp_reuse"] += _walkrun._time_cpp_sample(plan, times, 1, True)
+        res["cpp_reuse"] += _walkrun._time_cpp_sample(plan, times, 1, kept_cpp)
         t0 = time.perf_counter()
         plan.sample(times, out=kept)
         res["python_reuse"].append(time.perf_counter() - t0)
     # Sanity: the timed Python result is the C++ result (equal to trajectory.csv, tests/test_sample.py).
-    assert np.array_equal(kept.com, plan.sample(times).com)
+    assert np.array_equal(kept.com, plan.sample(times).com) and np.array_equal(kept_cpp.leg_force, kept.leg_force)
 
     med = {k: statistics.median(v) for k, v in res.items()}
     print(f"walkrun {walkrun.__version__} ({_walkrun.revision}), {sys.executable} {sys.version.split()[0]}, "

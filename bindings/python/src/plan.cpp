@@ -339,27 +339,27 @@ Returns walkrun.Samples: com, com_velocity, ..., right_foot_acceleration as (n, 
         "The times of trajectory.csv: k·dt for k·dt ≤ duration, plus the final time when it is not on the grid (s).");
   m.def(
       "_time_cpp_sample",
-      [](const PlanHandle& p, const Times& times, int repeats, bool reuse) {
+      [](const PlanHandle& p, const Times& times, int repeats, std::optional<SamplesHandle> out) {
         // The C++ side of bindings/python/benchmarks/sample_benchmark.py: Plan::sample timed in C++ alone.
         const std::span<const double> t = times_of(times);
         std::vector<double> seconds;
         py::gil_scoped_release unlocked;
-        PlanSamples kept;
         std::optional<PlanSamples> fresh;
         for (int r = 0; r < repeats; ++r) {
           fresh.reset();  // the previous result is freed outside the timing, as Python frees it after use
           const auto t0 = std::chrono::steady_clock::now();
-          if (reuse)
-            p.plan->sample(t, kept);
+          if (out)
+            p.plan->sample(t, *out->data);
           else
             fresh.emplace(p.plan->sample(t));
           seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         }
         return seconds;
       },
-      py::arg("plan"), py::arg("times"), py::arg("repeats"), py::arg("reuse"),
-      "Benchmark helper: seconds of each of `repeats` C++ Plan::sample(times) calls (reuse: into one PlanSamples "
-      "kept across calls; else returning a new PlanSamples each, freed before the next call's timing starts).");
+      py::arg("plan"), py::arg("times"), py::arg("repeats"), py::arg("out") = py::none(),
+      "Benchmark helper: seconds of each of `repeats` C++ Plan::sample calls on `times` — into the storage of "
+      "`out` (a Samples, reused across calls) if given, else returning a new PlanSamples each (freed before the "
+      "next call's timing starts).");
 }
 
 }  // namespace walkrun::python
