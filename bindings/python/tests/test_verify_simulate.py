@@ -24,8 +24,7 @@ def test_plan_certificates_equal_the_cli_verify_json(scenario):
     assert v.feasibility == cli["feasibility"]
     for f in v.figures():
         assert f["passed"] == (f["value"] <= f["bound"]), f
-    certificate_failures = [f for f in v.failures]
-    assert v.passed == (not certificate_failures)
+    assert v.passed and cli["passed"], (v.failures, cli["failures"])  # shipped scenarios are certified (verify_* tests)
     # The CLI's verdict adds the cross-checks; the certificates' failures are among its failures.
     assert set(v.failures) <= set(cli["failures"])
 
