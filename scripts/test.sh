@@ -6,3 +6,5 @@ cd "$(dirname "$0")/.."
 ./scripts/build.sh
 cd build
 ctest --output-on-failure -j"$(nproc)"
+# The mutation score of the verifier (tests/mutation_test.cpp writes it; docs/verification.md, "Mutation testing").
+cat mutation-score.txt

@@ -43,6 +43,9 @@ walkrun_add_test(scenario_yaml LIBS walkrun::io)
 walkrun_add_test(plan_writer LIBS walkrun::io)
 walkrun_add_test(plan_reader LIBS walkrun::io)
 walkrun_add_test(cli LIBS walkrun::io)
+# Mutation testing of the verifier (docs/verification.md): writes mutation-score.txt, which scripts/test.sh prints.
+walkrun_add_test(mutation LIBS walkrun::verify walkrun::io fmt::fmt)
+target_compile_definitions(mutation_test PRIVATE WALKRUN_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(cli_test walkrun)
 add_dependencies(scaling_test walkrun)
 

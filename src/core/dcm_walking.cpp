@@ -6,6 +6,7 @@
 #include <string>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/mutation.h"
 #include "waypoint_recursion.h"
 
 namespace walkrun {
@@ -36,7 +37,9 @@ DcmWeights WalkingPhase::dcm_weights(double t) const {
   // (3.16): ξ(t) = (1 − σ(t) − e^{(t−T)/b}(1 − σ_T)) v_0 + (σ(t) − e^{(t−T)/b} σ_T) v_T + e^{(t−T)/b} ξ_T
   const double sigma_t = sigma_(t);
   const double sigma_T = sigma_end_;
-  const double e = std::exp((t - duration_) / b_);
+  // mutant dcm_positive_exponent: e^{(T−t)/b} (the stable and unstable directions confused).
+  const double e = mutation::active(mutation::Mutant::dcm_positive_exponent) ? std::exp((duration_ - t) / b_)
+                                                                             : std::exp((t - duration_) / b_);
   return {1.0 - sigma_t - e * (1.0 - sigma_T), sigma_t - e * sigma_T, e};
 }
 
@@ -56,7 +59,10 @@ ComWeights WalkingPhase::com_weights(double t) const {
   const double rho_0 = rho_start_;
   const double sigma_T = sigma_end_;
   const double em = std::exp(-t / b_);
-  const double gamma = 0.5 * (std::exp((t - duration_) / b_) - std::exp(-(t + duration_) / b_));
+  // mutant com_closed_form_sign: γ_x = (e^{(t−T)/b} + e^{−(t+T)/b})/2, a sign slip in (3.21).
+  const double gamma = mutation::active(mutation::Mutant::com_closed_form_sign)
+                           ? 0.5 * (std::exp((t - duration_) / b_) + std::exp(-(t + duration_) / b_))
+                           : 0.5 * (std::exp((t - duration_) / b_) - std::exp(-(t + duration_) / b_));
   return {1.0 - em * (1.0 - rho_0) - rho_t - gamma * (1.0 - sigma_T), rho_t - em * rho_0 - gamma * sigma_T, gamma,
           em};
 }

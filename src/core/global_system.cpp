@@ -4,6 +4,7 @@
 
 #include "walkrun/core/check.h"
 #include "walkrun/core/errors.h"
+#include "walkrun/core/mutation.h"
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
@@ -83,7 +84,8 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
       // (3.32): x_{k+1} = α_x,T v_k + β_x,T v_{k+1} + γ_x,T ξ_{k+1} + δ_x,T x_k.
       const ComWeights x = ph.com_weights(ph.duration());
       a.G(w.com(k + 1), w.com(k), x.delta);
-      a.G(w.com(k + 1), w.dcm(k + 1), x.gamma);
+      // mutant waypoint_off_by_one: ξ_k instead of ξ_{k+1} in (3.32).
+      a.G(w.com(k + 1), mutation::active(mutation::Mutant::waypoint_off_by_one) ? w.dcm(k) : w.dcm(k + 1), x.gamma);
       a.T(w.com(k + 1), w.vrp(k), x.alpha);
       a.T(w.com(k + 1), w.vrp(k + 1), x.beta);
     }
@@ -156,8 +158,10 @@ GlobalSystem assemble_global_system(const Timeline& tl, const VerticalPlan& vp, 
     }
     add_P(R.takeoff_position(), time_row<6>(Ts(n - 1), 0), n - 1);  // (5.16): χ_TO,N = l_N P_χ,N
     const Eigen::Index x_next = next.com(0), xi_next = next.dcm(0), v_next = next.vrp(0);
-    a.G(R.takeoff_velocity(n - 1), xi_next, 1.0 / b);  // ⑥ (5.20): χ̇_TO,N = (ξ_1,w_{j+1} − x_1,w_{j+1})/b
-    a.G(R.takeoff_velocity(n - 1), x_next, -1.0 / b);
+    // mutant takeoff_velocity_factor: ⑥ with 1/b² (the factor of ⑧ copied), instead of 1/b.
+    const double to_factor = mutation::active(mutation::Mutant::takeoff_velocity_factor) ? 1.0 / (b * b) : 1.0 / b;
+    a.G(R.takeoff_velocity(n - 1), xi_next, to_factor);  // ⑥ (5.20): χ̇_TO,N = (ξ_1,w_{j+1} − x_1,w_{j+1})/b
+    a.G(R.takeoff_velocity(n - 1), x_next, -to_factor);
     a.G(R.takeoff_acceleration(), x_next, 1.0 / (b * b));  // ⑧ (5.22): χ̈_TO,N = (x_1,w_{j+1} − v_1,w_{j+1})/b²
     a.T(R.takeoff_acceleration(), v_next, -1.0 / (b * b));
   }
@@ -229,12 +233,18 @@ GlobalSolution GlobalSolver::solve(const GlobalSystem& sys, SparseSolver solver,
   const Eigen::Index n = sys.layout.waypoints;
   GlobalSolution out;
   try {
-    if (factorization_ && factorization_->solver() == solver && factorization_->same_pattern(k.matrix))
-      factorization_->set_values(k.matrix);
-    else
-      factorization_.emplace(k.matrix, solver);
+    const bool same = factorization_ && factorization_->solver() == solver && factorization_->same_pattern(k.matrix);
+    if (same && mutation::active(mutation::Mutant::stale_factorisation)) {
+      // mutant stale_factorisation: the same pattern taken for the same matrix — the previous numeric factors (and
+      // values) are kept, so the new right-hand side is solved with the old system.
+    } else {
+      if (same)
+        factorization_->set_values(k.matrix);
+      else
+        factorization_.emplace(k.matrix, solver);
+      factorization_->factor();
+    }
     SparseFactorization& f = *factorization_;
-    f.factor();
     const Eigen::MatrixXd x = f.solve(k.rhs);
     if (!x.allFinite())
       throw std::runtime_error(std::string(to_string(solver)) + ": the solution is not finite (rcond " +

@@ -8,6 +8,7 @@
 
 #include "walkrun/core/check.h"
 #include "walkrun/core/format.h"
+#include "walkrun/core/mutation.h"
 
 namespace walkrun {
 
@@ -77,7 +78,9 @@ PlanSample Plan::evaluate_in_phase(std::size_t index, double t_local) const {
   out.dcm_velocity = d.dcm_velocity;
   out.vrp = d.vrp;
   out.ecmp = out.vrp - Eigen::Vector3d(0.0, 0.0, constants_.vrp_height);                   // (3.5)
-  out.leg_force = constants_.mass / (constants_.b * constants_.b) * (out.com - out.ecmp);  // (3.4)
+  // mutant leg_force_without_gravity: the force line through the VRP, not the eCMP (3.4): m ẍ without m g.
+  out.leg_force = constants_.mass / (constants_.b * constants_.b) *
+                  (out.com - (mutation::active(mutation::Mutant::leg_force_without_gravity) ? out.vrp : out.ecmp));  // (3.4)
   out.left_foot = left_foot_.state(out.t);
   out.right_foot = right_foot_.state(out.t);
   // Finite coefficients (checked by the constructor) evaluated at a finite time inside [0, T] stay finite unless

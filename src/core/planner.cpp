@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/mutation.h"
 #include "walkrun/core/provenance.h"
 
 namespace walkrun {
@@ -17,7 +18,9 @@ PlanConstants constants_of(const Scenario& scenario) {
   c.mass = scenario.robot.mass;
   c.gravity = scenario.robot.gravity;
   c.vrp_height = scenario.walking.vrp_height;
-  c.b = std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
+  // mutant b_inverted: b = √(g/Δz_vrp), the ratio of (3.5) upside down.
+  c.b = mutation::active(mutation::Mutant::b_inverted) ? std::sqrt(c.gravity / c.vrp_height)
+                                                       : std::sqrt(c.vrp_height / c.gravity);  // (3.5): Δz_vrp = b² g
   c.foot_length = scenario.robot.foot_length;
   c.foot_width = scenario.robot.foot_width;
   c.support_margin = scenario.robot.support_margin;
@@ -103,7 +106,9 @@ FootTrack build_foot_track(const std::vector<PlanPhase>& phases, Foot foot, cons
     }
     const Eigen::Vector3d& contact = p.support[static_cast<std::size_t>(it - p.support_feet.begin())];
     if (airborne) {
-      track.add_swing(lift, contact, std::max(at.z(), contact.z()) + swing_height, p.t0 - lift);
+      // mutant swing_apex_ignored: the apex of Table 6.1 at the higher end, without swing.height.
+      const double clearance = mutation::active(mutation::Mutant::swing_apex_ignored) ? 0.0 : swing_height;
+      track.add_swing(lift, contact, std::max(at.z(), contact.z()) + clearance, p.t0 - lift);
       airborne = false;
     }
     if ((contact - track.final_position()).norm() != 0.0)
@@ -155,11 +160,16 @@ std::vector<Segment> build_segments(const PlanStages& st) {
       const RunningStances& rs = tl.runs[j];
       const RunVertical& rv = st.vertical.runs[j];
       for (std::size_t i = 0; i < rs.size(); ++i) {
-        const Eigen::Matrix<double, 6, 2> P = stance_coefficients(st.system, sol, j, i);  // (5.56)
+        Eigen::Matrix<double, 6, 2> P = stance_coefficients(st.system, sol, j, i);  // (5.56)
+        // mutant coefficient_perturbed: χ_TD of the first stance's x polynomial off by 1e-7 relative.
+        if (j == 0 && i == 0 && mutation::active(mutation::Mutant::coefficient_perturbed)) P(0, 0) *= 1.0 + 1e-7;
         const StanceSegment stance{P.col(0), P.col(1), rv.stances[i].coefficients};
         segments.emplace_back(stance);
         if (i + 1 < rs.size()) {
-          const SegmentState to = evaluate_segment(stance, c, rs.params[i].stance);
+          // mutant stance_duration_mismatch: the takeoff state at 1.01·T_s, not at the scheduled T_s.
+          const double takeoff = mutation::active(mutation::Mutant::stance_duration_mismatch) ? 1.01 * rs.params[i].stance
+                                                                                              : rs.params[i].stance;
+          const SegmentState to = evaluate_segment(stance, c, takeoff);
           segments.emplace_back(FlightSegment{to.com, to.com_velocity});  // (4.2)/(4.3)
         }
       }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "walkrun/core/mutation.h"
+
 namespace walkrun {
 
 Polynomial::Polynomial(std::span<const double> coefficients) : size_(coefficients.size()) {
@@ -37,9 +39,11 @@ Polynomial Polynomial::differentiated(int k) const {
   Polynomial d;
   if (k >= n) return d;
   d.size_ = static_cast<std::size_t>(n - k);
+  // mutant derivative_off_by_one: the falling factorial j(j−1)… shifted by one, (j + 1)j….
+  const int shift = mutation::active(mutation::Mutant::derivative_off_by_one) ? 1 : 0;
   for (int j = k; j < n; ++j) {
     double falling = 1.0;
-    for (int i = 0; i < k; ++i) falling *= static_cast<double>(j - i);
+    for (int i = 0; i < k; ++i) falling *= static_cast<double>(j - i + shift);
     d.coefficients_[static_cast<std::size_t>(j - k)] = falling * coefficients_[static_cast<std::size_t>(j)];
   }
   return d;

@@ -10,6 +10,7 @@
 #include "walkrun/core/quadrature.h"
 #include "quadrature_rule.h"
 #include "walkrun/core/format.h"
+#include "walkrun/core/mutation.h"
 
 namespace walkrun {
 
@@ -48,7 +49,8 @@ double time_to_touchdown(double z, double vz, double touchdown_z, double gravity
                         "expected the ballistic CoM to reach the touchdown height " + num(touchdown_z) +
                             " m, got an apex of " + num(apex_height(z, vz, gravity)) + " m",
                         "the flight's apex " + num(apex_height(z, vz, gravity)) + " m");
-  return ta + std::sqrt(radicand);
+  // mutant flight_wrong_root: the other root of (4.5), t_apex − √(…) (before the apex, or negative).
+  return mutation::active(mutation::Mutant::flight_wrong_root) ? ta - std::sqrt(radicand) : ta + std::sqrt(radicand);
 }
 
 double apex_height(double z, double vz, double gravity) { return z + vz * vz / (2.0 * gravity); }  // (4.11)
@@ -136,7 +138,9 @@ VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T
   }
   const double gamma = std::sqrt(radicand);
   const double c = 1.0 + 4.0 * T * T, T3 = T * T * T;
-  out.multiplier = (6.0 * c * vz_td + (3.0 * T + 16.0 * T3) * az_td + 4.0 * T3 * g - 3.0 * g * c * gamma) /
+  // mutant apex_other_root: the other root of (5.13)/(4.15), +Γ (a sign slip in the quadratic formula).
+  const double root = mutation::active(mutation::Mutant::apex_other_root) ? -gamma : gamma;
+  out.multiplier = (6.0 * c * vz_td + (3.0 * T + 16.0 * T3) * az_td + 4.0 * T3 * g - 3.0 * g * c * root) /
                    (12.0 * (4.0 * T3 * T * T + T3));
   out.coefficients = out.particular + out.nullspace * out.multiplier;  // (4.12)
   require_pushing(out.coefficients, T, g, stance);
@@ -224,17 +228,19 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // and it is a smooth rational function with a pole near the stance (32 nodes, checked against 64 in
   // tests/running_test.cpp).
   GaussLegendre scratch;  // used only beyond the cached rules (more than 32 nodes)
-  const quadrature::MappedRule q(quadrature::reference_rule(order, scratch), 0.0, T);  // = gauss_legendre(order, 0, T)
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 200> L(6, order);  // on the stack: gauss_legendre allows n ≤ 200
-  for (int k = 0; k < order; ++k) {
+  // mutant gauss_too_few_nodes: a 3-node rule (exact to degree 5 only), as if the order were mistyped.
+  const int nodes = mutation::active(mutation::Mutant::gauss_too_few_nodes) ? 3 : order;
+  const quadrature::MappedRule q(quadrature::reference_rule(nodes, scratch), 0.0, T);  // = gauss_legendre(nodes, 0, T)
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 200> L(6, nodes);  // on the stack: gauss_legendre allows n ≤ 200
+  for (int k = 0; k < nodes; ++k) {
     const double t = q.node(k);
     const double kappa = focus_ratio(vertical, focus_z, g, t);
     L.col(k) = m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose();
   }
   m.mean.setZero();
-  for (int k = 0; k < order; ++k) m.mean += q.weight(k) / T * L.col(k);
+  for (int k = 0; k < nodes; ++k) m.mean += q.weight(k) / T * L.col(k);
   m.variation.setZero();
-  for (int k = 0; k < order; ++k) {
+  for (int k = 0; k < nodes; ++k) {
     const Vector6d dl = L.col(k) - m.mean;
     m.variation.noalias() += q.weight(k) / T * dl * dl.transpose();  // no aliasing: the outer product has no 6×6 temporary
   }

@@ -1,5 +1,6 @@
 #include "walkrun/core/segment.h"
 
+#include "walkrun/core/mutation.h"
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
@@ -29,7 +30,11 @@ struct Evaluator {
     SegmentState out;
     out.dcm = (d.alpha * s.vrp_start + d.beta * s.vrp_end + d.gamma * s.dcm_end).transpose();
     out.com = (w.alpha * s.vrp_start + w.beta * s.vrp_end + w.gamma * s.dcm_end + w.delta * s.com_start).transpose();
-    out.vrp = ((1.0 - f) * s.vrp_start + f * s.vrp_end).transpose();  // (3.9)
+    // mutant vrp_interpolation_reversed: (3.9) from v_T to v_0.
+    if (mutation::active(mutation::Mutant::vrp_interpolation_reversed))
+      out.vrp = ((1.0 - f) * s.vrp_end + f * s.vrp_start).transpose();
+    else
+      out.vrp = ((1.0 - f) * s.vrp_start + f * s.vrp_end).transpose();  // (3.9)
     out.com_velocity = (out.dcm - out.com) / c.b;                     // (3.2)
     out.dcm_velocity = (out.dcm - out.vrp) / c.b;                     // (3.7)
     out.com_acceleration = (out.com - out.vrp) / (c.b * c.b);         // (3.6) with ẍ = F_com/m
@@ -43,7 +48,9 @@ struct Evaluator {
 
   SegmentState operator()(const FlightSegment& s) const {
     const Eigen::Vector3d g(0.0, 0.0, -c.gravity);
-    return from_com(s.position + s.velocity * t + g * (0.5 * t * t), s.velocity + g * t, g, c.b);  // (4.2)/(4.3)
+    // mutant flight_gravity_sign: the position of (4.2) with +g (velocity and acceleration as planned).
+    const Eigen::Vector3d gx = mutation::active(mutation::Mutant::flight_gravity_sign) ? Eigen::Vector3d(-g) : g;
+    return from_com(s.position + s.velocity * t + gx * (0.5 * t * t), s.velocity + g * t, g, c.b);  // (4.2)/(4.3)
   }
 };
 

@@ -9,6 +9,7 @@
 #include "walkrun/core/check.h"
 #include "walkrun/core/errors.h"
 #include "walkrun/core/format.h"
+#include "walkrun/core/mutation.h"
 
 namespace walkrun {
 
@@ -73,6 +74,9 @@ class Builder {
     w.starts_standing = j == 0;
     w.ends_standing = j + 1 == s_.sequences.size();
     const double t_s = s_.running ? s_.running->stance : 0.0;
+    // mutant wrong_ts_shortening: (8.1)/(8.2) applied with T_s/2 (the stance counted as half in single support).
+    // It survives walkrun verify: no certificate compares phase durations with the scenario (docs/verification.md).
+    const double shortening = mutation::active(mutation::Mutant::wrong_ts_shortening) ? 0.5 * t_s : t_s;
     const long first = w.starts_standing ? a - 1 : a;
     const long last = w.ends_standing ? a + n - 2 : a + n - 1;
     WALKRUN_CHECK(last >= first, "a walk has at least one support foot (validate())");
@@ -94,8 +98,8 @@ class Builder {
       ecmp.push_back(heel);
       ecmp.push_back(toe);
       double ss = s_.walking.single_support;
-      if (k == first && !w.starts_standing) ss -= t_s;  // (8.2): the run-to-walk stance took T_s of it
-      if (k == last && !w.ends_standing) ss -= t_s;     // (8.1): the walk-to-run stance takes T_s of it
+      if (k == first && !w.starts_standing) ss -= shortening;  // (8.2): the run-to-walk stance took T_s of it
+      if (k == last && !w.ends_standing) ss -= shortening;     // (8.1): the walk-to-run stance takes T_s of it
       WALKRUN_CHECK(ss > 0.0, "shortened single support is positive (validate())");
       add(ss, Gait::walk, PhaseKind::single_support, {{side, support}}, j);
       if (k < last || w.ends_standing) land(k + 1);  // the swing foot lands within this walk
@@ -129,7 +133,15 @@ class Builder {
       const Eigen::Vector3d foot = stream_.at(k);
       rs.feet.push_back(foot);
       rs.sides.push_back(stream_.side(k));
-      rs.focus.push_back(foot - Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      if (mutation::active(mutation::Mutant::swapped_foot)) {
+        // mutant swapped_foot: the focus under the other foot (the previous stance's foothold), not this one's.
+        rs.focus.push_back(stream_.at(k - 1) - Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      } else if (mutation::active(mutation::Mutant::focus_above_foot)) {
+        // mutant focus_above_foot: the focus point at +depth above the foot (a sign slip), ch. 6/(4.21).
+        rs.focus.push_back(foot + Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      } else {
+        rs.focus.push_back(foot - Eigen::Vector3d(0.0, 0.0, r.focus_depth));
+      }
       rs.params.push_back(r);
       if (k > a - 1) land(k);
       add(r.stance, Gait::run, PhaseKind::stance, {{stream_.side(k), foot}}, j);
@@ -138,7 +150,9 @@ class Builder {
     // The transition stances focus on the adjacent walking eCMP waypoints (ch. 6): the previous walk's last and
     // the next walk's first, which is the heel waypoint of its first support, the run's last stance foot.
     rs.focus.front() = tl_.walks.back().ecmp.bottomRows<1>().transpose();
-    rs.focus.back() = waypoints_on(a + m).first;
+    // mutant heel_toe_swapped: the toe waypoint (.second) taken for the heel.
+    rs.focus.back() = mutation::active(mutation::Mutant::heel_toe_swapped) ? waypoints_on(a + m).second
+                                                                            : waypoints_on(a + m).first;
     tl_.runs.push_back(std::move(rs));
   }
 

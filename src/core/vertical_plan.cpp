@@ -8,6 +8,7 @@
 #include "walkrun/core/check.h"
 #include "walkrun/core/errors.h"
 #include "walkrun/core/format.h"
+#include "walkrun/core/mutation.h"
 #include "walkrun/core/polynomial.h"
 #include "waypoint_recursion.h"
 
@@ -63,11 +64,17 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c) {
     const WalkingWaypoints& w = tl.walks[j];
     WalkVertical& wv = vp.walks[j];
     const Eigen::Index n = w.size();
-    wv.vrp = w.ecmp.col(2).array() + c.vrp_height;  // (3.8)
+    // mutant ecmp_vrp_offset_sign: v_z = z_ecmp − Δz_vrp (the offset of (3.8) subtracted).
+    if (mutation::active(mutation::Mutant::ecmp_vrp_offset_sign))
+      wv.vrp = w.ecmp.col(2).array() - c.vrp_height;
+    else
+      wv.vrp = w.ecmp.col(2).array() + c.vrp_height;  // (3.8)
     if (w.starts_standing && w.ends_standing) {
       // One walk from standing to standing: (5.48)–(5.53) for its two computed waypoints (in z as in x, y).
       WaypointMatrix v = solve_rest_waypoints(phases(j), z_only(wv.vrp), w.computed_rows[0], w.computed_rows[1]);
       wv.vrp = v.col(2);
+    } else if (w.starts_standing && mutation::active(mutation::Mutant::rest_row_dropped)) {
+      // mutant rest_row_dropped: (5.51) in z not imposed; the computed waypoint keeps its eCMP height (3.8).
     } else if (w.starts_standing) {
       // (5.51) in z: ξ_z,1 = v_z,1. ξ is affine in the computed waypoint c: ξ = ξ⁰ + c ξ^e (the recursion is linear).
       const Eigen::Index k = w.computed_rows.front();
@@ -162,17 +169,26 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c) {
         K.block<1, 5>(5, 0) = Xx * time_row<5>(T, 0);
         K(5, 5) = Xc;
         rhs << z_td, vz_td, -g, next.vrp(0), xi0(0), next.vrp(nw - 1) - X0;
-        const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(K);
-        if (!lu.isInvertible())
-          throw PlanningError(std::nullopt, "stance " + std::to_string(n),
-                              "expected the final walk's computed waypoint to determine its rest, got a singular "
-                              "coupled system",
-                              "an invertible 6×6 system (5.14) with (5.52)");
-        const Eigen::Matrix<double, 6, 1> u = lu.solve(rhs);
-        next.vrp(k) = u(5);
-        rv.stances.push_back(vertical_stance_to_walk(z_td, vz_td, T, next.vrp(0), (xi0 + u(5) * xie)(0), b, g,
-                                                     static_cast<int>(n)));
-        next.dcm = dcm_z(ph, next.vrp, next.vrp(nw - 1));
+        if (mutation::active(mutation::Mutant::last_walk_forward_only)) {
+          // mutant last_walk_forward_only: the stance by (5.14) with ξ⁰_1 (c taken as 0), then c from (5.52) for
+          // its takeoff height — the DCM the stance was built for is no longer the walk's.
+          rv.stances.push_back(vertical_stance_to_walk(z_td, vz_td, T, next.vrp(0), xi0(0), b, g, static_cast<int>(n)));
+          const double z_to = polynomial_state<5>(rv.stances.back().coefficients, T)(0);
+          next.vrp(k) = (next.vrp(nw - 1) - X0 - Xx * z_to) / Xc;
+          next.dcm = dcm_z(ph, next.vrp, next.vrp(nw - 1));
+        } else {
+          const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(K);
+          if (!lu.isInvertible())
+            throw PlanningError(std::nullopt, "stance " + std::to_string(n),
+                                "expected the final walk's computed waypoint to determine its rest, got a singular "
+                                "coupled system",
+                                "an invertible 6×6 system (5.14) with (5.52)");
+          const Eigen::Matrix<double, 6, 1> u = lu.solve(rhs);
+          next.vrp(k) = u(5);
+          rv.stances.push_back(vertical_stance_to_walk(z_td, vz_td, T, next.vrp(0), (xi0 + u(5) * xie)(0), b, g,
+                                                       static_cast<int>(n)));
+          next.dcm = dcm_z(ph, next.vrp, next.vrp(nw - 1));
+        }
       }
       // (5.2): the next walk starts at the last takeoff height.
       const double z_to = polynomial_state<5>(rv.stances.back().coefficients, T)(0);
