@@ -56,8 +56,9 @@ foreach(_s ${_scenarios})
   add_test(NAME scenario_${_name} COMMAND walkrun plan ${_s} --out ${PROJECT_BINARY_DIR}/scenario-out/${_name})
   add_test(NAME verify_${_name} COMMAND walkrun verify ${_s} --out ${PROJECT_BINARY_DIR}/verify-out/${_name})
 endforeach()
-# A 200-scenario property sweep (CVODE and the dense solver routes on every 10th).
-add_test(NAME verify_sweep COMMAND walkrun verify --sweep 200 --seed 1 --out ${PROJECT_BINARY_DIR}/verify-out/sweep)
+# A 1000-scenario sweep of the full domain (CVODE and the dense solver routes on every 10th): exit 0 iff no
+# scenario is an internal failure (issue 14); the others are classified in sweep.json.
+add_test(NAME verify_sweep COMMAND walkrun verify --sweep 1000 --seed 1 --out ${PROJECT_BINARY_DIR}/verify-out/sweep)
 # walkrun scale at small sizes writes DIR/scaling.csv and DIR/scaling.json (docs/performance.md, "Scaling").
 add_test(NAME scale_smoke COMMAND walkrun scale --sequences 1,2 --max-repeats 3 --out ${PROJECT_BINARY_DIR}/scale-out/smoke)
 # The same kind of sweep sharded over two MPI ranks (root in CI containers needs --allow-run-as-root).
@@ -65,7 +66,7 @@ if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME verify_sweep_mpi
     COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root
             $<TARGET_FILE:walkrun> verify --sweep 40 --seed 1000 --out ${PROJECT_BINARY_DIR}/verify-out/sweep-mpi)
-  set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(40/40 passed.*2 processes\\)")
+  set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(0 internal failures.*2 processes\\)")
 endif()
 
 # walkrun simulate through the CLI (exit 0 = the robot did not fall): every shipped scenario with the thesis'

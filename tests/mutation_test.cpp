@@ -124,11 +124,9 @@ struct Survivor {
   bool equivalent;
   const char* reason;
 };
-const std::vector<Survivor> kSurvivors = {
-    {mut::Mutant::wrong_ts_shortening, false,
-     "not equivalent; a verifier gap: the plan is correct for the wrong schedule and no certificate compares phase "
-     "durations with the scenario's (8.1)/(8.2)"},
-};
+// None: wrong_ts_shortening survived until VerifyReport::schedule compared every phase duration with the
+// scenario's (8.1)/(8.2).
+const std::vector<Survivor> kSurvivors = {};
 
 const Survivor* known_survivor(mut::Mutant m) {
   for (const Survivor& s : kSurvivors)

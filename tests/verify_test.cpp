@@ -32,13 +32,25 @@ BOOST_AUTO_TEST_CASE(sweeps_are_reproducible_and_their_scenarios_replay) {
   o.count = 20;
   o.seed = 99;
   const SweepReport a = run_sweep(o), b = run_sweep(o);
-  BOOST_TEST(a.passed == o.count);
-  BOOST_TEST(a.ode_checked == 2);  // every 10th
+  // Every scenario lands in exactly one class, none of them a walkrun bug; the full domain visits each class.
+  int total = 0;
+  for (int n : a.outcomes) total += n;
+  BOOST_TEST(total == o.count);
+  BOOST_TEST(a.count(SweepOutcome::internal) == 0);
+  BOOST_TEST(a.outcomes == b.outcomes);
+  BOOST_TEST(a.failures.size() == static_cast<std::size_t>(o.count - a.count(SweepOutcome::certified)));
   BOOST_TEST(a.worst_jump == b.worst_jump);
-  BOOST_TEST(sweep_json(a).at("all_passed").get<bool>());
+  BOOST_TEST(sweep_json(a).at("no_internal_failures").get<bool>());
+  BOOST_TEST(sweep_json(a).at("outcomes").at("certified").get<int>() == a.count(SweepOutcome::certified));
   // The written form of a sweep scenario parses back to the same scenario (17 significant digits).
   std::mt19937 rng(o.seed + 3);
   const Scenario s = random_walk_run(rng);
+  {
+    // A failure replays: its seed regenerates the scenario, whose YAML is the one recorded.
+    const SweepFailure& f = a.failures.front();
+    std::mt19937 again(f.seed);
+    BOOST_TEST(scenario_yaml(random_scenario(again)) == f.yaml);
+  }
   const Scenario back = parse_scenario(scenario_yaml(s));
   BOOST_TEST(scenario_yaml(back) == scenario_yaml(s));
   BOOST_TEST(back.sequences.size() == s.sequences.size());
@@ -56,11 +68,27 @@ BOOST_AUTO_TEST_CASE(a_sweep_journals_the_scenario_in_progress_and_clears_it_at_
   o.ode_every = 0;
   o.solvers_every = 0;
   o.journal = journal;
+  o.domain = SweepDomain::walk_run;
   std::ofstream(journal) << "stale";  // a journal left by an earlier, aborted sweep is replaced, then removed
   const SweepReport r = run_sweep(o);
   BOOST_TEST(r.planned == 3);
   BOOST_TEST(!std::filesystem::exists(journal));
-  BOOST_TEST(r.failures.empty());
+  BOOST_TEST(r.count(SweepOutcome::internal) == 0);
   // The provenance of a sweep names no one scenario.
   BOOST_TEST(sweep_json(r).at("provenance").at("scenario").get<std::string>() == "none");
+}
+
+BOOST_AUTO_TEST_CASE(a_sweep_visits_every_outcome_of_the_full_domain) {
+  // 300 scenarios of the full domain (measured: 22 certified, 77 invalid, 95 not plannable, 102 infeasible before
+  // the pole-sized transition rule; 0 internal): every class but `internal` must occur, or the generator has shrunk.
+  SweepOptions o;
+  o.count = 300;
+  o.ode_every = 0;
+  o.solvers_every = 0;
+  const SweepReport r = run_sweep(o);
+  for (SweepOutcome c : {SweepOutcome::certified, SweepOutcome::invalid, SweepOutcome::not_plannable, SweepOutcome::infeasible})
+    BOOST_TEST(r.count(c) > 0, to_string(c));
+  BOOST_TEST(r.count(SweepOutcome::internal) == 0);
+  for (const SweepFailure& f : r.failures)
+    if (f.outcome == SweepOutcome::internal) BOOST_TEST_MESSAGE(f.reason);
 }

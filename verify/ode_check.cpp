@@ -178,17 +178,22 @@ OdeCheckReport ode_check(const Plan& plan, const OdeCheckOptions& o) {
     Vector6d y0;
     const PlanSample s0 = plan.evaluate(0.0);
     y0 << s0.com, s0.com_velocity;
-    ode.start(0.0, y0, [&plan, &c, gravity](double t, const Vector6d& y) {
+    const auto rhs = [&plan, &c, gravity](double t, const Vector6d& y) {
       Vector6d d;
       d << y.tail<3>(), plan.evaluate(t).leg_force / c.mass + gravity;
       return d;
-    });
+    };
     report.whole_plan_com = 0.0;
+    Vector6d y = y0;
     for (std::size_t i = 0; i < phases.size(); ++i) {
       const PlanPhase& ph = phases[i];
+      // At each phase boundary the leg force's higher derivatives jump (a touchdown, a takeoff): CVODE restarts
+      // there from its *own* state y (never the plan's), at order 1, so that its multistep history does not span
+      // the kink — a history across it made the corrector fail at h = 3e-13 in a full-domain sweep (seed 2341).
+      ode.start(ph.t0, y, rhs);
       for (int k = 1; k <= o.samples_per_phase; ++k) {
         const double t = k == o.samples_per_phase ? ph.t1 : ph.t0 + ph.duration() * k / o.samples_per_phase;
-        const Vector6d y = ode.advance(t, "the whole-plan integration, phase " + std::to_string(i));
+        y = ode.advance(t, "the whole-plan integration, phase " + std::to_string(i));
         report.whole_plan_com = std::max(report.whole_plan_com, max_abs(y.head<3>() - plan.evaluate(t).com));
       }
     }

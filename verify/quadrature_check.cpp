@@ -1,4 +1,5 @@
 #include "walkrun/verify/quadrature_check.h"
+#include "walkrun/core/format.h"
 
 #include <algorithm>
 #include <array>
@@ -55,15 +56,33 @@ Eigen::VectorXd adaptive_integral(const std::function<Eigen::VectorXd(double)>& 
   double error = first.error;
   pieces.push(std::move(first));
   int intervals = 1;
-  while (error > std::max(abs_tol, rel_tol * total.cwiseAbs().maxCoeff())) {
+  // The rounding floor of the sum itself: ε per piece on the pieces' magnitudes (50ε for the 15-point rule's own
+  // rounding). Without it an integral that cancels to ≈ 0 (a stance whose intersection barely moves) asks for an
+  // accuracy no floating-point sum has, and bisects until max_intervals.
+  double magnitude = total.cwiseAbs().maxCoeff();  // `first` has been moved from
+  auto floor = [&] { return 50.0 * 2.220446049250313e-16 * magnitude; };
+  // Rounding plateau: the error estimates of the pieces carry rounding of their own (ε times the integrand's
+  // unsubtracted terms), so the total estimate can stall just above a tight tolerance. When it has not dropped by
+  // 1 % in 200 bisections and is within 5× the tolerance, the integral is as accurate as floating point allows and
+  // is accepted (quadrature_check's tolerances are a tenth of its bounds, so 5× keeps it at half the bound).
+  double best = error;
+  int since_best = 0;
+  while (error > std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()})) {
+    if (error < 0.99 * best) best = error, since_best = 0;
+    else if (++since_best >= 200 && error <= 5.0 * std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()}))
+      break;
     if (intervals >= max_intervals)
       throw std::runtime_error("adaptive_integral: expected convergence within " + std::to_string(max_intervals) +
-                               " intervals, got an error estimate of " + std::to_string(error));
+                               " intervals, got an error estimate of " + format_number(error) + " on an integral of " +
+                               format_number(total.cwiseAbs().maxCoeff()) + " (tolerance " +
+                               format_number(std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()})) +
+                               ") over [" + format_number(a) + ", " + format_number(b) + "]");
     Piece worst = pieces.top();
     pieces.pop();
     const double mid = 0.5 * (worst.a + worst.b);
     Piece left = kronrod(f, worst.a, mid), right = kronrod(f, mid, worst.b);
     total += left.value + right.value - worst.value;
+    magnitude += left.value.cwiseAbs().maxCoeff() + right.value.cwiseAbs().maxCoeff() - worst.value.cwiseAbs().maxCoeff();
     error += left.error + right.error - worst.error;
     pieces.push(std::move(left));
     pieces.push(std::move(right));
@@ -88,6 +107,9 @@ std::vector<QuadratureCheck> quadrature_check(const PlanStages& st) {
       const Vector5d& pz = st.vertical.runs[r].stances[i].coefficients;
       const double T = st.phases[rs.first_phase + 2 * i].duration();
       const double zf = rs.focus[i].z();
+      const bool transition = i == 0 || i + 1 == rs.size();
+      // The comparison bound (see below) and the adaptive tolerance a tenth of it.
+      const double bound = 1e-12, tol = 0.1 * bound;
       // L(t) = Wᵀ(t_χ(t) − κ(t) t_χ̈(t))ᵀ, κ = (z − z_f)/(z̈ + g) (4.21); evaluated from the definitions, not the
       // planner's loop.
       // Deep bisections near an end can round a node onto t = 0 or T, where κχ̈ is 0/0 (bounded in the limit):
@@ -99,21 +121,24 @@ std::vector<QuadratureCheck> quadrature_check(const PlanStages& st) {
         const double kappa = (z(0) - zf) / (z(2) + g);
         return m.basis.transpose() * (time_row<6>(t, 0) - kappa * time_row<6>(t, 2)).transpose();
       };
-      // Tolerances far below the 1e-12 comparison bound; the integrands are O(1)–O(10²).
-      const Eigen::VectorXd mean = adaptive_integral(L, 0.0, T, 1e-300, 1e-13) / T;
+      const Eigen::VectorXd mean = adaptive_integral(L, 0.0, T, 1e-300, tol) / T;
       const Eigen::VectorXd flat = adaptive_integral(
                                        [&](double t) -> Eigen::VectorXd {
                                          const Eigen::VectorXd d = L(t) - mean;
                                          const Eigen::MatrixXd dd = d * d.transpose();
                                          return Eigen::Map<const Eigen::VectorXd>(dd.data(), dd.size());
                                        },
-                                       0.0, T, 1e-300, 1e-13) /
+                                       0.0, T, 1e-300, tol) /
                                    T;
       const Eigen::MatrixXd M = Eigen::Map<const Eigen::MatrixXd>(flat.data(), 6, 6);
       QuadratureCheck q;
       q.run = r;
       q.stance = i;
-      q.transition = i == 0 || i + 1 == rs.size();
+      q.transition = transition;
+      // Middle stances integrate polynomials, which the planner's 8-node rule does exactly; transition stances a
+      // rational function whose rule the planner sizes from its pole (transition_quadrature_order, ρ^(−2n) ≈ 1e-20).
+      // Both are held to 1e-12 (relative, ≈ 1e4 ε: the rounding of 32–200 weighted terms of O(10²) integrands).
+      q.bound = bound;
       // Relative to the integrand's own scale: M = E[(L − l̄)(L − l̄)ᵀ] can be much smaller than E[LLᵀ] = M + l̄l̄ᵀ
       // when the intersection barely moves, and then no quadrature computes M to 1e-12 of ‖M‖ (the subtraction
       // of the mean cancels digits); ‖M‖ + ‖l̄‖² is the size of what is integrated, ‖l̄‖ + √tr M the RMS of L.

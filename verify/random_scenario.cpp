@@ -74,4 +74,51 @@ Scenario random_walk_run(std::mt19937& rng) {
   return s;
 }
 
+Scenario random_scenario(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
+  Scenario s;
+  s.robot.mass = in(20.0, 200.0);
+  s.robot.foot_length = in(0.15, 0.30);
+  s.robot.foot_width = in(0.08, 0.15);
+  s.robot.support_margin = in(0.0, 0.02);
+  s.robot.friction = in(0.3, 1.2);
+  s.robot.leg_length = in(0.8, 1.2);
+  s.walking.vrp_height = in(0.5, 1.1);
+  s.walking.double_support = in(0.05, 0.4);
+  s.walking.single_support = in(0.05, 1.2);
+  s.walking.transfer = in(0.05, 1.0);
+  s.walking.ecmp = u(rng) < 0.5 ? EcmpPlacement::foot_center : EcmpPlacement::heel_to_toe;
+  s.walking.heel_to_toe = in(0.0, 0.5 * s.robot.foot_length);
+  s.swing.height = in(0.02, 0.2);
+  const double width = in(0.1, 0.4);
+  s.start_left = {in(-0.05, 0.05), width / 2, in(-0.15, 0.15)};
+  s.start_right = {in(-0.05, 0.05), -width / 2, in(-0.15, 0.15)};
+  const int sequences = 1 + 2 * static_cast<int>(u(rng) * 4.0);
+  if (sequences > 1) {
+    RunningParams r;
+    r.stance = in(0.05, 0.3);
+    r.touchdown_height = s.walking.vrp_height + in(-0.05, 0.1);
+    r.min_apex_drop = in(0.0, 0.03);
+    r.apex_height = r.touchdown_height + r.min_apex_drop + in(0.0, 0.15);
+    r.focus_depth = in(0.0, 0.5);
+    s.running = r;
+  }
+  Foot foot = u(rng) < 0.5 ? Foot::left : Foot::right;
+  double x = 0.0;
+  for (int q = 0; q < sequences; ++q) {
+    Sequence seq;
+    seq.gait = q % 2 == 0 ? Gait::walk : Gait::run;
+    const int steps = 1 + static_cast<int>(u(rng) * 6.0);
+    for (int k = 0; k < steps; ++k) {
+      x += in(-0.2, 1.0);
+      const double y = (foot == Foot::left ? 1.0 : -1.0) * in(0.05, 0.2);
+      seq.footsteps.push_back(Footstep{foot, Eigen::Vector3d(x, y, in(-0.15, 0.15))});
+      foot = foot == Foot::left ? Foot::right : Foot::left;
+    }
+    s.sequences.push_back(seq);
+  }
+  return s;
+}
+
 }  // namespace walkrun

@@ -45,25 +45,35 @@ SolverCheckReport solver_check(const GlobalSystem& sys) {
   rep.nonzeros = k.matrix.nonZeros();
   const SparseSolution klu = solve_sparse(k.matrix, rhs, SparseSolver::klu);
   rep.condest = klu.condest;
-  const double x_norm = std::max(inf_norm(klu.x), 1e-300);
+  // The reference no route is compared with itself against: dense LU with partial pivoting in long double
+  // (64-bit mantissa, ε_ld = 1.1e-19), rounded to double — its own error ≲ κ·ε_ld, 2000× below the bounds.
+  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const Eigen::MatrixXd reference =
+      MatrixXld(Eigen::MatrixXd(k.matrix).cast<long double>()).partialPivLu().solve(MatrixXld(rhs.cast<long double>())).cast<double>();
+  const double x_norm = std::max(inf_norm(reference), 1e-300);
   const double eps = 2.220446049250313e-16;
   // Bounds: a backward-stable solve has forward error ≲ c·κ·ε; with κ ≤ condest and c = 1e3 for growth and
-  // the dimension, differences from KLU are held to 1e3·condest·ε (≈ 7e-11 for condest 332). The normal
-  // equations square the condition number: 1e3·condest²·ε. Residuals of the LU routes are O(ε) after KLU's and
-  // UMFPACK's refinement and a few ε·n without it: held to the same bounds.
-  const double lu_bound = std::max(1e3 * klu.condest * eps, 1e-12);
-  const double ne_bound = std::max(1e3 * klu.condest * klu.condest * eps, 1e-12);
+  // the dimension, differences from the reference are held to 1e3·condest·ε (≈ 7e-11 for condest 332). The
+  // normal equations square the condition number: 1e3·condest²·ε. Residuals of the LU routes are O(ε) after
+  // KLU's and UMFPACK's refinement and a few ε·n without it: held to the same bounds.
+  // Fixed caps, so that a bad estimate cannot loosen them: 1e-8 relative (LU routes) and 1e-6 (normal equations).
+  // The plan's waypoints are O(1) m and its certificates hold positions to 1e-9 m, so a solve whose relative error
+  // may reach 1e-8 can no longer be trusted to 1e-9 m whatever the estimate says; a condition number of 4.5e4
+  // (1e3·κ·ε = 1e-8) is 100× the worst measured in the sweep domain (condest ≤ 800). The normal equations only
+  // cross-check, their cap is that of κ² at the same κ.
+  const double lu_bound = std::min(std::max(1e3 * klu.condest * eps, 1e-12), 1e-8);
+  const double ne_bound = std::min(std::max(1e3 * klu.condest * klu.condest * eps, 1e-12), 1e-6);
   auto add = [&](std::string method, const Eigen::MatrixXd& x, double bound, double rcond, std::string note) {
     SolverResult r;
     r.method = std::move(method);
     r.residual = inf_norm(k.matrix * x - rhs) / rhs_norm;
-    r.difference = inf_norm(x - klu.x) / x_norm;
+    r.difference = inf_norm(x - reference) / x_norm;
     r.bound = bound;
     r.rcond = rcond;
     r.note = std::move(note);
     rep.results.push_back(std::move(r));
   };
-  add("klu", klu.x, lu_bound, klu.rcond, "production solver: BTF + AMD, one refinement step");
+  add("klu", klu.x, lu_bound, klu.rcond, "production solver: BTF + AMD, one refinement step (vs long-double LU)");
   const SparseSolution umf = solve_sparse(k.matrix, rhs, SparseSolver::umfpack);
   add("umfpack", umf.x, lu_bound, umf.rcond, "multifrontal LU with its own iterative refinement");
   {

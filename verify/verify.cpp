@@ -44,6 +44,40 @@ double worst_jump(const Certificates& c) {
   return m;
 }
 
+/// The schedule certificates (VerifyReport::schedule).
+std::vector<CertifiedValue> schedule_check(const Scenario& sc, const Plan& plan) {
+  std::vector<CertifiedValue> out;
+  const std::vector<PlanPhase>& ph = plan.phases();
+  const std::size_t n = ph.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlanPhase& p = ph[i];
+    double expected = 0.0;
+    std::string rule;
+    switch (p.kind) {
+      case PhaseKind::flight: continue;  // T_f follows from the vertical plan (4.5); certified by its apex
+      case PhaseKind::stance: expected = sc.running->stance, rule = "running.stance"; break;
+      case PhaseKind::double_support:
+        if (i < 2 || i + 2 >= n) expected = sc.walking.transfer, rule = "walking.transfer";
+        else expected = sc.walking.double_support, rule = "walking.double_support";
+        break;
+      case PhaseKind::single_support: {
+        expected = sc.walking.single_support, rule = "walking.single_support";
+        if (i + 1 < n && ph[i + 1].kind == PhaseKind::stance) expected -= sc.running->stance, rule += " − T_s (8.1)";
+        if (i > 0 && ph[i - 1].kind == PhaseKind::stance) expected -= sc.running->stance, rule += " − T_s (8.2)";
+        break;
+      }
+      case PhaseKind::stand: continue;
+    }
+    CertifiedValue v{"phase duration", fmt::format("phase {} ({} {}): {} = {:.6g} s", i, to_string(p.gait),
+                                                   to_string(p.kind), rule, expected),
+                     std::abs(p.duration() - expected), 1e-12, "s"};
+    v.phase = static_cast<long>(i);
+    v.time = p.t0;
+    out.push_back(v);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> VerifyReport::failures() const {
@@ -51,6 +85,8 @@ std::vector<std::string> VerifyReport::failures() const {
   for (const CertifiedValue& f : certificates.jumps)
     if (!f.passed()) out.push_back("jump " + failure_text(f));
   for (const CertifiedValue& f : certificates.conditions)
+    if (!f.passed()) out.push_back(failure_text(f));
+  for (const CertifiedValue& f : schedule)
     if (!f.passed()) out.push_back(failure_text(f));
   for (const std::vector<CertifiedValue>* list : certificates.feasibility.lists())
     for (const CertifiedValue& f : *list)
@@ -77,6 +113,34 @@ std::vector<std::string> VerifyReport::failures() const {
 
 bool VerifyReport::passed() const { return failures().empty(); }
 
+bool VerifyReport::only_infeasible() const {
+  std::size_t infeasible = 0;
+  for (const std::vector<CertifiedValue>* list : certificates.feasibility.lists())
+    for (const CertifiedValue& f : *list) infeasible += !f.passed();
+  return infeasible > 0 && infeasible == failures().size();
+}
+
+bool VerifyReport::has_nan() const {
+  auto nan_in = [](const std::vector<CertifiedValue>& list) {
+    return std::any_of(list.begin(), list.end(), [](const CertifiedValue& f) { return std::isnan(f.value); });
+  };
+  if (nan_in(certificates.jumps) || nan_in(certificates.conditions)) return true;
+  for (const std::vector<CertifiedValue>* list : certificates.feasibility.lists())
+    if (nan_in(*list)) return true;
+  return false;
+}
+
+const char* to_string(SweepOutcome o) {
+  switch (o) {
+    case SweepOutcome::certified: return "certified";
+    case SweepOutcome::invalid: return "invalid";
+    case SweepOutcome::not_plannable: return "not_plannable";
+    case SweepOutcome::infeasible: return "infeasible";
+    case SweepOutcome::internal: return "internal";
+  }
+  return "?";
+}
+
 VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& options) {
   VerifyReport rep;
   rep.options = options;
@@ -85,6 +149,7 @@ VerifyReport verify_scenario(const Scenario& scenario, const VerifyOptions& opti
   rep.solution = st.solution;
   rep.scenario_hash = plan.constants().scenario_hash;
   rep.certificates = certify(plan);
+  rep.schedule = schedule_check(scenario, plan);
   if (options.ode) rep.ode = ode_check(plan, options.ode_options);
   if (options.solvers) rep.solvers = solver_check(st.system);
   if (options.quadrature) rep.quadrature = quadrature_check(st);
@@ -102,6 +167,9 @@ nlohmann::json verify_json(const VerifyReport& r, const std::string& name) {
   for (const CertifiedValue& f : r.certificates.conditions) conds.push_back(figure_json(f));
   j["continuity"] = std::move(jumps);
   j["conditions"] = std::move(conds);
+  nlohmann::json sched = nlohmann::json::array();
+  for (const CertifiedValue& f : r.schedule) sched.push_back(figure_json(f));
+  j["schedule"] = std::move(sched);
   const Feasibility& fe = r.certificates.feasibility;
   nlohmann::json feas;
   const char* names[] = {"support", "friction", "unilateral", "takeoff", "leg_reach", "clearance"};
@@ -219,13 +287,14 @@ SweepReport run_sweep(const SweepOptions& o) {
   for (int k = o.shard; k < o.count; k += o.shards) {
     const unsigned seed = o.seed + static_cast<unsigned>(k);
     std::mt19937 rng(seed);
-    const Scenario s = random_walk_run(rng);
+    const Scenario s = o.domain == SweepDomain::full ? random_scenario(rng) : random_walk_run(rng);
     // A broken invariant aborts the process (it cannot be caught): the journal then holds the scenario that did
     // it, so that even that failure is replayable.
     if (!o.journal.empty()) {
       std::ofstream j(o.journal, std::ios::trunc);
       j << "# walkrun verify --sweep: seed " << seed << ", scenario " << k << " (std::mt19937(" << seed
-        << ") → random_walk_run); if this file remains, this scenario stopped the sweep\n"
+        << (o.domain == SweepDomain::full ? ") → random_scenario" : ") → random_walk_run")
+        << "); if this file remains, this scenario stopped the sweep\n"
         << scenario_yaml(s);
     }
     VerifyOptions vo;
@@ -246,20 +315,31 @@ SweepReport run_sweep(const SweepOptions& o) {
       for (const QuadratureCheck& q : r.quadrature)
         rep.worst_quadrature = std::max({rep.worst_quadrature, q.variation_error, q.mean_error});
       const std::vector<std::string> fails = r.failures();
-      if (fails.empty()) {
+      SweepOutcome outcome = fails.empty() ? SweepOutcome::certified
+                             : r.has_nan()  ? SweepOutcome::internal
+                             : r.only_infeasible() ? SweepOutcome::infeasible
+                                                   : SweepOutcome::internal;
+      ++rep.outcomes[static_cast<std::size_t>(outcome)];
+      if (outcome == SweepOutcome::certified) {
         ++rep.passed;
       } else {
-        rep.failures.push_back({seed, k, fails.front() + (fails.size() > 1 ? fmt::format(" (+{} more)", fails.size() - 1) : ""),
-                                scenario_yaml(s)});
+        std::string reason = fails.empty() ? std::string("internal error: a NaN figure") : fails.front();
+        if (outcome == SweepOutcome::internal && !fails.empty()) reason = "internal error: " + reason;
+        if (fails.size() > 1) reason += fmt::format(" (+{} more)", fails.size() - 1);
+        rep.failures.push_back({seed, k, std::move(reason), scenario_yaml(s), outcome});
       }
-    } catch (const ScenarioError& e) {  // the generator made an invalid scenario: a generator bug, replayable
-      rep.failures.push_back({seed, k, std::string("invalid scenario: ") + e.what(), scenario_yaml(s)});
+    } catch (const ScenarioError& e) {  // the full domain draws some invalid scenarios on purpose
+      rep.failures.push_back({seed, k, std::string("invalid scenario: ") + e.what(), scenario_yaml(s), SweepOutcome::invalid});
+      ++rep.outcomes[static_cast<std::size_t>(SweepOutcome::invalid)];
     } catch (const PlanningError& e) {
-      rep.failures.push_back({seed, k, std::string("not plannable: ") + e.what(), scenario_yaml(s)});
+      rep.failures.push_back({seed, k, std::string("not plannable: ") + e.what(), scenario_yaml(s), SweepOutcome::not_plannable});
+      ++rep.outcomes[static_cast<std::size_t>(SweepOutcome::not_plannable)];
     } catch (const std::exception& e) {  // anything else is a walkrun bug: recorded, and the sweep goes on
-      rep.failures.push_back({seed, k, std::string("internal error: ") + e.what(), scenario_yaml(s)});
+      rep.failures.push_back({seed, k, std::string("internal error: ") + e.what(), scenario_yaml(s), SweepOutcome::internal});
+      ++rep.outcomes[static_cast<std::size_t>(SweepOutcome::internal)];
     } catch (...) {
-      rep.failures.push_back({seed, k, "internal error: a non-standard exception", scenario_yaml(s)});
+      rep.failures.push_back({seed, k, "internal error: a non-standard exception", scenario_yaml(s), SweepOutcome::internal});
+      ++rep.outcomes[static_cast<std::size_t>(SweepOutcome::internal)];
     }
   }
   if (!o.journal.empty()) {
@@ -281,6 +361,7 @@ SweepReport merge_sweeps(const std::vector<SweepReport>& shards) {
     out.passed += r.passed;
     out.ode_checked += r.ode_checked;
     out.solvers_checked += r.solvers_checked;
+    for (std::size_t c = 0; c < out.outcomes.size(); ++c) out.outcomes[c] += r.outcomes[c];
     out.seconds = std::max(out.seconds, r.seconds);  // wall time of the parallel sweep
     out.worst_jump = std::max(out.worst_jump, r.worst_jump);
     out.worst_condition = std::max(out.worst_condition, r.worst_condition);
@@ -297,14 +378,22 @@ SweepReport merge_sweeps(const std::vector<SweepReport>& shards) {
 nlohmann::json sweep_json(const SweepReport& r) {
   nlohmann::json fails = nlohmann::json::array();
   for (const SweepFailure& f : r.failures)
-    fails.push_back({{"seed", f.seed}, {"index", f.index}, {"reason", f.reason},
-                     {"replay", fmt::format("std::mt19937 rng({}); random_walk_run(rng)", f.seed)}});
+    fails.push_back({{"seed", f.seed}, {"index", f.index}, {"outcome", to_string(f.outcome)}, {"reason", f.reason},
+                     {"replay", fmt::format("std::mt19937 rng({}); {}(rng)", f.seed,
+                                            r.options.domain == SweepDomain::full ? "random_scenario" : "random_walk_run")}});
+  nlohmann::json outcomes;
+  for (SweepOutcome o : {SweepOutcome::certified, SweepOutcome::invalid, SweepOutcome::not_plannable,
+                         SweepOutcome::infeasible, SweepOutcome::internal})
+    outcomes[to_string(o)] = r.count(o);
   nlohmann::json out = {{"count", r.options.count},
           {"processes", r.options.shards},
           {"seed", r.options.seed},
           {"planned", r.planned},
           {"passed", r.passed},
+          {"domain", r.options.domain == SweepDomain::full ? "full" : "walk_run"},
+          {"outcomes", outcomes},
           {"all_passed", r.passed == r.options.count},
+          {"no_internal_failures", r.count(SweepOutcome::internal) == 0},
           {"ode_checked", r.ode_checked},
           {"ode_sampling", fmt::format("every {}th scenario", r.options.ode_every)},
           {"solvers_checked", r.solvers_checked},

@@ -25,6 +25,7 @@ struct VerifyArgs {
   std::string scenario;
   std::string out;
   int sweep = 0;
+  std::string domain = "full";
   unsigned seed = 1;
   int ode_every = 10;
   int symbolic_samples = 100;
@@ -40,9 +41,9 @@ bool launched_by_mpi() {
 
 nlohmann::json to_transport(const SweepReport& r) {
   nlohmann::json f = nlohmann::json::array();
-  for (const SweepFailure& x : r.failures) f.push_back({x.seed, x.index, x.reason, x.yaml});
+  for (const SweepFailure& x : r.failures) f.push_back({x.seed, x.index, x.reason, x.yaml, static_cast<int>(x.outcome)});
   return {r.planned, r.passed, r.ode_checked, r.solvers_checked, r.seconds, r.worst_jump, r.worst_condition,
-          r.worst_ode, r.worst_solver, r.worst_quadrature, f};
+          r.worst_ode, r.worst_solver, r.worst_quadrature, f, r.outcomes};
 }
 
 SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
@@ -58,7 +59,10 @@ SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
   r.worst_ode = j[7];
   r.worst_solver = j[8];
   r.worst_quadrature = j[9];
-  for (const auto& x : j[10]) r.failures.push_back({x[0].get<unsigned>(), x[1].get<int>(), x[2].get<std::string>(), x[3].get<std::string>()});
+  for (const auto& x : j[10])
+    r.failures.push_back({x[0].get<unsigned>(), x[1].get<int>(), x[2].get<std::string>(), x[3].get<std::string>(),
+                          static_cast<SweepOutcome>(x[4].get<int>())});
+  r.outcomes = j[11].get<std::array<int, 5>>();
   return r;
 }
 
@@ -105,6 +109,9 @@ int run_sweep_command(const VerifyArgs& a) {
   o.count = a.sweep;
   o.seed = a.seed;
   o.ode_every = a.ode_every;
+  if (a.domain == "full") o.domain = SweepDomain::full;
+  else if (a.domain == "walk-run") o.domain = SweepDomain::walk_run;
+  else throw BadInput{fmt::format("--domain: expected full or walk-run (got '{}')", a.domain)};
   const std::filesystem::path out = a.out;
   make_output_dir(out);
   o.journal = out / "sweep-in-progress.yaml";  // left behind only if a scenario aborts the process
@@ -126,18 +133,28 @@ int run_sweep_command(const VerifyArgs& a) {
     files.push_back({out / "failures" / fmt::format("seed-{}.yaml", f.seed),
                      [&f](std::ostream& s) { s << "# walkrun verify --sweep failure: " << f.reason << '\n' << f.yaml; }});
   write_files_atomically(files);
-  std::cout << fmt::format("walkrun verify --sweep {} --seed {}: {} ({}/{} passed, {:.1f} scenarios/s, CVODE on {}, {} "
-                           "process{})\n",
-                           a.sweep, a.seed, r.failures.empty() ? "PASS" : "FAIL", r.passed, a.sweep,
+  const int internal = r.count(SweepOutcome::internal);
+  std::cout << fmt::format("walkrun verify --sweep {} --seed {} --domain {}: {} ({} internal failures; {:.1f} "
+                           "scenarios/s, CVODE on {}, {} process{})\n",
+                           a.sweep, a.seed, a.domain, internal == 0 ? "PASS" : "FAIL", internal,
                            r.seconds > 0 ? a.sweep / r.seconds : 0.0, r.ode_checked, r.options.shards,
                            r.options.shards == 1 ? "" : "es");
+  std::cout << fmt::format("  certified {}, invalid {}, not plannable {}, infeasible {}, internal {}\n",
+                           r.count(SweepOutcome::certified), r.count(SweepOutcome::invalid),
+                           r.count(SweepOutcome::not_plannable), r.count(SweepOutcome::infeasible), internal);
   std::cout << fmt::format("  worst: jump {:.2e}, condition {:.2e}, CVODE {:.2e} m, solver difference {:.2e}, "
                            "quadrature {:.2e}\n",
                            r.worst_jump, r.worst_condition, r.worst_ode, r.worst_solver, r.worst_quadrature);
-  for (const SweepFailure& f : r.failures)
-    std::cout << fmt::format("  FAILED seed {}: {} -> {}\n", f.seed, f.reason,
+  // Internal failures in full; of the others (expected in the full domain) the first few per class.
+  std::array<int, 5> shown{};
+  for (const SweepFailure& f : r.failures) {
+    int& n = shown[static_cast<std::size_t>(f.outcome)];
+    if (f.outcome != SweepOutcome::internal && n >= 3) continue;
+    ++n;
+    std::cout << fmt::format("  {} seed {}: {} -> {}\n", to_string(f.outcome), f.seed, f.reason,
                              (out / "failures" / fmt::format("seed-{}.yaml", f.seed)).string());
-  return r.failures.empty() ? 0 : 1;
+  }
+  return internal == 0 ? 0 : 1;
 }
 
 int run_verify(const VerifyArgs& a) {
@@ -175,6 +192,9 @@ Command add_verify_command(CLI::App& app) {
   sub->add_option("--out", args->out, "Output directory")->required();
   sub->add_option("--sweep", args->sweep, "Verify N seeded random scenarios instead (writes DIR/sweep.json)");
   sub->add_option("--seed", args->seed, "Seed of the sweep: scenario k uses std::mt19937(seed + k)")->capture_default_str();
+  sub->add_option("--domain", args->domain,
+                  "Sweep: draw from the full domain of docs/formats.md (full) or the planner tests' ranges (walk-run)")
+      ->capture_default_str();
   sub->add_option("--ode-every", args->ode_every, "Sweep: run CVODE on every k-th scenario (0: never)")->capture_default_str();
   sub->add_option("--symbolic-samples", args->symbolic_samples, "Parameter sets per GiNaC check")->capture_default_str();
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf (scenario mode)");

@@ -9,8 +9,9 @@
 ///   forward over the phase — the DCM error grows by at most e^{T_φ/b} within a phase (≈ 8 for T_SS = 0.6 s,
 ///   b = 0.29 s), which the restarts keep from compounding;
 /// - stances and flights: ẍ = F_leg(t)/m + g (4.1), driven by the planned leg force; ξ = x + bẋ (3.1).
-/// Over the whole plan without restarts: ẍ = F_leg(t)/m + g from the start state, neutrally stable, so errors
-/// grow only linearly (the integrator stops exactly at each phase boundary but is not reinitialised).
+/// Over the whole plan without restarts from the plan: ẍ = F_leg(t)/m + g from the start state (CVODE restarted at
+/// each phase boundary from its own state, where the force has a kink), neutrally stable, so errors
+/// grow only linearly.
 
 #include <cstddef>
 #include <vector>

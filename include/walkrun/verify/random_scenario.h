@@ -21,4 +21,14 @@ namespace walkrun {
 /// apex touchdown + 0.03–0.06 m, focus depth 0–0.3 m; either eCMP placement.
 [[nodiscard]] Scenario random_walk_run(std::mt19937& rng);
 
+/// A scenario drawn from the whole sweep domain of docs/formats.md ("Sweep domain"), far beyond the feasible
+/// region: 1, 3, 5 or 7 sequences; walks and runs of 1–6 footsteps, steps −0.2 … 1.0 m forward, step width
+/// 0.1–0.4 m, stone heights ±0.15 m; mass 20–200 kg, sole 0.15–0.30 × 0.08–0.15 m, support margin 0–0.02 m,
+/// friction 0.3–1.2, leg length 0.8–1.2 m; Δz_vrp 0.5–1.1 m, T_DS 0.05–0.4 s, T_SS 0.05–1.2 s, transfer
+/// 0.05–1.0 s, heel-to-toe 0 … half the sole, swing height 0.02–0.2 m; T_s 0.05–0.3 s, touchdown Δz_vrp −0.05 …
+/// +0.1 m, apex touchdown + 0 … 0.15 m, minimum drop 0–0.03 m, focus depth 0–0.5 m. Some draws are invalid (a
+/// single support no longer than the stance next to a run, overlapping start soles): the sweep counts them as
+/// rejected by validation.
+[[nodiscard]] Scenario random_scenario(std::mt19937& rng);
+
 }  // namespace walkrun

@@ -16,7 +16,7 @@ namespace walkrun {
 struct SolverResult {
   std::string method;       ///< klu, umfpack, eigen_sparse_lu, eigen_dense_lu, cholmod_normal_equations, explicit_inverse
   double residual = 0.0;    ///< ‖K x − r‖∞ / ‖r‖∞
-  double difference = 0.0;  ///< ‖x − x_klu‖∞ / ‖x_klu‖∞
+  double difference = 0.0;  ///< ‖x − x_ref‖∞ / ‖x_ref‖∞, x_ref from dense long-double LU (no route is its own reference)
   double bound = 0.0;       ///< the bound `difference` is held to (with its reason in `note`)
   double rcond = -1.0;      ///< the factorisation's reciprocal pivot ratio when it reports one (−1 otherwise)
   std::string note;
