@@ -1,8 +1,10 @@
 // The Toro-like robot model: URDF facts, a round trip through the writer, the Simbody system built from it
 // against the URDF (mass, centre of mass, link positions), and URDFs that are not a two-footed humanoid.
+#include <map>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 
+#include "walkrun/core/scenario.h"
 #include "walkrun/sim/robot_model.h"
 #include "walkrun/sim/simbody_robot.h"
 
@@ -100,4 +102,23 @@ BOOST_AUTO_TEST_CASE(urdfs_that_are_not_two_footed_humanoids_are_rejected) {
   }
   BOOST_CHECK_THROW((void)parse_robot_model("<robot"), std::invalid_argument);
   BOOST_CHECK_THROW((void)load_robot_model("/nonexistent.urdf"), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(the_default_leg_length_is_the_shipped_robots_straight_leg_com_height) {
+  // RobotParams::leg_length (the leg-reach certificate's default) against the URDF: with every joint at 0 the link
+  // frames are the sums of their joints' origins (all rotation-free), the CoM is the mass-weighted mean of the
+  // links' centres, and the sole is the bottom face of the left foot's box.
+  const RobotModel m = load_robot_model(toro_urdf_path());
+  std::map<std::string, Eigen::Vector3d> frame{{m.root, Eigen::Vector3d::Zero()}};
+  for (const RobotJoint& j : m.joints) frame[j.child] = frame.at(j.parent) + j.origin;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (const RobotLink& l : m.links) com += l.mass * (frame.at(l.name) + l.com);
+  com /= m.total_mass();
+  const RobotLink& foot = m.link("left_foot");
+  BOOST_REQUIRE(foot.box.has_value());
+  const double sole = frame.at("left_foot").z() + foot.box->first.z() - 0.5 * foot.box->second.z();
+  const double height = com.z() - sole;
+  // Measured 0.9614 m; the default is it rounded down to the centimetre: at most the height, within 1 cm of it.
+  BOOST_TEST(RobotParams{}.leg_length <= height);
+  BOOST_TEST(height - RobotParams{}.leg_length < 0.01);
 }
