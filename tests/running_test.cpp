@@ -383,3 +383,53 @@ BOOST_AUTO_TEST_CASE(transition_stance_maps_converge_and_keep_their_free_acceler
     for (const Vector6d* c : {&m16.a_p, &m16.a_v, &m16.e_foot, &a_free}) BOOST_TEST(std::abs(poly<6>(*c, t_other, 2)) <= 1e-9);
   }
 }
+
+BOOST_AUTO_TEST_CASE(transition_rules_are_sized_from_the_pole) {
+  // A walk-to-run stance of T = 0.05 s whose z̈ + g = k(t − T)(t − w) vanishes at the ballistic takeoff (removable)
+  // and at a pole w just before the stance. k makes z̈(0) = 0 (continuous with a level walk); ż_TD = 0.
+  const double g = 9.81, T = 0.05;
+  for (const double w : {-0.01 * T, -0.5 * T, -3.0 * T}) {
+    const double k = g / (T * w);
+    Vector5d p;
+    p << 0.85, 0.0, (k * T * w - g) / 2.0, -k * (T + w) / 6.0, k / 12.0;
+    BOOST_TEST_CONTEXT("pole at " << w / T << " T") {
+      const int n = transition_quadrature_order(p, T, g);
+      StanceMapOptions o;
+      o.free_touchdown_acceleration = true;
+      auto map = [&](int nodes) {
+        o.quadrature_order = nodes;
+        return horizontal_stance_map(p, T, 0.1, 0.0, g, o);
+      };
+      const HorizontalStanceMap chosen = map(n), reference = map(200), fixed = map(32);
+      const double scale = reference.variation.norm() + reference.mean.squaredNorm();
+      BOOST_TEST_MESSAGE("nodes " << n << ", 32-node error " << (fixed.variation - reference.variation).norm() / scale);
+      // The chosen rule's error bound is ≈ 1e-20; what remains is the rounding of n ≤ 200 weighted O(1) terms,
+      // ≈ 1e-14 relative: 1e-13 leaves a factor 10.
+      BOOST_TEST((chosen.variation - reference.variation).norm() / scale <= 1e-13);
+      BOOST_TEST((chosen.mean - reference.mean).norm() / (reference.mean.norm() + 1.0) <= 1e-13);
+      if (w == -0.01 * T) {
+        // The pole 0.01 T before the stance (ρ ≈ 1.22): the former fixed 32-node rule is not enough, the sizing is.
+        BOOST_TEST(n > 32);
+        BOOST_TEST((fixed.variation - reference.variation).norm() / scale > 1e-12);
+      }
+      if (w == -3.0 * T) BOOST_TEST(n == 32);  // a far pole (ρ ≈ 12): the floor of 32 nodes
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_falling_takeoff_is_rejected_with_its_stance) {
+  // Issue 14's example: apex 0.87 m (1 cm above touchdown + drop) and the first running footstep 1 cm low. The
+  // apex target above that lower stone (4.10) is below where the walk-to-run stance would take off: ż_TO < 0.
+  Scenario s = walk_run_walk(3, {0.0, -0.01, 0.0, 0.0});
+  s.running->apex_height = 0.87;
+  try {
+    (void)plan_stages(s);
+    BOOST_FAIL("planned a falling takeoff");
+  } catch (const PlanningError& e) {
+    const std::string m = e.what();
+    BOOST_TEST(m.find("sequences[1] (run): stance 1: expected a rising takeoff") != std::string::npos, m);
+    BOOST_TEST(m.find("got ż_TO = -") != std::string::npos, m);
+  }
+  s.running->apex_height = 0.90;  // the shipped 4 cm above touchdown: rising
+  BOOST_CHECK_NO_THROW((void)plan_stages(s));
+}

@@ -18,15 +18,14 @@ constexpr double g = 9.81;
 BOOST_AUTO_TEST_CASE(walk_to_run_root_5_13_solves_the_apex_quadratic) {
   std::mt19937 rng(513);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  int accepted = 0, rejected = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const double T = 0.08 + 0.15 * u(rng), z = 0.8 + 0.1 * u(rng), vz = -0.3 + 0.6 * u(rng);
     const double az = -2.0 + 4.0 * u(rng), za = z + 0.03 + 0.08 * u(rng);
     BOOST_TEST_CONTEXT("trial " << trial) {
-      const VerticalStance v = vertical_stance(z, vz, az, T, za, g, 1);
       // Minimum-norm particular solution B_zᵀ(B_zB_zᵀ)⁻¹b_z in closed form (derived with sympy, docs/math.md).
       Vector5d p0;
       p0 << z, vz, az / 2, -(az + g) / (6 * T * (1 + 4 * T * T)), -(az + g) / (3 * (1 + 4 * T * T));
-      BOOST_TEST((v.particular - p0).cwiseAbs().maxCoeff() <= 1e-11 * (1 + p0.cwiseAbs().maxCoeff()));
       // The apex quadratic a p̃² + b p̃ + c = 0 from z_TO = z₀ + z_r p̃, ż_TO = ż₀ + ż_r p̃ (z_r = −T⁴, ż_r = −2T³):
       // its roots by the stable quadratic formula; (5.13) must be the smaller (pushing) one.
       const Eigen::Vector3d s0 = polynomial_state<5>(p0, T);
@@ -35,6 +34,18 @@ BOOST_AUTO_TEST_CASE(walk_to_run_root_5_13_solves_the_apex_quadratic) {
       const double disc = std::sqrt(qb * qb - 4 * qa * qc);
       const double q = -0.5 * (qb + std::copysign(disc, qb));
       const double r1 = q / qa, r2 = qc / q;
+      // The takeoff velocity of that root, ż₀ + ż_r p̃: a stance that would take off falling is rejected by design
+      // (a flight follows it). Within 1e-9 m/s of 0 the sign is rounding (O(1) terms), so such draws are skipped.
+      const double vz_to = s0(1) + vr * std::min(r1, r2);
+      if (std::abs(vz_to) < 1e-9) continue;
+      if (vz_to < 0) {
+        BOOST_CHECK_THROW((void)vertical_stance(z, vz, az, T, za, g, 1), PlanningError);
+        ++rejected;
+        continue;
+      }
+      const VerticalStance v = vertical_stance(z, vz, az, T, za, g, 1);
+      ++accepted;
+      BOOST_TEST((v.particular - p0).cwiseAbs().maxCoeff() <= 1e-11 * (1 + p0.cwiseAbs().maxCoeff()));
       // Relative agreement: p̃ ~ 1e2–1e3 and both are O(10) flops of O(1) terms divided by T⁵ ≈ 1e-5, so the
       // rounding is ≲ 1e-10 relative.
       BOOST_TEST(std::abs(v.multiplier - std::min(r1, r2)) <= 1e-9 * std::abs(v.multiplier));
@@ -45,13 +56,22 @@ BOOST_AUTO_TEST_CASE(walk_to_run_root_5_13_solves_the_apex_quadratic) {
       BOOST_TEST(std::abs(s(2) - az) <= 1e-12);
       BOOST_TEST(std::abs(e(2) + g) <= 1e-9);
       BOOST_TEST(std::abs(apex_height(e(0), e(1), g) - za) <= 1e-10);
-      // With z̈_TD = −g, (5.13) is (4.15).
-      const VerticalStance v415 = vertical_stance(z, vz, -g, T, za, g, 1);
+      // With z̈_TD = −g, (5.13) is (4.15): p̃ = (2ż − gT − gΓ)/(4T³), taking off at ż − gT + ż_r p̃ (p₀ = [z ż −g/2 0 0]).
       const double gamma = std::sqrt(g * (g * T * T - 4 * vz * T + 8 * (za - z)));
-      BOOST_TEST(std::abs(v415.multiplier - (2 * vz - g * T - gamma) / (4 * T * T * T)) <=
-                 1e-10 * std::abs(v415.multiplier));
+      const double p415 = (2 * vz - g * T - gamma) / (4 * T * T * T), vz_to415 = vz - g * T + vr * p415;
+      if (std::abs(vz_to415) < 1e-9) continue;
+      if (vz_to415 < 0) {
+        BOOST_CHECK_THROW((void)vertical_stance(z, vz, -g, T, za, g, 1), PlanningError);
+        continue;
+      }
+      const VerticalStance v415 = vertical_stance(z, vz, -g, T, za, g, 1);
+      BOOST_TEST(std::abs(v415.multiplier - p415) <= 1e-10 * std::abs(v415.multiplier));
     }
   }
+  // Both kinds occur among the 300 draws (the ranges straddle level takeoffs), so neither branch is vacuous.
+  BOOST_TEST_MESSAGE("accepted " << accepted << ", rejected as falling " << rejected);
+  BOOST_TEST(accepted >= 100);
+  BOOST_TEST(rejected >= 1);
 }
 
 BOOST_AUTO_TEST_CASE(run_to_walk_stance_5_14_meets_5_3_and_5_6) {

@@ -1,6 +1,7 @@
 // GiNaC re-derivations of the vertical stance (thesis ch. 4.2 / 5.1): the quartic after a flight (4.9)–(4.15),
 // the walk-to-run stance of Table 5.2 (5.12), (5.13) and the run-to-walk stance (5.14). The error measures are
 // defined at the top of symbolic.cpp.
+#include <cmath>
 #include "symbolic_internal.h"
 
 #include <cstdlib>
@@ -59,7 +60,8 @@ struct VerticalDerivation {
 };
 
 /// Compares one vertical_stance() result with the derivation. A sample whose derived stance pulls (z̈ + g < 0
-/// somewhere), which the library rejects by design, is skipped (not counted; the caller draws again).
+/// somewhere) or takes off falling (ż_TO ≤ 0), which the library rejects by design, is skipped (not counted; the
+/// caller draws again).
 void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTargets& tg, double z, double vz,
                       double az, double T, double za, double g) {
   const exmap at = {{d.T, exact(T)}, {d.g, exact(g)}, {d.z, exact(z)}, {d.vz, exact(vz)}, {d.az, exact(az)},
@@ -72,8 +74,13 @@ void compare_vertical(Recorder& r, const VerticalDerivation& d, const SymbolicTa
     rz[k] = value(d.nullspace[k], at);
     coeff[k] = value((d.particular[k] + d.nullspace[k] * d.root_low), at);
   }
-  // Pushing throughout (the 1e-12 m/s² margin covers the rounding of the exact zeros at the ballistic ends).
-  if (min_force_per_mass(coeff, T, g) < -1e-12) {
+  // Pushing throughout (the 1e-12 m/s² margin covers the rounding of the exact zeros at the ballistic ends), and
+  // a rising takeoff ż(T) = Σ k p_k T^{k−1} > 0 (a flight follows every such stance): the library rejects the
+  // others by design. Takeoffs within 1e-9 m/s of level are skipped too: the rounding of the derived coefficients
+  // (≈ 1e-14 relative of O(10) terms) could put them on either side of 0.
+  double vz_to = 0.0;
+  for (int k = 1; k < 5; ++k) vz_to += k * coeff[k] * std::pow(T, k - 1);
+  if (min_force_per_mass(coeff, T, g) < -1e-12 || vz_to < 1e-9) {
     r.skip();
     return;
   }

@@ -1,9 +1,4 @@
 #include "walkrun/core/global_system.h"
-#include <cmath>
-#include <limits>
-#include <algorithm>
-#include <array>
-#include <complex>
 
 #include <string>
 
@@ -13,41 +8,6 @@
 #include "walkrun/core/polynomial.h"
 
 namespace walkrun {
-
-namespace {
-
-/// Gauss–Legendre nodes for a transition stance's focusing integrals (4.21), from the pole of their rational
-/// integrand. κ = (z − z_f)/(z̈ + g) has poles at the roots of z̈ + g = 2p₂ + 6p₃t + 12p₄t² + g; the root at the
-/// ballistic end (0 or T) is removable (the stance basis cancels it, running.cpp), the other is a true pole w.
-/// Mapped to u = (2w − T)/T, it bounds the Bernstein ellipse of analyticity ρ = |u ± √(u² − 1)| > 1, and the
-/// n-point rule's error decays as ρ^(−2n) (Trefethen, Approximation Theory and Approximation Practice, Thm 19.3).
-/// n = 23/ln ρ makes ρ^(−2n) = e^(−46) ≈ 1e-20 — below double rounding with room for the theorem's constant. At
-/// least 32 (the former fixed rule), at most 200 (gauss_legendre's limit). Measured: the sweep domain's transition
-/// stances with T_s = 0.05 s have poles at ρ ≈ 1.1–1.3, where 32 nodes left errors up to 7e-10 relative.
-int transition_quadrature_order(const Vector5d& p, double T, double g) {
-  const double a = 12.0 * p(4), b = 6.0 * p(3), c = 2.0 * p(2) + g;
-  std::array<std::complex<double>, 2> roots;
-  int count = 0;
-  if (std::abs(a) > 1e-300) {
-    const std::complex<double> d = std::sqrt(std::complex<double>(b * b - 4.0 * a * c));
-    roots = {(-b + d) / (2.0 * a), (-b - d) / (2.0 * a)};
-    count = 2;
-  } else if (std::abs(b) > 1e-300) {
-    roots[0] = -c / b;
-    count = 1;
-  }
-  double rho = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < count; ++k) {
-    const std::complex<double> w = roots[static_cast<std::size_t>(k)];
-    if (std::abs(w) <= 1e-9 * T || std::abs(w - T) <= 1e-9 * T) continue;  // the removable root at a ballistic end
-    const std::complex<double> u = (2.0 * w - T) / T, s = std::sqrt(u * u - 1.0);
-    rho = std::min(rho, std::max(std::abs(u + s), std::abs(u - s)));
-  }
-  if (!(rho > 1.0 + 1e-12)) return 200;
-  return std::clamp(static_cast<int>(std::ceil(23.0 / std::log(rho))), 32, 200);
-}
-
-}  // namespace
 
 namespace {
 

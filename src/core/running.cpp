@@ -1,6 +1,10 @@
 #include "walkrun/core/running.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <complex>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -77,6 +81,36 @@ FlightToTouchdown flight_to_touchdown(const Vector5d& p, double T, double next_f
   return f;
 }
 
+// The nodes for a transition stance's focusing integrals (4.21) from the pole of their rational integrand.
+// κ = (z − z_f)/(z̈ + g) has poles at the roots of z̈ + g = 2p₂ + 6p₃t + 12p₄t² + g; the root at the ballistic end
+// (0 or T) is removable (the stance basis cancels it, horizontal_stance_map), the other is a true pole w. Mapped
+// to u = (2w − T)/T it bounds the Bernstein ellipse of analyticity, ρ = max|u ± √(u² − 1)| > 1, and the n-point
+// rule's error decays as ρ^(−2n) (Trefethen, Approximation Theory and Approximation Practice, Thm 19.3):
+// n = 23/ln ρ makes ρ^(−2n) = e^(−46) ≈ 1e-20, below double rounding with room for the theorem's constant.
+int transition_quadrature_order(const Vector5d& p, double T, double g) {
+  const double a = 12.0 * p(4), b = 6.0 * p(3), c = 2.0 * p(2) + g;
+  std::array<std::complex<double>, 2> roots;
+  int count = 0;
+  if (std::abs(a) > 1e-300) {
+    const std::complex<double> d = std::sqrt(std::complex<double>(b * b - 4.0 * a * c));
+    roots = {(-b + d) / (2.0 * a), (-b - d) / (2.0 * a)};
+    count = 2;
+  } else if (std::abs(b) > 1e-300) {
+    roots[0] = -c / b;
+    count = 1;
+  }
+  double rho = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < count; ++k) {
+    const std::complex<double> w = roots[static_cast<std::size_t>(k)];
+    if (std::abs(w) <= 1e-9 * T || std::abs(w - T) <= 1e-9 * T) continue;  // the removable root at a ballistic end
+    const std::complex<double> u = (2.0 * w - T) / T, s = std::sqrt(u * u - 1.0);
+    rho = std::min(rho, std::max(std::abs(u + s), std::abs(u - s)));
+  }
+  if (!(rho > 1.0 + 1e-12)) return 200;
+  return std::clamp(static_cast<int>(std::ceil(23.0 / std::log(rho))), 32, 200);
+}
+
+
 double min_vertical_force_per_mass(const Vector5d& p, double T, double g) {
   // z̈(t) = 2p₂ + 6p₃t + 12p₄t² is quadratic: its minimum on [0, T] is at an end or at the vertex.
   auto acc = [&](double t) { return polynomial_state<5>(p, t)(2); };
@@ -99,6 +133,18 @@ void require_pushing(const Vector5d& p, double T, double g, int stance) {
                         "expected a pushing vertical leg force (z̈ + g ≥ 0) throughout the stance, got " + num(lowest) +
                             " m/s² at its minimum",
                         "z̈ + g ≥ 0 (the foot cannot pull on the floor)");
+}
+
+/// Rejects a stance that takes off falling. Every vertical_stance() is followed by a flight, which needs ż_TO > 0:
+/// with ż_TO ≤ 0 the apex (4.4) t_apex = ż_TO/g ≤ 0 lies before the takeoff, the apex (5.13) meets is a point of
+/// the stance polynomial continued past T_s, and the CoM only falls from the moment the foot leaves the floor.
+void require_rising_takeoff(const Vector5d& p, double T, int stance) {
+  const double vz_to = polynomial_state<5>(p, T)(1);
+  if (!(vz_to > 0.0))
+    throw PlanningError(std::nullopt, stance_name(stance),
+                        "expected a rising takeoff (ż_TO > 0), got ż_TO = " + num(vz_to) + " m/s",
+                        "ż_TO > 0, so that the flight's apex (4.4) lies after the takeoff; raise the apex target "
+                        "(running.apex_height) or the next stone");
 }
 
 }  // namespace
@@ -144,6 +190,7 @@ VerticalStance vertical_stance(double z_td, double vz_td, double az_td, double T
                    (12.0 * (4.0 * T3 * T * T + T3));
   out.coefficients = out.particular + out.nullspace * out.multiplier;  // (4.12)
   require_pushing(out.coefficients, T, g, stance);
+  require_rising_takeoff(out.coefficients, T, stance);
   return out;
 }
 
@@ -225,8 +272,7 @@ HorizontalStanceMap horizontal_stance_map(const Vector5d& vertical, double T, do
   // so κ ~ 1/t there. Every admissible P lies in span W, whose members have χ̈ = 0 at each such end (B W has zero
   // rows 3/4 there), which cancels the pole: the integrand is bounded. With both ends ballistic it is a polynomial
   // of degree ≤ 10 (exact with ≥ 6 Gauss–Legendre nodes, which avoid the 0/0 ends); at a walking end z̈ + g ≠ 0
-  // and it is a smooth rational function with a pole near the stance (32 nodes, checked against 64 in
-  // tests/running_test.cpp).
+  // and it is a smooth rational function with a pole near the stance (transition_quadrature_order() nodes).
   GaussLegendre scratch;  // used only beyond the cached rules (more than 32 nodes)
   // mutant gauss_too_few_nodes: a 3-node rule (exact to degree 5 only), as if the order were mistyped.
   const int nodes = mutation::active(mutation::Mutant::gauss_too_few_nodes) ? 3 : order;

@@ -75,7 +75,7 @@ class Builder {
     w.ends_standing = j + 1 == s_.sequences.size();
     const double t_s = s_.running ? s_.running->stance : 0.0;
     // mutant wrong_ts_shortening: (8.1)/(8.2) applied with T_s/2 (the stance counted as half in single support).
-    // It survives walkrun verify: no certificate compares phase durations with the scenario (docs/verification.md).
+    // Killed by the schedule certificate (VerifyReport::schedule), which compares phase durations with the scenario.
     const double shortening = mutation::active(mutation::Mutant::wrong_ts_shortening) ? 0.5 * t_s : t_s;
     const long first = w.starts_standing ? a - 1 : a;
     const long last = w.ends_standing ? a + n - 2 : a + n - 1;

@@ -119,17 +119,6 @@ VerticalPlan plan_vertical(const Timeline& tl, const PlanConstants& c) {
         rv.apex_targets.push_back(next_floor + rs.params[i].apex_height);  // (4.10)
         rv.stances.push_back(vertical_stance(z_td, vz_td, az_td, Ts, rv.apex_targets.back(), g,
                                              static_cast<int>(i + 1)));  // (5.13), (4.15)
-        {
-          // A flight needs a rising takeoff: with ż_TO ≤ 0 the apex (4.4) t_apex = ż_TO/g ≤ 0 lies before the
-          // takeoff, the "apex target met" by (5.13) is a point of the stance's own polynomial continued past T_s,
-          // and the CoM only falls from the moment the foot leaves the floor.
-          const double vz_to = polynomial_state<5>(rv.stances.back().coefficients, Ts)(1);
-          if (!(vz_to > 0.0))
-            throw PlanningError(std::nullopt, "stance " + std::to_string(i + 1),
-                                "expected a rising takeoff (ż_TO > 0), got ż_TO = " + format_number(vz_to) + " m/s",
-                                "ż_TO > 0, so that the flight's apex (4.4) lies after the takeoff; raise the apex "
-                                "target (running.apex_height) or the next stone");
-        }
         FlightToTouchdown f;
         try {
           // (4.5)–(4.7), to the touchdown height of the next stance

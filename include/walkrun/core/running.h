@@ -77,8 +77,9 @@ struct VerticalStance {
 /// @param stance index i (for error messages)
 /// @throws std::invalid_argument if T_s ≤ 0 or values are not finite
 /// @throws PlanningError if the apex target is below the lowest apex reachable from this touchdown (negative
-///         radicand of Γ in (5.13)/(4.15)), or the stance would need a pulling vertical leg force (z̈ + g < 0
-///         somewhere); it names the stance, the values and the limit
+///         radicand of Γ in (5.13)/(4.15)), the stance would need a pulling vertical leg force (z̈ + g < 0
+///         somewhere), or it takes off falling (ż_TO ≤ 0: the flight that follows would have its apex before the
+///         takeoff); it names the stance, the values and the limit
 [[nodiscard]] VerticalStance vertical_stance(double touchdown_height, double touchdown_vz, double touchdown_az,
                                              double stance_duration, double apex_target, double gravity, int stance);
 
@@ -129,10 +130,18 @@ struct StanceMapOptions {
   bool free_takeoff_acceleration = false;    ///< run-to-walk stance: χ̈_TO is a variable (5.22)
   /// Gauss–Legendre nodes for M. With both end accelerations zero the integrand is a polynomial of degree ≤ 10
   /// (6 nodes are exact, 8 the default); at a free end z̈ + g ≠ 0 and the integrand is a smooth rational function
-  /// whose pole (the other root of z̈ + g) may lie just outside the stance: the planner uses 32 there (tests check
-  /// 32 against 64 to 1e-10 relative; 16 nodes reach only 1e-7).
+  /// whose pole (the other root of z̈ + g) may lie just outside the stance: the planner uses
+  /// transition_quadrature_order() there.
   int quadrature_order = 8;
 };
+
+/// Gauss–Legendre nodes for the focusing integrals (4.21) of a transition stance (one walking end, where
+/// z̈ + g ≠ 0): sized from the distance of the integrand's pole (the root of z̈ + g that is not at the ballistic
+/// end) to the stance, so that the rule's error bound ρ^(−2n) is ≈ 1e-20; at least 32, at most 200 (200 also when
+/// the pole lies on the stance). The fixed 32-node rule left relative errors up to 7e-10 on the 0.05 s stances of
+/// the sweep domain (ρ ≈ 1.1–1.3).
+/// @param vertical p_z of the stance, @param stance_duration T_s (s), @param gravity g (m/s²)
+[[nodiscard]] int transition_quadrature_order(const Vector5d& vertical, double stance_duration, double gravity);
 
 /// Builds (4.24)/(5.24) for one stance.
 /// @param vertical p_z of the stance (known first)
