@@ -1,5 +1,6 @@
 // The report's verification figures: CVODE against the closed forms per phase (verify.json "ode") and the solve
 // routes of the global system against their bounds (verify.json "solvers").
+#include <algorithm>
 #include "figures_draw.h"
 #include "figures_plplot.h"
 
@@ -12,7 +13,9 @@ namespace walkrun::report::figures_internal {
 
 namespace {
 
-double logv(double v) { return std::log10(std::max(v, 1e-18)); }
+// Clamped to [1e-18, 1e3]: 0 has no logarithm, and a non-finite figure (read as +∞, figure_number) is drawn at
+// the top of the axis instead of stretching it to infinity; every figure drawn here is an error far below 1e3.
+double logv(double v) { return std::log10(std::clamp(v, 1e-18, 1e3)); }
 
 }  // namespace
 
@@ -23,10 +26,10 @@ void draw_ode(plstream& p, const Frame& f, const ReportData& d) {
   Range r;
   r.add(-16.0), r.add(-7.0);
   for (const auto& ph : phases) {
-    r.add(logv(ph.value("com_m", 0.0))), r.add(logv(ph.value("dcm_m", 0.0)));
+    r.add(logv(figure_number(ph, "com_m", 0.0))), r.add(logv(figure_number(ph, "dcm_m", 0.0)));
     bound = ph.value("bound_m", bound);
   }
-  const double whole = ode.value("whole_plan_com_m", -1.0);
+  const double whole = figure_number(ode, "whole_plan_com_m", -1.0);
   if (whole > 0) r.add(logv(whole));
   r.add(logv(bound));
   r.lo = std::floor(r.lo) - 0.5, r.hi = std::ceil(r.hi) + 0.5;
@@ -48,8 +51,8 @@ void draw_ode(plstream& p, const Frame& f, const ReportData& d) {
   for (const auto& ph : phases) {
     const auto i = ph.value("phase", 0ul);
     const double t0 = i < d.phases.size() ? d.phases[i].t0 : double(i), t1 = i < d.phases.size() ? d.phases[i].t1 : double(i + 1);
-    tc.insert(tc.end(), {t0, t1}), ec.insert(ec.end(), 2, logv(ph.value("com_m", 0.0)));
-    td.insert(td.end(), {t0, t1}), ed.insert(ed.end(), 2, logv(ph.value("dcm_m", 0.0)));
+    tc.insert(tc.end(), {t0, t1}), ec.insert(ec.end(), 2, logv(figure_number(ph, "com_m", 0.0)));
+    td.insert(td.end(), {t0, t1}), ed.insert(ed.end(), 2, logv(figure_number(ph, "dcm_m", 0.0)));
   }
   curve(p, td, ed, kDcm, kDashed, 1.8);
   curve(p, tc, ec, kCom, kSolid, 2.0);
@@ -68,14 +71,14 @@ void draw_solvers(plstream& p, const Frame& f, const ReportData& d) {
   const int n = static_cast<int>(res.size());
   Range r;
   r.add(-17.0), r.add(-9.0);
-  for (const auto& x : res) r.add(logv(x.value("difference", 0.0))), r.add(logv(x.value("residual", 0.0))), r.add(logv(x.value("bound", 0.0)));
+  for (const auto& x : res) r.add(logv(figure_number(x, "difference", 0.0))), r.add(logv(figure_number(x, "residual", 0.0))), r.add(logv(figure_number(x, "bound", 0.0)));
   r.lo = std::floor(r.lo), r.hi = std::ceil(r.hi) + 0.5;
   vp(p, f, 0.10, 0.98, 0.30, 0.93);
   p.wind(-0.5, n - 0.5, r.lo, r.hi);
   grid(p, "", "g");
   for (int i = 0; i < n; ++i) {
     const auto& x = res[static_cast<std::size_t>(i)];
-    const double dv = logv(x.value("difference", 0.0)), rv = logv(x.value("residual", 0.0)), bv = logv(x.value("bound", 0.0));
+    const double dv = logv(figure_number(x, "difference", 0.0)), rv = logv(figure_number(x, "residual", 0.0)), bv = logv(figure_number(x, "bound", 0.0));
     rect(p, i - 0.38, i - 0.02, r.lo, dv, kMethod0);
     rect(p, i + 0.02, i + 0.38, r.lo, rv, kMethod0 + 1);
     p.col0(kFail);

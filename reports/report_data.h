@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -13,6 +14,15 @@
 #include "walkrun/core/scenario.h"
 
 namespace walkrun::report {
+
+/// A number of a verify.json/sim.json figure: `absent` if the key is missing, +∞ if it is null — the JSON writer
+/// writes a non-finite figure (a failed check's ∞ or NaN) as null, and a null figure must read as failing, never
+/// as 0 and never as an exception that loses the report.
+[[nodiscard]] inline double figure_number(const nlohmann::json& j, const char* key, double absent) {
+  if (!j.is_object() || !j.contains(key)) return absent;
+  const nlohmann::json& v = j[key];
+  return v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity();
+}
 
 /// A time series of the plan (one row of trajectory.csv per sample).
 struct Series {

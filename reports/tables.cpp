@@ -133,8 +133,8 @@ std::vector<Table> make_tables(const ReportData& d) {
       bool ok = true;
       for (const auto& x : v[key]) {
         ok = ok && x.value("passed", true);
-        const double ratio = x.value("bound", 1.0) > 0 ? x.value("value", 0.0) / x.value("bound", 1.0) : 0.0;
-        if (worst < 0 || ratio > worst) worst = ratio, bound = x.value("bound", 0.0), where = x.value("name", std::string()) + ", " + x.value("where", std::string());
+        const double ratio = figure_number(x, "bound", 1.0) > 0 ? figure_number(x, "value", 0.0) / figure_number(x, "bound", 1.0) : 0.0;
+        if (worst < 0 || ratio > worst) worst = ratio, bound = figure_number(x, "bound", 0.0), where = x.value("name", std::string()) + ", " + x.value("where", std::string());
       }
       sum.rows.push_back({label, e(worst * bound), e(bound), where, ok ? "pass" : "FAIL"});
       sum.status.push_back(ok ? 1 : -1);
@@ -145,13 +145,13 @@ std::vector<Table> make_tables(const ReportData& d) {
       double w = 0, b = 0;
       bool ok = true;
       for (const auto& p : v["ode"].value("phases", nlohmann::json::array())) {
-        w = std::max({w, p.value("com_m", 0.0), p.value("dcm_m", 0.0)}), b = p.value("bound_m", b);
+        w = std::max({w, figure_number(p, "com_m", 0.0), figure_number(p, "dcm_m", 0.0)}), b = figure_number(p, "bound_m", b);
         ok = ok && p.value("passed", true);
       }
       sum.rows.push_back({"CVODE per phase (CoM, DCM)", e(w) + " m", e(b) + " m", "", ok ? "pass" : "FAIL"});
       sum.status.push_back(ok ? 1 : -1);
       if (v["ode"].contains("whole_plan_com_m")) {
-        const double wp = v["ode"].value("whole_plan_com_m", 0.0), wb = v["ode"].value("whole_plan_bound_m", 1e-7);
+        const double wp = figure_number(v["ode"], "whole_plan_com_m", 0.0), wb = figure_number(v["ode"], "whole_plan_bound_m", 1e-7);
         const bool wok = wp <= wb;
         sum.rows.push_back({"CVODE whole plan, no restarts", e(wp) + " m", e(wb) + " m", "", wok ? "pass" : "FAIL"});
         sum.status.push_back(wok ? 1 : -1);
@@ -164,8 +164,8 @@ std::vector<Table> make_tables(const ReportData& d) {
       double w = 0;
       for (const auto& x : arr) {
         ok = ok && x.value("passed", true);
-        w = std::max({w, x.value("difference", 0.0), x.value("variation_error", 0.0), x.value("mean_error", 0.0),
-                      x.value("max_relative_error", 0.0)});
+        w = std::max({w, figure_number(x, "difference", 0.0), figure_number(x, "variation_error", 0.0), figure_number(x, "mean_error", 0.0),
+                      figure_number(x, "max_relative_error", 0.0)});
       }
       sum.rows.push_back({key, e(w), "see table", fmt::format("{} entries", arr.size()), ok ? "pass" : "FAIL"});
       sum.status.push_back(ok ? 1 : -1);
@@ -192,7 +192,7 @@ std::vector<Table> make_tables(const ReportData& d) {
         bool ok = true;
         for (const auto& q : quantities) {
           const auto it = cells[w].find(q);
-          r.push_back(it == cells[w].end() ? "–" : e(it->second.value("value", 0.0)));
+          r.push_back(it == cells[w].end() ? "–" : e(figure_number(it->second, "value", 0.0)));
           if (it != cells[w].end()) ok = ok && it->second.value("passed", true);
         }
         r.push_back(ok ? "pass" : "FAIL");

@@ -45,20 +45,26 @@ std::pair<double, double> golden_minimum(F f, double a, double b) {
 /// Samples per phase (equally spaced, both ends included).
 constexpr int kSamples = 200;
 
-/// The minimum of f(t) over phase-local times [0, T]: the least of kSamples + 1 samples, refined by a golden-section
-/// search between its neighbours. Returns (t, f(t)).
-template <class F>
-std::pair<double, double> sampled_minimum(F f, double T) {
+/// The minimum of f(t) over phase-local times [0, T] from its values at the kSamples + 1 sample times
+/// (`sampled(k)` = f(T·k/kSamples)), refined by a golden-section search between the worst sample's neighbours.
+/// Returns (t, f(t)); a NaN sample is returned as it is (it must surface).
+template <class F, class Sampled>
+std::pair<double, double> sampled_minimum(F f, Sampled sampled, double T) {
   int best = 0;
-  double fbest = f(0.0);
+  double fbest = sampled(0);
   for (int k = 1; k <= kSamples; ++k) {
-    const double v = f(T * k / kSamples);
-    if (!(v >= fbest)) best = k, fbest = v;  // NaN wins: it must surface
+    const double v = sampled(k);
+    if (!(v >= fbest)) best = k, fbest = v;
   }
   if (std::isnan(fbest)) return {T * best / kSamples, fbest};
   const double a = T * std::max(best - 1, 0) / kSamples, b = T * std::min(best + 1, kSamples) / kSamples;
   const auto [t, v] = golden_minimum(f, a, b);
   return v < fbest ? std::pair{t, v} : std::pair{T * best / kSamples, fbest};
+}
+/// As above, sampling f itself.
+template <class F>
+std::pair<double, double> sampled_minimum(F f, double T) {
+  return sampled_minimum(f, [&](int k) { return f(T * k / kSamples); }, T);
 }
 
 /// The flight's apex from sampled plan states: the highest CoM over the flight (phase-local time, height).
@@ -103,15 +109,22 @@ bool overlap(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double length, 
   return std::abs(a.x() - b.x()) < length * (1 - 1e-9) && std::abs(a.y() - b.y()) < width * (1 - 1e-9);
 }
 
-/// The swing-clearance certificates (Feasibility::clearance). A swing is a maximal run of phases in which the foot
-/// is not a support. Checked against every stone its sole overlaps, except a third stone that overlaps the swing's
-/// own liftoff or touchdown foothold: two footholds that overlap at different heights are patches of one surface
-/// whose edge the scenario does not describe (a short step onto a slightly lower part of the same floor), so the
-/// sole's height over the other patch says nothing about a collision. For the same reason, when the liftoff and
-/// touchdown footholds overlap each other, the sole is held above the lower of the two over both.
-void certify_clearance(const Plan& plan, const std::vector<Eigen::Vector3d>& stones, std::vector<CertifiedValue>& out) {
+/// One swing of one foot (a maximal run of phases in which it is not a support) and its sampled sole positions.
+struct Swing {
+  std::size_t first = 0, last = 0;     ///< its phases
+  Eigen::Vector3d liftoff, touchdown;  ///< the footholds it leaves and lands on
+  struct Point {
+    Eigen::Vector3d x;
+    double t;
+    std::size_t phase;
+  };
+  std::vector<Point> points;
+};
+
+/// The swings of each foot (left, right), without samples.
+std::array<std::vector<Swing>, 2> find_swings(const Plan& plan) {
   const std::vector<PlanPhase>& ph = plan.phases();
-  const PlanConstants& c = plan.constants();
+  std::array<std::vector<Swing>, 2> out;
   for (int side = 0; side < 2; ++side) {
     const Foot foot = side == 0 ? Foot::left : Foot::right;
     auto position = [&](std::size_t i, double t) {
@@ -121,46 +134,55 @@ void certify_clearance(const Plan& plan, const std::vector<Eigen::Vector3d>& sto
     auto swinging = [&](std::size_t i) {
       return std::find(ph[i].support_feet.begin(), ph[i].support_feet.end(), foot) == ph[i].support_feet.end();
     };
-    int count = 0;
-    for (std::size_t i = 0; i < ph.size();) {
-      if (!swinging(i)) {
-        ++i;
-        continue;
-      }
+    for (std::size_t i = 0; i < ph.size(); ++i) {
+      if (!swinging(i)) continue;
       std::size_t j = i;
       while (j + 1 < ph.size() && swinging(j + 1)) ++j;
-      const Eigen::Vector3d liftoff = position(i, 0.0), touchdown = position(j, ph[j].duration());
-      // The stones checked, each with the height the sole must stay above while it overlaps it.
-      std::vector<Eigen::Vector3d> passed;
-      const bool short_step = overlap(liftoff, touchdown, c.foot_length, c.foot_width);
-      for (const Eigen::Vector3d& st : stones) {
-        const bool own = (st - liftoff).cwiseAbs().maxCoeff() <= 1e-9 || (st - touchdown).cwiseAbs().maxCoeff() <= 1e-9;
-        if (own) {
-          // A short step whose two footholds overlap: one surface, the sole above the lower of the two.
-          passed.push_back(short_step ? Eigen::Vector3d(st.x(), st.y(), std::min(liftoff.z(), touchdown.z())) : st);
-        } else if (!(overlap(st, liftoff, c.foot_length, c.foot_width) || overlap(st, touchdown, c.foot_length, c.foot_width))) {
-          passed.push_back(st);
-        }
-      }
-      double worst = std::numeric_limits<double>::infinity(), t_worst = ph[i].t0;
-      std::size_t p_worst = i;
-      for (std::size_t p = i; p <= j; ++p)
-        for (int k = 0; k <= kSamples; ++k) {
-          const double t = ph[p].duration() * k / kSamples;
-          const Eigen::Vector3d x = position(p, t);
-          for (const Eigen::Vector3d& st : passed)
-            if (overlap(x, st, c.foot_length, c.foot_width) && !(x.z() - st.z() >= worst))
-              worst = x.z() - st.z(), t_worst = ph[p].t0 + t, p_worst = p;
-        }
-      out.push_back(figure("swing clearance",
-                           fmt::format("{} foot swing {} (t = {:.6g}–{:.6g} s)", to_string(foot), ++count, ph[i].t0, ph[j].t1),
-                           worst, -1e-9, "m", Sense::at_least, t_worst, p_worst));
-      i = j + 1;
+      out[static_cast<std::size_t>(side)].push_back({i, j, position(i, 0.0), position(j, ph[j].duration()), {}});
+      i = j;
     }
   }
+  return out;
 }
 
-/// The feasibility certificates (see Feasibility) from sampled plan states.
+/// The swing-clearance certificate of one sampled swing (Feasibility::clearance). Checked against every stone its
+/// sole overlaps, except a third stone that overlaps the swing's own liftoff or touchdown foothold: two footholds
+/// that overlap at different heights are patches of one surface whose edge the scenario does not describe (a short
+/// step onto a slightly lower part of the same floor), so the sole's height over the other patch says nothing
+/// about a collision. For the same reason, when the liftoff and touchdown footholds overlap each other, the sole
+/// is held above the lower of the two over both. Only stones that overlap the bounding box of the sampled sole
+/// positions can be overlapped, so the others are skipped before the per-sample test (linear in the stones).
+CertifiedValue swing_clearance(const Plan& plan, const Swing& w, const std::vector<Eigen::Vector3d>& stones,
+                               Foot foot, int count) {
+  const std::vector<PlanPhase>& ph = plan.phases();
+  const PlanConstants& c = plan.constants();
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Swing::Point& p : w.points) lo = lo.cwiseMin(p.x.head<2>()), hi = hi.cwiseMax(p.x.head<2>());
+  const Eigen::Vector2d sole(c.foot_length, c.foot_width);
+  std::vector<Eigen::Vector3d> passed;  // each with the height the sole must stay above while over it
+  const bool short_step = overlap(w.liftoff, w.touchdown, c.foot_length, c.foot_width);
+  for (const Eigen::Vector3d& st : stones) {
+    if ((st.head<2>().array() <= lo.array() - sole.array()).any() || (st.head<2>().array() >= hi.array() + sole.array()).any())
+      continue;  // farther than a sole from every sampled position
+    const bool own = (st - w.liftoff).cwiseAbs().maxCoeff() <= 1e-9 || (st - w.touchdown).cwiseAbs().maxCoeff() <= 1e-9;
+    if (own)
+      passed.push_back(short_step ? Eigen::Vector3d(st.x(), st.y(), std::min(w.liftoff.z(), w.touchdown.z())) : st);
+    else if (!(overlap(st, w.liftoff, c.foot_length, c.foot_width) || overlap(st, w.touchdown, c.foot_length, c.foot_width)))
+      passed.push_back(st);
+  }
+  double worst = std::numeric_limits<double>::infinity(), t_worst = ph[w.first].t0;
+  std::size_t p_worst = w.first;
+  for (const Swing::Point& p : w.points)
+    for (const Eigen::Vector3d& st : passed)
+      if (overlap(p.x, st, c.foot_length, c.foot_width) && !(p.x.z() - st.z() >= worst))
+        worst = p.x.z() - st.z(), t_worst = p.t, p_worst = p.phase;
+  return figure("swing clearance",
+                fmt::format("{} foot swing {} (t = {:.6g}–{:.6g} s)", to_string(foot), count, ph[w.first].t0, ph[w.last].t1),
+                worst, -1e-9, "m", Sense::at_least, t_worst, p_worst);
+}
+
+/// The feasibility certificates (see Feasibility). Each phase is sampled once (kSamples + 1 states); every figure
+/// is read from those samples, and only the minima of smooth figures cost further evaluations (their refinement).
 void certify_feasibility(const Plan& plan, Feasibility& f) {
   const std::vector<PlanPhase>& ph = plan.phases();
   const PlanConstants& c = plan.constants();
@@ -170,31 +192,55 @@ void certify_feasibility(const Plan& plan, Feasibility& f) {
   const double tiny_force = 1e-6 * weight;
   // Stones: a sole-sized rectangle at every foothold of the plan (the terrain walkrun knows).
   std::vector<Eigen::Vector3d> stones;
-  for (const PlanPhase& p : ph)
-    for (const Eigen::Vector3d& s : p.support)
-      if (std::none_of(stones.begin(), stones.end(), [&](const Eigen::Vector3d& x) { return x == s; })) stones.push_back(s);
+  for (const PlanPhase& p : ph) stones.insert(stones.end(), p.support.begin(), p.support.end());
+  const auto lexicographic = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
+  std::sort(stones.begin(), stones.end(), lexicographic);
+  stones.erase(std::unique(stones.begin(), stones.end()), stones.end());
+  std::array<std::vector<Swing>, 2> swings = find_swings(plan);
+  std::array<std::size_t, 2> next_swing{0, 0};  // per foot, the first swing not yet completed
+  std::array<std::vector<CertifiedValue>, 2> clearance;  // per foot, listed left then right at the end
 
+  std::vector<PlanSample> samples(kSamples + 1);  // one phase's states, reused
   for (std::size_t i = 0; i < ph.size(); ++i) {
     const PlanPhase& p = ph[i];
     const double T = p.duration();
     const std::string where = phase_name(p, i);
-    auto at = [&](int k) { return T * k / kSamples; };
+    for (int k = 0; k <= kSamples; ++k) samples[static_cast<std::size_t>(k)] = plan.evaluate_in_phase(i, T * k / kSamples);
+    const auto sample = [&](int k) -> const PlanSample& { return samples[static_cast<std::size_t>(k)]; };
+    // The swinging feet's sole positions, to their swings; a swing's certificate once its last phase is sampled.
+    for (std::size_t side = 0; side < 2; ++side) {
+      if (next_swing[side] >= swings[side].size()) continue;
+      Swing& w = swings[side][next_swing[side]];
+      if (i < w.first || i > w.last) continue;
+      for (int k = 0; k <= kSamples; ++k)
+        w.points.push_back({side == 0 ? sample(k).left_foot.position : sample(k).right_foot.position, sample(k).t, i});
+      if (i == w.last) {
+        clearance[side].push_back(swing_clearance(plan, w, stones, side == 0 ? Foot::left : Foot::right,
+                                                  static_cast<int>(next_swing[side]) + 1));
+        w.points = {};
+        ++next_swing[side];
+      }
+    }
     if (p.kind == PhaseKind::flight) {
-      const auto [tf, negf] = sampled_minimum([&](double t) { return -plan.evaluate_in_phase(i, t).leg_force.norm(); }, T);
+      const auto [tf, negf] = sampled_minimum([&](double t) { return -plan.evaluate_in_phase(i, t).leg_force.norm(); },
+                                              [&](int k) { return -sample(k).leg_force.norm(); }, T);
       f.unilateral.push_back(figure("flight leg force", where, -negf, 1e-9 * c.mass, "N", Sense::at_most, p.t0 + tf, i));
-      f.takeoff.push_back(figure("takeoff vertical velocity", where, plan.evaluate_in_phase(i, 0.0).com_velocity.z(), 1e-9,
-                                 "m/s", Sense::at_least, p.t0, i));
-      f.takeoff.push_back(figure("touchdown vertical velocity", where, plan.evaluate_in_phase(i, T).com_velocity.z(), 1e-9,
-                                 "m/s", Sense::at_most, p.t1, i));
+      f.takeoff.push_back(figure("takeoff vertical velocity", where, sample(0).com_velocity.z(), 1e-9, "m/s",
+                                 Sense::at_least, p.t0, i));
+      f.takeoff.push_back(figure("touchdown vertical velocity", where, sample(kSamples).com_velocity.z(), 1e-9, "m/s",
+                                 Sense::at_most, p.t1, i));
       continue;
     }
     // Contact phase: unilateral force, friction cone, CoP in the support polygon, leg reach.
-    const auto [tz, fz] = sampled_minimum([&](double t) { return plan.evaluate_in_phase(i, t).leg_force.z(); }, T);
+    const auto [tz, fz] = sampled_minimum([&](double t) { return plan.evaluate_in_phase(i, t).leg_force.z(); },
+                                          [&](int k) { return sample(k).leg_force.z(); }, T);
     f.unilateral.push_back(figure("vertical leg force", where, fz, -1e-9 * c.mass, "N", Sense::at_least, p.t0 + tz, i));
     const std::vector<Eigen::Vector2d> polygon = support_polygon(p.support, c.foot_length, c.foot_width);
     double ratio = 0.0, t_ratio = p.t0, margin = std::numeric_limits<double>::infinity(), t_margin = p.t0;
     for (int k = 0; k <= kSamples; ++k) {
-      const PlanSample s = plan.evaluate_in_phase(i, at(k));
+      const PlanSample& s = sample(k);
       const Eigen::Vector3d& F = s.leg_force;
       if (!(F.z() >= tiny_force) && !std::isnan(F.z())) continue;
       const double r = F.head<2>().norm() / F.z();
@@ -210,12 +256,13 @@ void certify_feasibility(const Plan& plan, Feasibility& f) {
                                c.support_margin, "m", Sense::at_least, t_margin, i));
     double reach = 0.0, t_reach = p.t0;
     for (const Eigen::Vector3d& sole : p.support) {
-      const auto [t, negd] = sampled_minimum([&](double tl) { return -(plan.evaluate_in_phase(i, tl).com - sole).norm(); }, T);
+      const auto [t, negd] = sampled_minimum([&](double tl) { return -(plan.evaluate_in_phase(i, tl).com - sole).norm(); },
+                                             [&](int k) { return -(sample(k).com - sole).norm(); }, T);
       if (!(-negd <= reach)) reach = -negd, t_reach = p.t0 + t;
     }
     f.leg_reach.push_back(figure("leg reach |x − sole|", where, reach, c.leg_length, "m", Sense::at_most, t_reach, i));
   }
-  certify_clearance(plan, stones, f.clearance);
+  for (std::vector<CertifiedValue>& foot : clearance) f.clearance.insert(f.clearance.end(), foot.begin(), foot.end());
 }
 
 }  // namespace

@@ -60,22 +60,22 @@ Eigen::VectorXd adaptive_integral(const std::function<Eigen::VectorXd(double)>& 
   // rounding). Without it an integral that cancels to ≈ 0 (a stance whose intersection barely moves) asks for an
   // accuracy no floating-point sum has, and bisects until max_intervals.
   double magnitude = total.cwiseAbs().maxCoeff();  // `first` has been moved from
-  auto floor = [&] { return 50.0 * 2.220446049250313e-16 * magnitude; };
+  auto tolerance = [&] {
+    return std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), 50.0 * 2.220446049250313e-16 * magnitude});
+  };
   // Rounding plateau: the error estimates of the pieces carry rounding of their own (ε times the integrand's
   // unsubtracted terms), so the total estimate can stall just above a tight tolerance. When it has not dropped by
   // 1 % in 200 bisections and is within 5× the tolerance, the integral is as accurate as floating point allows and
   // is accepted (quadrature_check's tolerances are a tenth of its bounds, so 5× keeps it at half the bound).
   double best = error;
   int since_best = 0;
-  while (error > std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()})) {
+  while (error > tolerance()) {
     if (error < 0.99 * best) best = error, since_best = 0;
-    else if (++since_best >= 200 && error <= 5.0 * std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()}))
-      break;
+    else if (++since_best >= 200 && error <= 5.0 * tolerance()) break;
     if (intervals >= max_intervals)
       throw std::runtime_error("adaptive_integral: expected convergence within " + std::to_string(max_intervals) +
                                " intervals, got an error estimate of " + format_number(error) + " on an integral of " +
-                               format_number(total.cwiseAbs().maxCoeff()) + " (tolerance " +
-                               format_number(std::max({abs_tol, rel_tol * total.cwiseAbs().maxCoeff(), floor()})) +
+                               format_number(total.cwiseAbs().maxCoeff()) + " (tolerance " + format_number(tolerance()) +
                                ") over [" + format_number(a) + ", " + format_number(b) + "]");
     Piece worst = pieces.top();
     pieces.pop();

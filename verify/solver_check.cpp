@@ -58,9 +58,11 @@ SolverCheckReport solver_check(const GlobalSystem& sys) {
   // KLU's and UMFPACK's refinement and a few ε·n without it: held to the same bounds.
   // Fixed caps, so that a bad estimate cannot loosen them: 1e-8 relative (LU routes) and 1e-6 (normal equations).
   // The plan's waypoints are O(1) m and its certificates hold positions to 1e-9 m, so a solve whose relative error
-  // may reach 1e-8 can no longer be trusted to 1e-9 m whatever the estimate says; a condition number of 4.5e4
-  // (1e3·κ·ε = 1e-8) is 100× the worst measured in the sweep domain (condest ≤ 800). The normal equations only
-  // cross-check, their cap is that of κ² at the same κ.
+  // may reach 1e-8 can no longer be trusted at that scale whatever the estimate says; the LU cap is reached at
+  // κ = 4.5e4 (1e3·κ·ε = 1e-8), 54× the largest condest of the sweep domain (836 in 10⁴ scenarios,
+  // `walkrun verify --sweep 10000`, sweep.json worst.condest). The normal equations only cross-check: their
+  // a-priori bound 1e3·κ²·ε would pass a 1.6e-4 difference at κ = 836, a route that far off tells nothing at the
+  // certificates' scale, so it is held to 1e-6 (measured over the same sweep: ≤ 6e-12 for every route).
   const double lu_bound = std::min(std::max(1e3 * klu.condest * eps, 1e-12), 1e-8);
   const double ne_bound = std::min(std::max(1e3 * klu.condest * klu.condest * eps, 1e-12), 1e-6);
   auto add = [&](std::string method, const Eigen::MatrixXd& x, double bound, double rcond, std::string note) {

@@ -28,7 +28,7 @@ nlohmann::json figure_json(const CertifiedValue& f) {
 
 /// "name at where: value unit (bound …)" for the failures list.
 std::string failure_text(const CertifiedValue& f) {
-  return fmt::format("{} at {}: {:.6g} {} ({} {:.6g}{})", f.name, f.where, f.value, f.unit,
+  return fmt::format("{} at {}: {:.6g}{}{} ({} {:.6g}{})", f.name, f.where, f.value, f.unit.empty() ? "" : " ", f.unit,
                      f.sense == Sense::at_most ? "bound ≤" : "bound ≥", f.bound,
                      std::isfinite(f.time) ? fmt::format(", worst at t = {:.6g} s", f.time) : std::string());
 }
@@ -250,8 +250,8 @@ std::string verify_summary(const VerifyReport& r, const std::string& name) {
     for (std::size_t k = 0; k < lists.size(); ++k) {
       const CertifiedValue* w = worst(*lists[k]);
       if (w == nullptr) continue;
-      line += fmt::format("{}{} {:.4g} {} ({} {:.4g})", line.empty() ? "" : "; ", labels[k], w->value,
-                          w->unit.substr(0, w->unit.find(' ')), w->sense == Sense::at_most ? "≤" : "≥", w->bound);
+      line += fmt::format("{}{} {:.4g}{}{} ({} {:.4g})", line.empty() ? "" : "; ", labels[k], w->value,
+                          w->unit.empty() ? "" : " ", w->unit, w->sense == Sense::at_most ? "≤" : "≥", w->bound);
     }
     o << "  feasibility  worst: " << line << '\n';
   }
@@ -312,6 +312,7 @@ SweepReport run_sweep(const SweepOptions& o) {
         for (const OdePhaseDeviation& p : r.ode->phases) rep.worst_ode = std::max({rep.worst_ode, p.com, p.dcm});
       if (r.solvers)
         for (const SolverResult& x : r.solvers->results) rep.worst_solver = std::max(rep.worst_solver, x.difference);
+      rep.worst_condest = std::max(rep.worst_condest, r.solution.condest);
       for (const QuadratureCheck& q : r.quadrature)
         rep.worst_quadrature = std::max({rep.worst_quadrature, q.variation_error, q.mean_error});
       const std::vector<std::string> fails = r.failures();
@@ -367,6 +368,7 @@ SweepReport merge_sweeps(const std::vector<SweepReport>& shards) {
     out.worst_condition = std::max(out.worst_condition, r.worst_condition);
     out.worst_ode = std::max(out.worst_ode, r.worst_ode);
     out.worst_solver = std::max(out.worst_solver, r.worst_solver);
+    out.worst_condest = std::max(out.worst_condest, r.worst_condest);
     out.worst_quadrature = std::max(out.worst_quadrature, r.worst_quadrature);
     out.failures.insert(out.failures.end(), r.failures.begin(), r.failures.end());
   }
@@ -400,7 +402,8 @@ nlohmann::json sweep_json(const SweepReport& r) {
           {"seconds", r.seconds},
           {"scenarios_per_second", r.seconds > 0 ? r.options.count / r.seconds : 0.0},
           {"worst", {{"jump", r.worst_jump}, {"condition", r.worst_condition}, {"ode_m", r.worst_ode},
-                     {"solver_difference", r.worst_solver}, {"quadrature", r.worst_quadrature}}},
+                     {"solver_difference", r.worst_solver}, {"quadrature", r.worst_quadrature},
+                     {"condest", r.worst_condest}}},
           {"failures", fails}};
   out["provenance"] = provenance_json(current_provenance(0));  // generated scenarios: no one scenario
   return out;

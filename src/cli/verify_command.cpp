@@ -43,7 +43,7 @@ nlohmann::json to_transport(const SweepReport& r) {
   nlohmann::json f = nlohmann::json::array();
   for (const SweepFailure& x : r.failures) f.push_back({x.seed, x.index, x.reason, x.yaml, static_cast<int>(x.outcome)});
   return {r.planned, r.passed, r.ode_checked, r.solvers_checked, r.seconds, r.worst_jump, r.worst_condition,
-          r.worst_ode, r.worst_solver, r.worst_quadrature, f, r.outcomes};
+          r.worst_ode, r.worst_solver, r.worst_quadrature, f, r.outcomes, r.worst_condest};
 }
 
 SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
@@ -63,6 +63,7 @@ SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
     r.failures.push_back({x[0].get<unsigned>(), x[1].get<int>(), x[2].get<std::string>(), x[3].get<std::string>(),
                           static_cast<SweepOutcome>(x[4].get<int>())});
   r.outcomes = j[11].get<std::array<int, 5>>();
+  r.worst_condest = j[12];
   return r;
 }
 
@@ -143,8 +144,9 @@ int run_sweep_command(const VerifyArgs& a) {
                            r.count(SweepOutcome::certified), r.count(SweepOutcome::invalid),
                            r.count(SweepOutcome::not_plannable), r.count(SweepOutcome::infeasible), internal);
   std::cout << fmt::format("  worst: jump {:.2e}, condition {:.2e}, CVODE {:.2e} m, solver difference {:.2e}, "
-                           "quadrature {:.2e}\n",
-                           r.worst_jump, r.worst_condition, r.worst_ode, r.worst_solver, r.worst_quadrature);
+                           "quadrature {:.2e}, condest {:.3g}\n",
+                           r.worst_jump, r.worst_condition, r.worst_ode, r.worst_solver, r.worst_quadrature,
+                           r.worst_condest);
   // Internal failures in full; of the others (expected in the full domain) the first few per class.
   std::array<int, 5> shown{};
   for (const SweepFailure& f : r.failures) {

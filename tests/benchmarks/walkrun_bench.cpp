@@ -146,6 +146,13 @@ void verify_thesis(benchmark::State& state) {
 }
 BENCHMARK(verify_thesis)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
+/// certify() of the thesis plan alone: continuity, conditions, feasibility from sampled states (201 per phase).
+void certify_thesis(benchmark::State& state) {
+  const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());
+  for (auto _ : state) benchmark::DoNotOptimize(walkrun::certify(plan));
+}
+BENCHMARK(certify_thesis)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
 /// A 100-scenario sweep as `walkrun verify --sweep` runs it (CVODE and solver routes on every 10th); the
 /// counter is scenarios per second. Target ≥ 50/s.
 void sweep_100(benchmark::State& state) {

@@ -119,6 +119,8 @@ struct SweepReport {
   [[nodiscard]] int count(SweepOutcome o) const { return outcomes[static_cast<std::size_t>(o)]; }
   double seconds = 0.0;
   double worst_jump = 0.0, worst_condition = 0.0, worst_ode = 0.0, worst_solver = 0.0, worst_quadrature = 0.0;
+  /// Largest KLU condition estimate of a planned scenario's global system (the solver check's caps assume it).
+  double worst_condest = 0.0;
   std::vector<SweepFailure> failures;
 };
 
