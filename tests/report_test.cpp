@@ -360,6 +360,23 @@ BOOST_AUTO_TEST_CASE(failing_verification_says_fail_at_the_top) {
   BOOST_TEST(first_page.find("Verification: FAIL") != std::string::npos);
 }
 
+BOOST_AUTO_TEST_CASE(a_non_finite_figure_fails_the_report_instead_of_aborting_it) {
+  // verify.json writes a non-finite figure (an ∞ from a failed check) as null; the report read it as a number and
+  // aborted with exit 3 (found in review: a failing GiNaC check). It must report FAIL and draw the rest.
+  const fs::path dir = fresh_dir("null-figure");
+  write_plan_and_verify(dir, true, true);
+  nlohmann::json v = nlohmann::json::parse(std::ifstream(dir / "verify.json"));
+  v["passed"] = false;
+  v["symbolic"][0]["max_relative_error"] = nullptr;
+  v["symbolic"][0]["passed"] = false;
+  v["ode"]["phases"][0]["com_m"] = nullptr;
+  v["failures"] = {"symbolic " + v["symbolic"][0]["name"].get<std::string>()};
+  std::ofstream(dir / "verify.json") << v.dump(2);
+  const ReportResult r = write_report(dir);
+  BOOST_TEST(!r.passed);
+  BOOST_TEST(slurp(r.html).find("Verification: FAIL") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(verify_only_directory_replans_the_recorded_scenario) {
   const fs::path dir = fresh_dir("verify-only");
   write_plan_and_verify(dir, false);
