@@ -10,7 +10,7 @@ walkrun_add_library(sim
           ${CMAKE_CURRENT_SOURCE_DIR}/simbody_world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_output.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/snapshots.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot_info.cpp
   PUBLIC_DEPS walkrun::core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PkgConfig::URDFDOM ${Simbody_LIBRARIES} PkgConfig::OSMESA PNG::PNG fmt::fmt)
+  PRIVATE_DEPS PkgConfig::URDFDOM ${Simbody_LIBRARIES} PkgConfig::OSMESA PNG::PNG fmt::fmt Threads::Threads)
 target_include_directories(walkrun_sim PRIVATE ${Simbody_INCLUDE_DIR})
 # The shipped models (toro_urdf_path()): an installed program finds them at the data directory relative to its
 # own bin/ directory (/proc/self/exe, so a moved install prefix works too); programs in the build tree fall back to

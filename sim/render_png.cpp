@@ -27,7 +27,7 @@ void check_image(const Image& im, const char* who) {
 
 }  // namespace
 
-void write_png(const Image& image, const std::filesystem::path& file) {
+void write_png(const Image& image, const std::filesystem::path& file, bool fast) {
   check_image(image, "write_png");
   if (image.width == 0 || image.height == 0)
     throw std::invalid_argument("write_png: expected a non-empty image, got " + std::to_string(image.width) +
@@ -37,6 +37,7 @@ void write_png(const Image& image, const std::filesystem::path& file) {
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGB;
+  if (fast) png.flags |= PNG_IMAGE_FLAG_FAST;
   // Row stride 0: width · 3, top row first. libpng removes a partly written file itself.
   if (!png_image_write_to_file(&png, file.c_str(), 0, image.rgb.data(), 0, nullptr)) {
     const std::string why = png.message;

@@ -237,6 +237,9 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["qp"] = {{"median_us", s.qp_median_us}, {"p99_us", s.qp_p99_us}, {"max_us", s.qp_max_us},
              {"failures", r.qp_failures}};
   j["tick_us"] = {{"median", s.tick_median_us}, {"p99", s.tick_p99_us}};
+  j["integrator"] = {{"steps", r.integrator_steps},
+                     {"realizations", r.integrator_realizations},
+                     {"error_test_failures", r.integrator_error_test_failures}};
   j["snapshots"] = snapshots;
   j["animation"] = animation.empty() ? nlohmann::json(nullptr) : nlohmann::json(animation);
   j["provenance"] = provenance_json(current_provenance(r.scenario_hash));

@@ -110,8 +110,18 @@ struct SimbodyWorld::Impl {
   SimTK::State state;
   int nu = 0;
   ControlCallback control;
+  IntegratorStats stats;
   StoneContact stone_contact;
   std::vector<Eigen::Vector3d> corner_stations;  // sphere centres in the foot frame
+  /// The tree for the composite-rigid-body mass matrix and the frame Jacobians: per mobilized body (Simbody's
+  /// index; 0 = Ground) its parent, first u and number of u's.
+  struct TreeNode {
+    int parent = -1, first_u = 0, num_u = 0;
+  };
+  std::vector<TreeNode> tree;
+  /// Per-tick scratch, per mobilized body: the hinge-matrix columns H (in Ground, at the body origin) and the origin.
+  mutable std::vector<std::array<SimTK::SpatialVec, 6>> hinge;
+  mutable std::vector<SimTK::Vec3> origin;
 
   Impl(const RobotModel& m, const WorldSetup& s) : model(m), setup(s) {
     const ContactParameters& c = s.contact;
@@ -160,10 +170,74 @@ struct SimbodyWorld::Impl {
     // the model order, so the mapping is the identity — checked, since the controller depends on it.
     for (std::size_t j = 0; j < joint_u.size(); ++j)
       SimTK_ASSERT_ALWAYS(joint_u[j] == 6 + static_cast<int>(j), "walkrun: unexpected Simbody u ordering");
+    tree.resize(static_cast<std::size_t>(matter.getNumBodies()));
+    for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      TreeNode& n = tree[b];
+      n.parent = mb.getParentMobilizedBody().getMobilizedBodyIndex();
+      n.first_u = mb.getFirstUIndex(state);
+      n.num_u = mb.getNumU(state);
+      SimTK_ASSERT_ALWAYS(n.num_u <= 6 && n.parent < static_cast<int>(b), "walkrun: unexpected Simbody tree");
+    }
+    hinge.resize(tree.size());
+    origin.resize(tree.size());
     system.realize(state, SimTK::Stage::Position);
   }
 
-  FrameState frame(SimTK::MobilizedBodyIndex b, const Eigen::Vector3d& station) const {
+  /// Reads every body's hinge-matrix columns and origin (state at Stage::Position).
+  void read_hinges() const {
+    for (SimTK::MobilizedBodyIndex b(1); b < static_cast<int>(tree.size()); ++b) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      origin[b] = mb.getBodyOriginLocation(state);
+      for (int k = 0; k < tree[b].num_u; ++k) hinge[b][static_cast<std::size_t>(k)] = mb.getHCol(state, SimTK::MobilizerUIndex(k));
+    }
+  }
+
+  /// The mass matrix by the composite-rigid-body algorithm (Featherstone, Rigid Body Dynamics Algorithms, §6.2),
+  /// in Simbody's spatial algebra (everything in Ground): body i's composite inertia Rᵢ (about its origin oᵢ) times
+  /// its hinge column hᵢₖ is the spatial force Fᵢₖ = Rᵢ hᵢₖ = [moment about oᵢ; force] that a unit u̇ᵢₖ needs for the
+  /// rigid subtree; its element against an ancestor-or-self j's column h_jl is the power pairing at o_j,
+  ///   M(u_jl, u_ik) = h_jl,ω · (mᵢₖ + (oᵢ − o_j) × fᵢₖ) + h_jl,v · fᵢₖ,
+  /// and zero between bodies on different branches. O(n · depth) against calcM's n O(n) passes; read_hinges() first.
+  void mass_matrix(Eigen::MatrixXd& M) const {
+    M.setZero(nu, nu);
+    matter.realizeCompositeBodyInertias(state);
+    for (std::size_t i = 1; i < tree.size(); ++i) {
+      const SimTK::SpatialInertia& R = matter.getCompositeBodyInertia(state, SimTK::MobilizedBodyIndex(static_cast<int>(i)));
+      for (int k = 0; k < tree[i].num_u; ++k) {
+        const SimTK::SpatialVec F = R * hinge[i][static_cast<std::size_t>(k)];
+        const int col = tree[i].first_u + k;
+        for (int j = static_cast<int>(i); j > 0; j = tree[static_cast<std::size_t>(j)].parent) {
+          const SimTK::Vec3 moment = F[0] + (origin[i] - origin[static_cast<std::size_t>(j)]) % F[1];
+          for (int l = 0; l < tree[static_cast<std::size_t>(j)].num_u; ++l) {
+            const SimTK::SpatialVec& h = hinge[static_cast<std::size_t>(j)][static_cast<std::size_t>(l)];
+            const double m = ~h[0] * moment + ~h[1] * F[1];
+            const int row = tree[static_cast<std::size_t>(j)].first_u + l;
+            M(row, col) = m;
+            M(col, row) = m;
+          }
+        }
+      }
+    }
+  }
+
+  /// The 6 × nu Jacobian of the frame on body b at the ground point p (rows ω, v in Ground): the chain's hinge columns
+  /// shifted from each body's origin o_j to p, [h_ω; h_v + h_ω × (p − o_j)]; zero off the chain. read_hinges() first.
+  void frame_jacobian(SimTK::MobilizedBodyIndex b, const SimTK::Vec3& p, Matrix6Xd& J) const {
+    J.setZero(6, nu);
+    for (int j = b; j > 0; j = tree[static_cast<std::size_t>(j)].parent)
+      for (int l = 0; l < tree[static_cast<std::size_t>(j)].num_u; ++l) {
+        const SimTK::SpatialVec& h = hinge[static_cast<std::size_t>(j)][static_cast<std::size_t>(l)];
+        const SimTK::Vec3 v = h[1] + h[0] % (p - origin[static_cast<std::size_t>(j)]);
+        const int c = tree[static_cast<std::size_t>(j)].first_u + l;
+        for (int r = 0; r < 3; ++r) {
+          J(r, c) = h[0][r];
+          J(3 + r, c) = v[r];
+        }
+      }
+  }
+
+  FrameState frame(SimTK::MobilizedBodyIndex b, const Eigen::Vector3d& station, DynamicsRoute route) const {
     const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
     FrameState f;
     const SimTK::Transform X = mb.getBodyTransform(state);
@@ -172,25 +246,34 @@ struct SimbodyWorld::Impl {
     const SimTK::Vec3 w = mb.getBodyAngularVelocity(state);
     const SimTK::Vec3 v = mb.findStationVelocityInGround(state, simbody::v3(station));
     f.velocity << e3(w), e3(v);
-    SimTK::Matrix J;
-    matter.calcFrameJacobian(state, b, simbody::v3(station), J);
-    f.jacobian.resize(6, nu);
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < nu; ++c) f.jacobian(r, c) = J(r, c);
+    if (route == DynamicsRoute::simbody_operators) {
+      SimTK::Matrix J;
+      matter.calcFrameJacobian(state, b, simbody::v3(station), J);
+      f.jacobian.resize(6, nu);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < nu; ++c) f.jacobian(r, c) = J(r, c);
+    } else {
+      frame_jacobian(b, mb.findStationLocationInGround(state, simbody::v3(station)), f.jacobian);
+    }
     const SimTK::SpatialVec bias = matter.calcBiasForFrameJacobian(state, b, simbody::v3(station));
     f.bias_acceleration << e3(bias[0]), e3(bias[1]);
     return f;
   }
 
-  RobotState read() const {
+  RobotState read(DynamicsRoute route = DynamicsRoute::composite_rigid_body) const {
     system.realize(state, SimTK::Stage::Velocity);
     RobotState r;
     r.time = state.getTime();
-    SimTK::Matrix M;
-    matter.calcM(state, M);
-    r.mass_matrix.resize(nu, nu);
-    for (int i = 0; i < nu; ++i)
-      for (int j = 0; j < nu; ++j) r.mass_matrix(i, j) = M(i, j);
+    read_hinges();
+    if (route == DynamicsRoute::simbody_operators) {
+      SimTK::Matrix M;
+      matter.calcM(state, M);  // n passes of the O(n) M·v operator
+      r.mass_matrix.resize(nu, nu);
+      for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nu; ++j) r.mass_matrix(i, j) = M(i, j);
+    } else {
+      mass_matrix(r.mass_matrix);
+    }
     // h = C(q, ν) − g(q) (7.8): the residual of the equations of motion with ν̇ = 0 and gravity as the only applied
     // force — Force::Gravity's own body forces (m g at each mass centre, as spatial forces at the body origins).
     const SimTK::Vector_<SimTK::SpatialVec>& body_forces = gravity.getBodyForces(state);
@@ -206,9 +289,9 @@ struct SimbodyWorld::Impl {
       r.joint_positions(j) = state.getQ()[joint_q[static_cast<std::size_t>(j)]];
       r.joint_velocities(j) = state.getU()[joint_u[static_cast<std::size_t>(j)]];
     }
-    r.left_foot = frame(left, setup.sole_center);
-    r.right_foot = frame(right, setup.sole_center);
-    r.torso = frame(torso, Eigen::Vector3d::Zero());
+    r.left_foot = frame(left, setup.sole_center, route);
+    r.right_foot = frame(right, setup.sole_center, route);
+    r.torso = frame(torso, Eigen::Vector3d::Zero(), route);
     r.com = e3(matter.calcSystemMassCenterLocationInGround(state));
     r.com_velocity = e3(matter.calcSystemMassCenterVelocityInGround(state));
     r.angular_momentum = e3(matter.calcSystemCentralMomentum(state)[0]);
@@ -294,7 +377,9 @@ Eigen::Isometry3d SimbodyWorld::sole_pose(bool left) const {
   return T;
 }
 
-RobotState SimbodyWorld::robot_state() const { return impl_->read(); }
+IntegratorStats SimbodyWorld::integrator_stats() const { return impl_->stats; }
+
+RobotState SimbodyWorld::robot_state(DynamicsRoute route) const { return impl_->read(route); }
 
 void StoneForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                            SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
@@ -363,6 +448,7 @@ double SimbodyWorld::run(double t_end, const ControlCallback& control) {
   ts.initialize(state);
   ts.stepTo(t_end);
   s.state = integ.getState();
+  s.stats = {integ.getNumStepsTaken(), integ.getNumRealizations(), integ.getNumErrorTestFailures()};
   return s.state.getTime();
 }
 

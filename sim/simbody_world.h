@@ -38,6 +38,14 @@ struct WorldMeasurements {
   double read_seconds = 0.0;  ///< wall time of reading the dynamics (M, h, Jacobians, momentum) this tick (s)
 };
 
+/// What the integrator did in run() (Simbody's counters).
+struct IntegratorStats {
+  long long steps = 0, realizations = 0, error_test_failures = 0;
+};
+
+/// How robot_state() computes the mass matrix and the frame Jacobians.
+enum class DynamicsRoute { composite_rigid_body, simbody_operators };
+
 /// The control callback: reads the state at a tick, writes the torques (n_j) to hold until the next tick;
 /// returns false to stop the run.
 using ControlCallback = std::function<bool(const RobotState&, const WorldMeasurements&, Eigen::VectorXd& torques)>;
@@ -54,11 +62,15 @@ class SimbodyWorld {
   /// In the current configuration: CoM (m) and the sole-centre poses.
   [[nodiscard]] Eigen::Vector3d center_of_mass() const;
   [[nodiscard]] Eigen::Isometry3d sole_pose(bool left) const;
-  /// The controller's view of the current state (dynamics, frames, momentum).
-  [[nodiscard]] RobotState robot_state() const;
+  /// The controller's view of the current state (dynamics, frames, momentum), by `route`: the mass matrix and the
+  /// frame Jacobians from the hinge columns (composite-rigid-body algorithm, what every control tick uses), or from
+  /// Simbody's own operators (calcM, calcFrameJacobian; the independent route the tests compare with).
+  [[nodiscard]] RobotState robot_state(DynamicsRoute route = DynamicsRoute::composite_rigid_body) const;
   /// Integrates from time 0 to t_end, calling `control` at t = 0, period, 2·period, … (zero-order hold).
   /// Once per world. @return the time reached
   double run(double t_end, const ControlCallback& control);
+  /// The integrator's counters of the last run() (zero before it).
+  [[nodiscard]] IntegratorStats integrator_stats() const;
 
   struct Impl;  // public so that the event handler in the .cpp can name it
 

@@ -375,6 +375,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
       if (o.frame_period > 0.0 && tp >= next_frame - 1e-9) {
         result.frames.push_back({tp, m.link_poses});
         next_frame += o.frame_period;
+        if (o.on_frame) o.on_frame(result, result.frames.back());
       }
     }
     if (o.progress && s.time >= next_progress) {
@@ -405,6 +406,10 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   const double reached = world.run(t_end, control);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   result.simulated_seconds = reached;
+  const detail::IntegratorStats stats = world.integrator_stats();
+  result.integrator_steps = stats.steps;
+  result.integrator_realizations = stats.realizations;
+  result.integrator_error_test_failures = stats.error_test_failures;
   result.stance_knees = stance_knees(model, o.links, plan, result);
   if (o.progress) o.progress(1.0);
   return result;

@@ -4,7 +4,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 namespace walkrun {
 
@@ -106,47 +113,139 @@ std::vector<RenderShape> robot_shapes(const RobotModel& model, const std::vector
   return shapes;
 }
 
-SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model, const Plan& plan,
-                              const std::filesystem::path& dir, const SnapshotOptions& o) {
-  SnapshotFiles out;
-  if (r.frames.empty()) return out;
-  std::filesystem::create_directories(dir / "snapshots");
-  {
-    OffscreenRenderer renderer(o.strip_width, o.strip_height);
-    for (const bool w2r : {true, false}) {
-      const double tc = gait_change(plan, w2r);
-      if (std::isnan(tc)) continue;
-      // Figs. 8.4/8.5: panels every 0.2 s from just before the gait change; the CoM path over the whole strip.
-      const double t0 = std::max(0.0, tc - o.strip_interval);
-      const double t1 = t0 + o.strip_interval * (o.strip_panels - 1);
-      if (r.ticks.empty() || r.ticks.back().t < t0) continue;
-      std::vector<Image> panels;
-      const std::vector<Eigen::Vector3d> path = com_path(r, t0, t1);
-      for (int k = 0; k < o.strip_panels; ++k) {
-        const PoseFrame* f = frame_at(r, t0 + k * o.strip_interval);
-        RenderScene scene = scene_of(r, model, *f);
-        scene.polylines = {path};
-        scene.polyline_color = Eigen::Vector3f(0.1f, 0.3f, 0.9f);
-        panels.push_back(renderer.render(scene, side_camera(f->links.front().translation())));
+struct AnimationWriter::Impl {
+  const RobotModel& model;
+  std::filesystem::path dir;
+  SnapshotOptions options;
+  SimulationResult ground;  // the run's floor, stones and links (scene_of reads nothing else of it)
+  bool have_ground = false;
+  double next = -std::numeric_limits<double>::infinity();  // plan time of the next frame to draw
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<PoseFrame> queue;
+  bool closing = false, discard = false;
+  int written = 0;
+  std::exception_ptr error;
+  std::thread worker;
+
+  Impl(const RobotModel& m, const std::filesystem::path& d, const SnapshotOptions& o) : model(m), dir(d), options(o) {}
+
+  // The worker: its own renderer (an OSMesa context is current in one thread), frames drawn in the order queued.
+  void work() {
+    std::unique_ptr<OffscreenRenderer> renderer;
+    for (;;) {
+      PoseFrame f;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        wake.wait(lock, [&] { return !queue.empty() || closing; });
+        if (discard || (queue.empty() && closing)) return;
+        f = std::move(queue.front());
+        queue.pop_front();
       }
-      const std::string name = w2r ? "snapshots/walk_to_run.png" : "snapshots/run_to_walk.png";
-      write_png(hstack(panels), dir / name);
-      out.strips.push_back(name);
+      try {
+        if (!renderer) renderer = std::make_unique<OffscreenRenderer>(options.frame_width, options.frame_height);
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.png", written);
+        write_png(renderer->render(scene_of(ground, model, f), side_camera(f.links.front().translation())),
+                  dir / "frames" / name, /*fast=*/true);
+        ++written;  // read by finish() only after join()
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        error = std::current_exception();
+        discard = true;
+        queue.clear();
+        return;
+      }
     }
   }
-  std::filesystem::create_directories(dir / "frames");
-  OffscreenRenderer renderer(o.frame_width, o.frame_height);
-  double next = r.frames.front().t;
-  for (const PoseFrame& f : r.frames) {
-    if (f.t < next - 1e-9) continue;  // 1e-9 s: frame times are sums of 1 ms ticks, exact to ~1e-12 s
-    next += 1.0 / o.fps;
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04d.png", out.frames++);
-    write_png(renderer.render(scene_of(r, model, f), side_camera(f.links.front().translation())),
-              dir / "frames" / name);
+
+  void stop(bool drop) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      closing = true;
+      discard = discard || drop;
+    }
+    wake.notify_one();
+    if (worker.joinable()) worker.join();
   }
-  if (out.frames > 0 && encode_mp4((dir / "frames" / "frame_%04d.png").string(), o.fps, dir / "side.mp4"))
+};
+
+AnimationWriter::AnimationWriter(const RobotModel& model, const std::filesystem::path& dir, const SnapshotOptions& o)
+    : impl_(std::make_unique<Impl>(model, dir, o)) {
+  if (!(o.fps > 0.0) || !std::isfinite(o.fps))
+    throw std::invalid_argument("AnimationWriter: expected a positive finite fps, got " + std::to_string(o.fps));
+  std::filesystem::create_directories(dir / "frames");
+  impl_->worker = std::thread([this] { impl_->work(); });
+}
+
+AnimationWriter::~AnimationWriter() { impl_->stop(/*drop=*/true); }
+
+void AnimationWriter::add(const SimulationResult& run, const PoseFrame& frame) {
+  Impl& w = *impl_;
+  if (frame.t < w.next - 1e-9) return;  // 1e-9 s: frame times are sums of 1 ms ticks, exact to ~1e-12 s
+  w.next = (std::isinf(w.next) ? frame.t : w.next) + 1.0 / w.options.fps;
+  {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    if (w.discard) return;  // the worker failed: finish() reports it
+    if (!w.have_ground) {  // before the first frame is queued, so the worker reads it after this write
+      w.ground.floor_z = run.floor_z;
+      w.ground.stones = run.stones;
+      w.ground.links = run.links;
+      w.have_ground = true;
+    }
+    w.queue.push_back(frame);
+  }
+  w.wake.notify_one();
+}
+
+SnapshotFiles AnimationWriter::finish() {
+  Impl& w = *impl_;
+  w.stop(/*drop=*/false);
+  if (w.error) std::rethrow_exception(w.error);
+  SnapshotFiles out;
+  out.frames = w.written;
+  if (out.frames > 0 && encode_mp4((w.dir / "frames" / "frame_%04d.png").string(), w.options.fps, w.dir / "side.mp4"))
     out.animation = "side.mp4";
+  return out;
+}
+
+std::vector<std::string> write_strips(const SimulationResult& r, const RobotModel& model, const Plan& plan,
+                                      const std::filesystem::path& dir, const SnapshotOptions& o) {
+  std::vector<std::string> strips;
+  if (r.frames.empty()) return strips;
+  std::filesystem::create_directories(dir / "snapshots");
+  OffscreenRenderer renderer(o.strip_width, o.strip_height);
+  for (const bool w2r : {true, false}) {
+    const double tc = gait_change(plan, w2r);
+    if (std::isnan(tc)) continue;
+    // Figs. 8.4/8.5: panels every 0.2 s from just before the gait change; the CoM path over the whole strip.
+    const double t0 = std::max(0.0, tc - o.strip_interval);
+    const double t1 = t0 + o.strip_interval * (o.strip_panels - 1);
+    if (r.ticks.empty() || r.ticks.back().t < t0) continue;
+    std::vector<Image> panels;
+    const std::vector<Eigen::Vector3d> path = com_path(r, t0, t1);
+    for (int k = 0; k < o.strip_panels; ++k) {
+      const PoseFrame* f = frame_at(r, t0 + k * o.strip_interval);
+      RenderScene scene = scene_of(r, model, *f);
+      scene.polylines = {path};
+      scene.polyline_color = Eigen::Vector3f(0.1f, 0.3f, 0.9f);
+      panels.push_back(renderer.render(scene, side_camera(f->links.front().translation())));
+    }
+    const std::string name = w2r ? "snapshots/walk_to_run.png" : "snapshots/run_to_walk.png";
+    write_png(hstack(panels), dir / name);
+    strips.push_back(name);
+  }
+  return strips;
+}
+
+SnapshotFiles write_snapshots(const SimulationResult& r, const RobotModel& model, const Plan& plan,
+                              const std::filesystem::path& dir, const SnapshotOptions& o) {
+  if (r.frames.empty()) return {};
+  AnimationWriter animation(model, dir, o);  // the frames on its worker while the strips render here
+  for (const PoseFrame& f : r.frames) animation.add(r, f);
+  const std::vector<std::string> strips = write_strips(r, model, plan, dir, o);
+  SnapshotFiles out = animation.finish();
+  out.strips = strips;
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <random>
 #include <sstream>
 
 #include "test_support.h"
@@ -372,4 +373,56 @@ BOOST_AUTO_TEST_CASE(a_push_in_flight_changes_the_com_momentum_by_its_impulse) {
   BOOST_TEST((dv_pushed - dv_free - expected).head<2>().norm() <= 1e-3 * expected.norm());
   // The push is recorded.
   BOOST_TEST(pushed.pushes.size() == 1u);
+}
+
+BOOST_AUTO_TEST_CASE(the_tick_mass_matrix_and_jacobians_equal_simbodys_operators) {
+  // Every control tick builds M by the composite-rigid-body algorithm and the three frame Jacobians from the hinge
+  // columns (simbody_world.cpp); Simbody's calcM (n passes of its O(n) M·v operator) and calcFrameJacobian compute
+  // them by other recursions. 1e-12 relative: both are a few hundred flops of products of O(1) terms per element,
+  // so rounding stays near 1e-15·‖M‖; a wrong shift, sign or missing ancestor term is O(‖M‖).
+  const RobotModel robot = load_robot_model(toro_urdf_path());
+  detail::WorldSetup setup;
+  setup.corners = sole_corners(0.22, 0.10);
+  setup.sole_center = Eigen::Vector3d(0.02, 0.0, -0.10);
+  detail::SimbodyWorld world(robot, setup);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::vector<const RobotJoint*> joints = robot.actuated();
+  auto random_pose = [&](Eigen::Isometry3d& base) {
+    base = Eigen::Translation3d(unit(rng), unit(rng), 1.0 + unit(rng)) *
+           Eigen::AngleAxisd(2.0 * M_PI * unit(rng), Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5).normalized());
+    Eigen::VectorXd q(robot.actuated_joints());
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      const RobotJoint& jt = *joints[static_cast<std::size_t>(j)];
+      q(j) = jt.lower + (jt.upper - jt.lower) * unit(rng);
+    }
+    return q;
+  };
+  auto relative = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); };
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Isometry3d base;
+    const Eigen::VectorXd q = random_pose(base);
+    world.set_configuration(base, q);
+    const RobotState fast = world.robot_state(detail::DynamicsRoute::composite_rigid_body);
+    const RobotState ref = world.robot_state(detail::DynamicsRoute::simbody_operators);
+    BOOST_TEST(relative(fast.mass_matrix, ref.mass_matrix) < 1e-12);
+    BOOST_TEST(relative(fast.left_foot.jacobian, ref.left_foot.jacobian) < 1e-12);
+    BOOST_TEST(relative(fast.right_foot.jacobian, ref.right_foot.jacobian) < 1e-12);
+    BOOST_TEST(relative(fast.torso.jacobian, ref.torso.jacobian) < 1e-12);
+  }
+  // The comparison can fail: against a robot whose last link (the right hand) is 1 % heavier, with Simbody's
+  // operators on it, the nominal composite-rigid-body mass matrix is off by far more than the tolerance.
+  RobotModel heavier = robot;
+  RobotLink& hand = heavier.links.back();
+  BOOST_TEST_REQUIRE(hand.name == "right_hand");
+  hand.mass *= 1.01;
+  hand.inertia *= 1.01;
+  detail::SimbodyWorld other(heavier, setup);
+  Eigen::Isometry3d base;
+  const Eigen::VectorXd q = random_pose(base);
+  world.set_configuration(base, q);
+  other.set_configuration(base, q);
+  const double off = relative(world.robot_state(detail::DynamicsRoute::composite_rigid_body).mass_matrix,
+                              other.robot_state(detail::DynamicsRoute::simbody_operators).mass_matrix);
+  BOOST_TEST(off > 1e-6);
 }

@@ -1,7 +1,8 @@
 // Snapshots: the inertia-equivalent link boxes reproduce each link's central inertia, and a short simulation
-// renders its strip and frames (OSMesa, no display).
+// renders its strip and frames (OSMesa, no display), the same while it runs as after it.
 #include <boost/test/unit_test.hpp>
 #include <Eigen/Eigenvalues>
+#include <cstdio>
 #include <set>
 
 #include "walkrun/core/planner.h"
@@ -42,13 +43,31 @@ BOOST_AUTO_TEST_CASE(a_short_run_renders_frames) {
   SimulationOptions o;
   o.settle = 0.1;
   o.stop_time = 0.2;
-  const SimulationResult r = simulate(model, plan, o);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkrun-snapshots-test";
-  std::filesystem::remove_all(dir);
   SnapshotOptions so;
   so.frame_width = 160;
   so.frame_height = 120;
+  // The animation drawn on AnimationWriter's worker while the simulation runs (as `walkrun simulate` does) …
+  const std::filesystem::path live = std::filesystem::temp_directory_path() / "walkrun-snapshots-live";
+  std::filesystem::remove_all(live);
+  SnapshotFiles during;
+  SimulationResult r;
+  {
+    AnimationWriter animation(model, live, so);
+    o.on_frame = [&](const SimulationResult& run, const PoseFrame& frame) { animation.add(run, frame); };
+    r = simulate(model, plan, o);
+    during = animation.finish();
+  }
+  // … and after it from the recorded frames.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "walkrun-snapshots-test";
+  std::filesystem::remove_all(dir);
   const SnapshotFiles f = write_snapshots(r, model, plan, dir, so);
+  BOOST_TEST(during.frames == f.frames);
+  for (int k = 0; k < f.frames; ++k) {  // the same frames, pixel for pixel (one deterministic rasteriser)
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", k);
+    BOOST_TEST((read_png(live / "frames" / name).rgb == read_png(dir / "frames" / name).rgb), name);
+  }
+  std::filesystem::remove_all(live);
   BOOST_TEST(f.strips.empty());  // walk.yaml has no gait change
   BOOST_TEST(f.frames == 6);     // 0 … 0.2 s at 25 frames/s
   const Image first = read_png(dir / "frames" / "frame_0000.png");

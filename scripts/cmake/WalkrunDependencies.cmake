@@ -1,5 +1,6 @@
 # Every dependency of walkrun, found once here so that each part only links it.
 # All come from Debian packages installed by scripts/install-deps.sh.
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 
 # --- planner core and I/O ---------------------------------------------------------

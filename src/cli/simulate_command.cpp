@@ -185,24 +185,50 @@ int run(const Args& a) {
   // against the URDF limits either way.
   if (a.torque_limits) o.controller.torque_limit_scale = 1.0;
   SimulationResult r;
-  try {
-    r = simulate(robot, plan, o);
-  } catch (const std::invalid_argument& e) {
-    throw BadInput{a.scenario + ": " + e.what()};
-  }
-  const SimulationSummary s = summarize(r);
-  SnapshotFiles shots;
-  if (a.render) {
+  const auto run_simulation = [&] {
     try {
-      out.produce("snapshots", [&](const std::filesystem::path& staging) { shots = write_snapshots(r, robot, plan, staging); });
-    } catch (const FileError&) {
-      throw;  // an output that cannot be written (or an injected fault): the command fails, nothing is written
-    } catch (const std::exception& e) {  // rendering is an extra: say so, keep the numbers, drop partial renderings
-      std::cerr << "walkrun simulate: no snapshots (" << out.shown(e.what()) << ")\n";
+      r = simulate(robot, plan, o);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput{a.scenario + ": " + e.what()};
+    }
+  };
+  SnapshotFiles shots;
+  if (!a.render) {
+    run_simulation();
+  } else {
+    // The animation renders on AnimationWriter's worker while the simulation runs (on_frame), the strips after it.
+    // Rendering is an extra: if it fails, say so, keep the numbers and drop the partial renderings; an output that
+    // cannot be written (FileError, or an injected fault) fails the command with nothing written.
+    std::string render_error;
+    out.produce("snapshots", [&](const std::filesystem::path& staging) {
+      std::unique_ptr<AnimationWriter> animation;
+      try {
+        animation = std::make_unique<AnimationWriter>(robot, staging);
+        o.on_frame = [&](const SimulationResult& run, const PoseFrame& f) { animation->add(run, f); };
+      } catch (const FileError&) {
+        throw;
+      } catch (const std::exception& e) {
+        render_error = e.what();
+      }
+      run_simulation();
+      if (!animation) return;
+      try {
+        const std::vector<std::string> strips = write_strips(r, robot, plan, staging);
+        shots = animation->finish();
+        shots.strips = strips;
+      } catch (const FileError&) {
+        throw;
+      } catch (const std::exception& e) {
+        render_error = e.what();
+      }
+    });
+    if (!render_error.empty()) {
+      std::cerr << "walkrun simulate: no snapshots (" << out.shown(render_error) << ")\n";
       shots = {};
       for (const char* n : {"snapshots", "frames", "side.mp4"}) out.remove(n);
     }
   }
+  const SimulationSummary s = summarize(r);
   const nlohmann::json j = simulation_json(r, s, a.scenario, robot_file, shots.strips, shots.animation);
   out.write("sim.csv", [&](std::ostream& os) { write_simulation_csv(os, r); });
   out.write_json("sim.json", j);

@@ -115,9 +115,10 @@ class OffscreenRenderer {
 };
 
 /// Writes an image as an 8-bit RGB PNG (libpng; a partly written file is removed on failure).
+/// @param fast libpng's PNG_IMAGE_FLAG_FAST: faster, larger files (for frames an encoder reads back)
 /// @throws std::invalid_argument if the image is empty or rgb.size() ≠ width · height · 3
 /// @throws std::runtime_error naming the file if it cannot be written
-void write_png(const Image& image, const std::filesystem::path& file);
+void write_png(const Image& image, const std::filesystem::path& file, bool fast = false);
 
 /// Reads a PNG of any colour type and bit depth as 8-bit RGB with libpng's simplified reader: grey is replicated
 /// into R, G, B, 16-bit samples are reduced to 8 bits, a gamma other than sRGB's is converted and an alpha channel

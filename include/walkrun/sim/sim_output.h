@@ -74,7 +74,7 @@ void write_simulation_csv(std::ostream& out, const SimulationResult& result);
 /// The sim.json document: scenario and robot paths, duration, ticks, rms_mm / max_mm {dcm, com, vrp: [x, y, z]},
 /// peak_torque and torque_limit per joint, peak_torque_by_gait {walk, run: {joint: N m} or null when the run had
 /// no tick of that gait, walk_ticks, run_ticks}, robot_mass_kg (SimulationResult::robot_mass), fell / fell_at / fall_reason, realtime_factor, qp {median_us, p99_us,
-/// max_us, failures}, tick_us {median, p99}, snapshots (paths relative to DIR), animation (path or null).
+/// max_us, failures}, tick_us {median, p99}, integrator {steps, realizations, error_test_failures} (SimulationResult's counters), snapshots (paths relative to DIR), animation (path or null).
 [[nodiscard]] nlohmann::json simulation_json(const SimulationResult& result, const SimulationSummary& summary,
                                              const std::string& scenario, const std::string& robot,
                                              const std::vector<std::string>& snapshots, const std::string& animation);

@@ -20,6 +20,9 @@
 
 namespace walkrun {
 
+struct SimulationResult;
+struct PoseFrame;
+
 /// Options of a simulation run (plain struct, defaults are the shipped settings).
 struct SimulationOptions {
   double control_period = 1e-3;        ///< controller tick (s), zero-order hold of the torques
@@ -46,6 +49,10 @@ struct SimulationOptions {
   int record_qp_limit = 20;
   /// Called now and then with the fraction done in [0, 1] (e.g. a progress bar).
   std::function<void(double)> progress;
+  /// Called on the simulating thread for every recorded frame (frame_period), right after it was appended to
+  /// `run.frames`; `run` is the result so far (its robot, links, floor and stones are set). Lets a renderer draw the
+  /// animation while the simulation runs (AnimationWriter, snapshots.h).
+  std::function<void(const SimulationResult& run, const PoseFrame& frame)> on_frame;
 };
 
 /// One control tick (world frame, SI): reference and simulated CoM/DCM, reference and desired VRP, measured
@@ -101,6 +108,9 @@ struct SimulationResult {
   std::vector<double> qp_seconds;    ///< per tick
   std::vector<double> tick_seconds;  ///< dynamics + controller per tick
   int qp_failures = 0;
+  /// The integrator's work over the run (Simbody's counters): accepted steps, realizations of the equations of
+  /// motion (every attempt and error estimate), rejected steps (error-test failures).
+  long long integrator_steps = 0, integrator_realizations = 0, integrator_error_test_failures = 0;
   std::vector<RecordedQp> qps;
   double standing_com_height = 0.0;  ///< initial CoM height above the soles (m)
   /// The robot's mass the plan was made with (kg; PlanConstants::mass, the scenario's robot.mass, which

@@ -5,6 +5,7 @@
 /// MP4 when ffmpeg is installed). OSMesa, no display needed (render.h).
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,39 @@ struct SnapshotOptions {
   int strip_panels = 6;
   double fps = 25.0;                            ///< animation frame rate (frames are the result's PoseFrames)
 };
+
+/// Renders the side-view animation on a worker thread while the frames arrive (issue 17: rendering no longer adds
+/// to the simulation's wall time on a machine with a second core): every frame at least 1/fps after the last one
+/// drawn becomes `dir`/frames/frame_NNNN.png, and finish() encodes them into `dir`/side.mp4 when ffmpeg is installed.
+/// Feed it from SimulationOptions::on_frame, or after a run from SimulationResult::frames (write_snapshots()).
+class AnimationWriter {
+ public:
+  /// Starts the worker; `model` must outlive the writer. Creates `dir`/frames.
+  /// @throws std::invalid_argument if options.fps is not positive and finite
+  AnimationWriter(const RobotModel& model, const std::filesystem::path& dir, const SnapshotOptions& options = {});
+  /// Stops the worker, discarding frames not yet drawn (finish() not called: an error path).
+  ~AnimationWriter();
+  AnimationWriter(const AnimationWriter&) = delete;             ///< owns a thread
+  AnimationWriter& operator=(const AnimationWriter&) = delete;  ///< owns a thread
+  /// Queues one frame of `run` (its floor, stones and links are read on the first call). Call from one thread.
+  void add(const SimulationResult& run, const PoseFrame& frame);
+  /// Waits until every queued frame is written, then encodes the MP4.
+  /// @return the number of frames and the animation's name ("" without ffmpeg)
+  /// @throws what drawing or writing a frame threw (std::runtime_error: OSMesa, a file), or encode_mp4's errors
+  [[nodiscard]] SnapshotFiles finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Renders the strips of the first walk-to-run and the last run-to-walk transition of the plan (when it has them)
+/// into `dir`/snapshots.
+/// @return the strips' names (SnapshotFiles::strips)
+/// @throws std::runtime_error if OSMesa or a file write fails
+[[nodiscard]] std::vector<std::string> write_strips(const SimulationResult& result, const RobotModel& model,
+                                                    const Plan& plan, const std::filesystem::path& dir,
+                                                    const SnapshotOptions& options = {});
 
 /// Renders the strips of the first walk-to-run and the last run-to-walk transition of the plan (when it has
 /// them) and the side-view animation into `dir`.
