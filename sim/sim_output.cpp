@@ -237,6 +237,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["qp"] = {{"median_us", s.qp_median_us}, {"p99_us", s.qp_p99_us}, {"max_us", s.qp_max_us},
              {"failures", r.qp_failures}};
   j["tick_us"] = {{"median", s.tick_median_us}, {"p99", s.tick_p99_us}};
+  j["max_stance_slip_mm"] = 1e3 * r.max_stance_slip;
   j["integrator"] = {{"steps", r.integrator_steps},
                      {"realizations", r.integrator_realizations},
                      {"error_test_failures", r.integrator_error_test_failures}};

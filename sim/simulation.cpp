@@ -3,6 +3,7 @@
 #include "walkrun/sim/simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <tuple>
 #include <chrono>
 #include <fmt/core.h>
@@ -318,6 +319,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
   Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
+  std::array<std::optional<Eigen::Vector2d>, 2> stance_anchor;  // each sole where its current stance began
 
   const detail::ControlCallback control = [&](const RobotState& s, const detail::WorldMeasurements& m,
                                               Eigen::VectorXd& tau) -> bool {
@@ -350,6 +352,15 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
     ++tick;
     if (tp < -1e-12) result.settle_com.push_back(s.com);
     if (tp >= -1e-12) {
+      for (int side = 0; side < 2; ++side) {  // stance slip (SimulationResult::max_stance_slip)
+        const bool carrying = (side == 0 ? ref.left_contact : ref.right_contact) >= 1.0 &&
+                              (side == 0 ? m.left_force : m.right_force).z() > 50.0;
+        const Eigen::Vector2d sole = (side == 0 ? s.left_foot : s.right_foot).pose.translation().head<2>();
+        std::optional<Eigen::Vector2d>& anchor = stance_anchor[static_cast<std::size_t>(side)];
+        if (!carrying) anchor.reset();
+        else if (!anchor) anchor = sole;
+        else result.max_stance_slip = std::max(result.max_stance_slip, (sole - *anchor).norm());
+      }
       SimulationTick row;
       row.t = tp;
       row.ref_com = ref.plan.com;

@@ -3,7 +3,7 @@ walkrun_add_library(core
   SOURCES core/polynomial.cpp core/dcm_walking.cpp core/scenario.cpp core/sole.cpp core/foot_trajectory.cpp
           core/timeline.cpp core/segment.cpp core/plan.cpp core/planner.cpp core/errors.cpp core/format.cpp core/provenance.cpp
           core/quadrature.cpp core/running.cpp core/dcm_tracking.cpp core/sparse_solve.cpp
-          core/vertical_plan.cpp core/global_system.cpp core/replan.cpp core/mutation.cpp core/route.cpp
+          core/vertical_plan.cpp core/global_system.cpp core/replan.cpp core/step_adjust.cpp core/mutation.cpp core/route.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS SuiteSparse::klu SuiteSparse::umfpack SuiteSparse::amd SuiteSparse::colamd SuiteSparse::btf
                SuiteSparse::cholmod SuiteSparse::suitesparseconfig)

@@ -111,6 +111,10 @@ struct SimulationResult {
   /// The integrator's work over the run (Simbody's counters): accepted steps, realizations of the equations of
   /// motion (every attempt and error estimate), rejected steps (error-test failures).
   long long integrator_steps = 0, integrator_realizations = 0, integrator_error_test_failures = 0;
+  /// The largest horizontal distance a sole moved while it carried a stance (m): from the first tick of a stance
+  /// (the plan's contact scale 1 and a measured normal force above 50 N) to its last — the friction model's creep
+  /// (ContactParameters::transition_velocity) and any slipping.
+  double max_stance_slip = 0.0;
   std::vector<RecordedQp> qps;
   double standing_com_height = 0.0;  ///< initial CoM height above the soles (m)
   /// The robot's mass the plan was made with (kg; PlanConstants::mass, the scenario's robot.mass, which

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Step adjustment in walking (issue 18, item 2): when the measured DCM has left its reference, the footstep the
+/// swinging foot is about to land on moves by the DCM error predicted at its touchdown, within kinematic limits, so
+/// that the DCM's offset to the new foothold at touchdown is the planned one again.
+///
+/// **Law** (docs/replanning.md derives it). In walking the DCM obeys ξ̇ = (ξ − v)/b (3.7) with the VRP v. If the VRP
+/// keeps to its plan v_ref(t), the error e = ξ − ξ_ref obeys ė = e/b, so the error at the swing's touchdown T is
+///   e_T = e(t) · exp((T − t)/b).
+/// Every later VRP waypoint of the walk sits on a later foothold; moving the footstep landing at T by e_T moves the
+/// VRPs on it by e_T as well and leaves the DCM's offset to them — the quantity the plan's recursion (3.24) is built
+/// on — as planned: the nominal plan of the rest, translated. The Replanner's free targets then absorb what the
+/// clamps below left (Replanner::replan from the measured state, on the adjusted scenario).
+///
+/// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
+/// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
+/// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre. Timing is not
+/// adjusted. Running (flights, stances) is not adjusted.
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+
+#include "walkrun/core/plan.h"
+#include "walkrun/core/replan.h"
+#include "walkrun/core/scenario.h"
+
+namespace walkrun {
+
+/// Options of adjust_next_footstep() (plain struct; the defaults fit thesis.yaml's robot: 0.2 m nominal width,
+/// 0.3–0.45 m steps, a 0.96 m leg).
+struct StepAdjustmentOptions {
+  double deadband = 0.01;       ///< predicted touchdown DCM errors |e_T| at most this move nothing (m)
+  double max_shift = 0.25;      ///< the largest horizontal move of a footstep from its nominal position (m)
+  double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
+  double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
+  double min_time_left = 0.10;  ///< no adjustment later than this before the touchdown (s): the swing must follow
+};
+
+/// One adjusted footstep.
+struct StepAdjustment {
+  Scenario scenario;                                 ///< the nominal scenario with this footstep moved
+  std::size_t sequence = 0;                          ///< the moved footstep: scenario.sequences[sequence]
+  std::size_t footstep = 0;                          ///<   .footsteps[footstep]
+  double touchdown = 0.0;                            ///< T: the plan time its swing lands (s)
+  Eigen::Vector2d predicted_error = Eigen::Vector2d::Zero();  ///< e_T (m, world x/y)
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< the applied move from the nominal footstep, clamped (m)
+  bool clamped = false;                              ///< a limit cut the wanted shift
+};
+
+/// The footstep the swinging foot lands on next, moved so that the DCM error predicted at its touchdown is
+/// compensated (the law above), or nothing.
+/// @param nominal the scenario as first planned; shifts are measured from its footsteps
+/// @param plan the reference being followed (nominal or replanned; its footholds may already be shifted): its
+///        DCM ξ_ref(t) and its swings
+/// @param state the measured CoM state; ξ = x + b ẋ (3.1)
+/// @return nothing when state.time is not in a walking single support, is less than `min_time_left` before the
+///         touchdown, or |e_T| ≤ deadband; otherwise the adjustment (shift = the plan's current shift + e_T, clamped)
+/// @throws std::invalid_argument if an option is not positive and finite, state is not finite or state.time is
+///         outside the plan, or the plan's swings do not match the scenario's footsteps (count)
+[[nodiscard]] std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, const Plan& plan,
+                                                                 const MeasuredState& state,
+                                                                 const StepAdjustmentOptions& options = {});
+
+}  // namespace walkrun
