@@ -197,6 +197,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   nlohmann::json pushes = nlohmann::json::array();
   for (const Push& p : r.pushes) pushes.push_back({{"t", p.start}, {"duration_s", p.duration}, {"force_n", vec(p.force)}});
   j["pushes"] = std::move(pushes);
+  j["replans"] = {{"count", r.replans.size()}, {"failures", r.replan_failures}};
   j["top_speed_mps"] = {{"sim", s.sim_top_speed}, {"plan", s.ref_top_speed}, {"window_s", kTopSpeedWindow}};
   nlohmann::json peak = nlohmann::json::object(), limit = nlohmann::json::object();
   for (std::size_t i = 0; i < r.joint_names.size(); ++i) {

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <string>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "simbody_world.h"
+#include "walkrun/core/errors.h"
 
 namespace walkrun {
 
@@ -207,7 +209,22 @@ void check_robot_matches_plan(const RobotModel& model, const RobotLinkNames& nam
 }
 
 
+namespace {
+SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const SimulationOptions& o, Replanner* replanner);
+}  // namespace
+
 SimulationResult simulate(const RobotModel& model, const Plan& plan, const SimulationOptions& o) {
+  return simulate_impl(model, plan, o, nullptr);
+}
+
+SimulationResult simulate(const RobotModel& model, Replanner& replanner, const SimulationOptions& o) {
+  replanner.reset();
+  return simulate_impl(model, replanner.nominal(), o, &replanner);
+}
+
+namespace {
+
+SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const SimulationOptions& o, Replanner* replanner) {
   if (!(o.control_period > 0.0) || !(o.settle >= 0.0) || !(o.hold >= 0.0) || !(o.contact_fade > 0.0))
     throw std::invalid_argument("simulate: expected a positive control period and fade, non-negative settle/hold");
   for (const Push& p : o.pushes)
@@ -308,12 +325,21 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   for (std::size_t k = 0; k < reference_ticks; ++k)
     reference_times[k] = std::clamp(static_cast<double>(k) * o.control_period - o.settle, 0.0, plan.duration());
   const PlanSamples reference = plan.sample(reference_times);
+  // Closed loop: the current replanned plan, if any (the nominal plan's samples until the first replan).
+  std::optional<Plan> replanned;
   auto reference_at = [&](double time) {
     const double tp = std::clamp(time - o.settle, 0.0, plan.duration());
+    if (replanned) return replanned->evaluate(tp);
     const long long k = std::llround(time / o.control_period);
     if (k >= 0 && k < reference.size() && reference.times(k) == tp) return reference.row(k);
     return plan.evaluate(tp);
   };
+  // Touchdowns of the plan (both feet), in time order: a replan at each.
+  std::vector<double> touchdowns;
+  for (const ContactSchedule& c : schedule)
+    for (const auto& [liftoff, touchdown] : c.swings) touchdowns.push_back(touchdown);
+  std::sort(touchdowns.begin(), touchdowns.end());
+  std::size_t next_touchdown = 0;
   long tick = 0;
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
@@ -323,6 +349,22 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
                                               Eigen::VectorXd& tau) -> bool {
     const auto c0 = std::chrono::steady_clock::now();
     const double tp = s.time - o.settle;  // plan time
+    if (replanner != nullptr && tp >= 0.0 && tp < plan.duration() - o.replan_stop_before_end) {
+      bool due = false;
+      while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) ++next_touchdown, due = true;
+      if (!due) {  // the DCM error against the current reference, ξ = x + b ẋ (3.1)
+        const PlanSample r = reference_at(s.time);
+        due = (s.com + pc.b * s.com_velocity - r.dcm).head<2>().norm() > o.replan_dcm_threshold;
+      }
+      if (due) {
+        try {
+          replanned = replanner->replan(MeasuredState{tp, s.com, s.com_velocity});
+          result.replans.push_back(tp);
+        } catch (const PlanningError&) {
+          ++result.replan_failures;  // keep the current reference
+        }
+      }
+    }
     ControllerReference ref;
     ref.plan = reference_at(s.time);
     ref.left_contact = tp < 0.0 ? 1.0 : schedule[0].scale(tp, o.contact_fade);
@@ -409,5 +451,7 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   if (o.progress) o.progress(1.0);
   return result;
 }
+
+}  // namespace
 
 }  // namespace walkrun

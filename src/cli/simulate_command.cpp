@@ -30,6 +30,7 @@ struct Args {
   std::string scenario, out, robot;
   bool report = false;
   bool torque_limits = false;
+  bool replan = false;  // --replan: the closed loop of issue 18
   bool render = true;
   std::string stop;  // not given: the plan end + hold
   std::vector<std::string> links;  // ROLE=NAME, --link
@@ -186,7 +187,12 @@ int run(const Args& a) {
   if (a.torque_limits) o.controller.torque_limit_scale = 1.0;
   SimulationResult r;
   try {
-    r = simulate(robot, plan, o);
+    if (a.replan) {
+      Replanner replanner(scenario);
+      r = simulate(robot, replanner, o);
+    } else {
+      r = simulate(robot, plan, o);
+    }
   } catch (const std::invalid_argument& e) {
     throw BadInput{a.scenario + ": " + e.what()};
   }
@@ -277,6 +283,8 @@ Command add_simulate_command(CLI::App& app) {
                   "time T s for DURATION s; repeatable");
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
   sub->add_flag("!--no-render", args->render, "Skip the OSMesa snapshots and the animation");
+  sub->add_flag("--replan", args->replan,
+                "Replan from the measured CoM state at every touchdown and when the DCM error exceeds 1 cm (closed loop)");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

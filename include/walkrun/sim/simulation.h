@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "walkrun/core/plan.h"
+#include "walkrun/core/replan.h"
 #include "walkrun/core/scenario.h"
 #include "walkrun/sim/contact.h"
 #include "walkrun/sim/robot_model.h"
@@ -34,6 +35,12 @@ struct SimulationOptions {
   ContactParameters contact;
   /// Pushes on the torso's mass centre (start in plan time; `walkrun simulate --push T,FX,FY,FZ,DURATION`).
   std::vector<Push> pushes;
+  /// Closed loop (issue 18, item 3), used when simulate() is given a Replanner: the reference is replanned from the
+  /// measured CoM state at every touchdown of the plan and whenever the measured DCM is farther than this from the
+  /// reference's (m). Replans stop `replan_stop_before_end` before the plan's end, where the last phase's system
+  /// grows ill-conditioned as the time left to come to rest shrinks (docs/replanning.md).
+  double replan_dcm_threshold = 0.01;
+  double replan_stop_before_end = 0.5;  ///< (s)
   WholeBodyControllerOptions controller;
   /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to.
   /// Unset: the bottom-face centre of the feet's box geometry in the URDF (collision, else visual), the same for
@@ -108,6 +115,8 @@ struct SimulationResult {
   double robot_mass = 0.0;
   std::vector<StanceKnee> stance_knees;  ///< every walking single support and running stance the run reached
   std::vector<Push> pushes;              ///< the pushes applied (SimulationOptions::pushes, plan time)
+  std::vector<double> replans;           ///< plan times of the replans (closed loop), in order
+  int replan_failures = 0;               ///< replans the Replanner refused (PlanningError): the reference was kept
   std::vector<Eigen::Vector3d> settle_com;  ///< CoM at each tick while settling (plan time < 0) (m)
   [[nodiscard]] double realtime_factor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0.0; }
 };
@@ -126,6 +135,13 @@ void check_robot_matches_plan(const RobotModel& model, const RobotLinkNames& nam
 /// @throws std::invalid_argument for inconsistent options, feet without a sole (no box geometry and no
 ///         sole_center) or a start state the legs cannot reach
 [[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan,
+                                        const SimulationOptions& options = {});
+
+/// As simulate(model, replanner.nominal(), options), in closed loop: the reference is replanned from the measured
+/// CoM position and velocity (Replanner::replan) at every touchdown and whenever the DCM error exceeds
+/// SimulationOptions::replan_dcm_threshold (issue 18, item 3). The replanner is reset first and left at its last replan.
+/// @throws as simulate()
+[[nodiscard]] SimulationResult simulate(const RobotModel& model, Replanner& replanner,
                                         const SimulationOptions& options = {});
 
 }  // namespace walkrun
