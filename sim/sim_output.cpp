@@ -198,6 +198,11 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   for (const Push& p : r.pushes) pushes.push_back({{"t", p.start}, {"duration_s", p.duration}, {"force_n", vec(p.force)}});
   j["pushes"] = std::move(pushes);
   j["replans"] = {{"count", r.replans.size()}, {"failures", r.replan_failures}};
+  nlohmann::json shifts = nlohmann::json::array();
+  for (const SimulationResult::StepShift& k : r.step_shifts)
+    shifts.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
+                      {"shift_m", {k.shift.x(), k.shift.y()}}, {"clamped", k.clamped}});
+  j["step_adjustments"] = shifts;
   j["top_speed_mps"] = {{"sim", s.sim_top_speed}, {"plan", s.ref_top_speed}, {"window_s", kTopSpeedWindow}};
   nlohmann::json peak = nlohmann::json::object(), limit = nlohmann::json::object();
   for (std::size_t i = 0; i < r.joint_names.size(); ++i) {

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -346,12 +347,47 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   int recorded = 0;
   Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
   std::array<std::optional<Eigen::Vector2d>, 2> stance_anchor;  // each sole where its current stance began
+  // Closed loop with step adjustment: the scenario with the footsteps moved so far, and the Replanner built on it.
+  Replanner* active = replanner;
+  std::unique_ptr<Replanner> adjusted_replanner;
+  std::optional<Scenario> adjusted_scenario;
+  if (replanner != nullptr && o.step_adjustment) {
+    if (replanner->scenario() == nullptr)
+      throw std::invalid_argument("simulate: step adjustment: expected a Replanner built from a scenario, got one "
+                                  "built from stages");
+    adjusted_scenario = *replanner->scenario();
+  }
 
   const detail::ControlCallback control = [&](const RobotState& s, const detail::WorldMeasurements& m,
                                               Eigen::VectorXd& tau) -> bool {
     const auto c0 = std::chrono::steady_clock::now();
     const double tp = s.time - o.settle;  // plan time
     if (replanner != nullptr && tp >= 0.0 && tp < plan.duration() - o.replan_stop_before_end) {
+      const MeasuredState measured{tp, s.com, s.com_velocity};
+      // Step adjustment first: a moved footstep needs a Replanner on the adjusted scenario, whose replan is then the
+      // reference (and whose later replans continue it).
+      if (adjusted_scenario) {
+        const Plan& current = replanned ? *replanned : plan;
+        std::optional<StepAdjustment> a;
+        try {
+          a = adjust_next_footstep(*replanner->scenario(), current, measured, *o.step_adjustment);
+        } catch (const std::invalid_argument&) {
+          a.reset();  // a state the law does not take (e.g. not finite): the fall checks below see it
+        }
+        if (a) {
+          Footstep& step = adjusted_scenario->sequences[a->sequence].footsteps[a->footstep];
+          step.position.head<2>() = a->scenario.sequences[a->sequence].footsteps[a->footstep].position.head<2>();
+          try {
+            adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
+            replanned = adjusted_replanner->replan(measured);
+            active = adjusted_replanner.get();
+            result.replans.push_back(tp);
+            result.step_shifts.push_back({tp, a->sequence, a->footstep, a->shift, a->clamped});
+          } catch (const std::exception&) {  // ScenarioError/PlanningError: the adjusted scenario does not plan
+            ++result.replan_failures;
+          }
+        }
+      }
       bool due = false;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) ++next_touchdown, due = true;
       if (!due) {  // the DCM error against the current reference, ξ = x + b ẋ (3.1)
@@ -360,7 +396,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       }
       if (due) {
         try {
-          replanned = replanner->replan(MeasuredState{tp, s.com, s.com_velocity});
+          replanned = active->replan(measured);
           result.replans.push_back(tp);
         } catch (const PlanningError&) {
           ++result.replan_failures;  // keep the current reference

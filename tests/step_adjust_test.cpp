@@ -84,8 +84,15 @@ BOOST_AUTO_TEST_CASE(the_predicted_touchdown_error_is_the_dcm_ode_integrated_wit
     const Eigen::Vector2d ode = xi.head<2>() - plan.evaluate(T - 1e-12).dcm.head<2>();  // ξ_ref is continuous at T
     BOOST_TEST((a->predicted_error - ode).norm() < 1e-9);
     BOOST_TEST(a->predicted_error.norm() > 2.0 * e0.norm());  // it grew: T − t = T_SS/2 = 0.3 s ≈ 1 b
-    // Unclamped, the footstep moves by the prediction (the nominal plan's footholds are the scenario's).
-    BOOST_TEST((a->shift - a->predicted_error).norm() < 1e-12);
+    // Unclamped, the adjusted scenario's own plan has the measured DCM at t: the planner is affine in the footholds,
+    // so the gain read from a 1 m move is exact up to rounding (1e-9 m: the global solve's residual ~1e-15 relative
+    // on coordinates of ~10 m, times the 1/g ≈ 3 amplification).
+    const Eigen::Vector2d measured = (m.com + b * m.com_velocity).head<2>();
+    BOOST_TEST((make_plan(a->scenario).evaluate(t).dcm.head<2>() - measured).norm() < 1e-9);
+    // The later footholds stay, so the gain is below the capture-point rule's exp(−(T − t)/b) (that of moving them all).
+    BOOST_TEST(a->gain > 0.0);
+    BOOST_TEST(a->gain < std::exp(-(T - t) / b));
+    BOOST_TEST_MESSAGE("gain " << a->gain << " against exp(-(T - t)/b) = " << std::exp(-(T - t) / b));
   }
 }
 
@@ -110,8 +117,8 @@ BOOST_AUTO_TEST_CASE(the_plans_own_state_moves_no_footstep_and_other_phases_are_
 BOOST_AUTO_TEST_CASE(after_a_push_the_adjusted_footstep_keeps_the_replanned_vrp_on_the_stance_sole) {
   // The reason for moving a footstep: a replan from a pushed state with the footsteps kept matches the measured DCM
   // by moving the free VRP target of the current single support (docs/replanning.md), off the stance sole (half
-  // length 0.11 m) for a push of 4 cm DCM error; replanned on the adjusted footstep, the VRP stays near the sole
-  // centre, where the plan had it (thesis.yaml's eCMPs are the sole centres).
+  // length 0.11 m) for a push of 6 cm DCM error; replanned on the adjusted footstep (0.22 m, within the limits), the
+  // VRP stays at the sole centre, where the plan had it.
   const Plan plan = make_plan(thesis());
   const double t = mid_single_support(plan, 1);
   const auto in_phase = std::find_if(plan.phases().begin(), plan.phases().end(),
@@ -119,7 +126,7 @@ BOOST_AUTO_TEST_CASE(after_a_push_the_adjusted_footstep_keeps_the_replanned_vrp_
   BOOST_TEST_REQUIRE((in_phase != plan.phases().end()));
   const PlanPhase& phase = *in_phase;
   const Eigen::Vector3d sole = phase.support.front();
-  const MeasuredState m = pushed(plan, t, Eigen::Vector2d(0.04, 0.0));
+  const MeasuredState m = pushed(plan, t, Eigen::Vector2d(0.06, 0.0));
   Replanner kept(thesis());
   const double off_kept = vrp_excursion(kept.replan(m), t, phase.t1, sole);
   const std::optional<StepAdjustment> a = adjust_next_footstep(thesis(), plan, m);
@@ -128,12 +135,14 @@ BOOST_AUTO_TEST_CASE(after_a_push_the_adjusted_footstep_keeps_the_replanned_vrp_
   Replanner adjusted(a->scenario);
   const Plan replanned = adjusted.replan(m);
   const double off_adjusted = vrp_excursion(replanned, t, phase.t1, sole);
-  BOOST_TEST_MESSAGE("VRP off the stance sole centre: footsteps kept " << off_kept << " m, adjusted " << off_adjusted
-                                                                       << " m");
-  BOOST_TEST(off_kept > 0.11);
-  // The later footsteps stay put, so the adjusted plan is not the nominal one translated: their pull on the DCM at t
-  // is damped by exp(−T_step/b) per step (3.24) ≈ 0.1 here, so a tenth of the 4 cm error's VRP move remains.
-  BOOST_TEST(off_adjusted < 0.1 * off_kept + 0.01);
+  const double off_nominal = vrp_excursion(plan, t, phase.t1, sole);
+  BOOST_TEST_MESSAGE("VRP off the stance sole centre: nominal " << off_nominal << " m, footsteps kept " << off_kept
+                                                                << " m, adjusted " << off_adjusted << " m");
+  BOOST_TEST(off_kept > 0.11);  // off the sole
+  // The adjusted plan's DCM at t is the measured one (to 1e-9 m, the first test), so the replan moves its free target
+  // only by that residual times the replan system's amplification (condition ≤ 3.3e3, replan.h): ≤ 1e-5 m. The VRP
+  // stays at the sole centre, where the nominal plan has it (off_nominal = 0: thesis.yaml's eCMPs are the centres).
+  BOOST_TEST(off_adjusted < 1e-5 + off_nominal);
   // And the moved footstep is where the new plan lands: its foothold is the nominal one plus the shift.
   const Eigen::Vector3d nominal = thesis().sequences[a->sequence].footsteps[a->footstep].position;
   const PlanSample after = replanned.evaluate(a->touchdown + 1e-6);

@@ -31,6 +31,7 @@ struct Args {
   bool report = false;
   bool torque_limits = false;
   bool replan = false;  // --replan: the closed loop of issue 18
+  bool step_adjust = false;  // --step-adjust: with --replan, the step adjustment of issue 18
   bool render = true;
   std::string stop;  // not given: the plan end + hold
   std::vector<std::string> links;  // ROLE=NAME, --link
@@ -160,6 +161,8 @@ Push parse_push(const std::string& spec) {
 int run(const Args& a) {
   // Every input check comes before the first write, so bad input leaves no output behind.
   SimulationOptions o;
+  if (a.step_adjust && !a.replan) throw BadInput{"--step-adjust: expected --replan as well, got --step-adjust alone"};
+  if (a.step_adjust) o.step_adjustment = StepAdjustmentOptions{};
   for (const std::string& spec : a.pushes) o.pushes.push_back(parse_push(spec));
   if (a.stop_option->count() > 0)
     o.stop_time = number_option("--stop", a.stop, 0.0, std::numeric_limits<double>::max(), "a plan time >= 0 s");
@@ -311,6 +314,9 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_flag("!--no-render", args->render, "Skip the OSMesa snapshots and the animation");
   sub->add_flag("--replan", args->replan,
                 "Replan from the measured CoM state at every touchdown and when the DCM error exceeds 1 cm (closed loop)");
+  sub->add_flag("--step-adjust", args->step_adjust,
+                "With --replan: move the landing footstep by the DCM error predicted at its touchdown in walking single "
+                "supports (issue 18; docs/replanning.md)");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

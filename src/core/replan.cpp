@@ -263,6 +263,7 @@ struct Replanner::Impl {
   std::vector<Locus> loci;          ///< per phase
   std::vector<PhaseSystem> systems;  ///< per phase
   GlobalSolution current;           ///< Σ and X of the last replan
+  std::optional<Scenario> scenario;  ///< the scenario, when built from one
   std::vector<Segment> segments;    ///< the segments of the last replan
   Eigen::MatrixXd rhs;              ///< workspace, (N_wp + 2) × 2
 
@@ -316,7 +317,11 @@ void Replanner::Impl::rebuild_segments(std::size_t q, const MeasuredState& state
 }
 
 Replanner::Replanner(const Scenario& scenario, const PlannerOptions& options)
-    : Replanner(plan_stages(scenario, options), options.solver) {}
+    : Replanner(plan_stages(scenario, options), options.solver) {
+  impl_->scenario = scenario;
+}
+
+const Scenario* Replanner::scenario() const { return impl_->scenario ? &*impl_->scenario : nullptr; }
 
 Replanner::Replanner(PlanStages stages, SparseSolver solver) {
   const Timeline& tl = stages.timeline;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "walkrun/core/format.h"
+#include "walkrun/core/planner.h"
 
 namespace walkrun {
 
@@ -71,12 +72,25 @@ std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, cons
   // e_T = e(t) exp((T − t)/b): the DCM error's growth (ė = e/b) while the VRP follows its plan (3.7).
   const double b = plan.constants().b;
   const Eigen::Vector2d dcm = (state.com + b * state.com_velocity).head<2>();  // (3.1)
-  a.predicted_error = (dcm - ref.dcm.head<2>()) * std::exp((a.touchdown - t) / b);
+  const Eigen::Vector2d error = dcm - ref.dcm.head<2>();
+  a.predicted_error = error * std::exp((a.touchdown - t) / b);
   if (a.predicted_error.norm() <= o.deadband) return std::nullopt;
 
-  // The wanted foothold: the plan's current one (earlier adjustments included) moved by e_T; then the limits.
+  // The move Δ that makes the plan's DCM at t the measured one: ξ_ref(t) is affine in the footholds (the global
+  // system is linear in its targets, the targets affine in the footsteps, x and y alike and apart), so
+  // ξ_ref(t; p + Δ) = ξ_ref(t; p) + g Δ with one gain g = ∂ξ_ref,x(t)/∂p_x, read from one plan with the footstep
+  // moved 1 m along x. Δ = e(t)/g. The closed form (3.24) gives g ≈ exp(−(T − t)/b) (Δ ≈ e_T) when the later
+  // footholds move along; here they stay, and g is smaller by their pull (thesis.yaml: 0.75 × in mid swing).
+  Scenario unit = nominal;
+  unit.sequences[a.sequence].footsteps[a.footstep].position.x() += 1.0;
+  const double gain = make_plan(unit).evaluate(t).dcm.x() - make_plan(nominal).evaluate(t).dcm.x();
+  if (!(std::abs(gain) > 1e-9))  // 1e-9: no foothold pull on the DCM left (it lands long after t); nothing to move
+    return std::nullopt;
+  a.gain = gain;
+
+  // The wanted foothold: the plan's current one (earlier adjustments included) moved by Δ; then the limits.
   const Eigen::Vector2d nominal_xy = nominal.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
-  const Eigen::Vector2d wanted = current->swing->spec.to.head<2>() - nominal_xy + a.predicted_error;
+  const Eigen::Vector2d wanted = current->swing->spec.to.head<2>() - nominal_xy + error / gain;
   Eigen::Vector2d shift = wanted;
   if (shift.norm() > o.max_shift) shift *= o.max_shift / shift.norm();
   // In the stance sole's frame (yaw ψ_s): sideways at least min_width toward the swinging foot's side, at most

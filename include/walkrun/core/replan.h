@@ -95,6 +95,8 @@ class Replanner {
 
   /// The plan of the scenario as planned (make_plan's).
   [[nodiscard]] const Plan& nominal() const;
+  /// The scenario the Replanner was built from, or nullptr when it was built from stages.
+  [[nodiscard]] const Scenario* scenario() const;
   /// The stages the Replanner was built from.
   [[nodiscard]] const PlanStages& stages() const;
   /// The waypoints Σ (N_wp × 2) and targets X (N_t × 2) of the last replan (the nominal ones before the first).

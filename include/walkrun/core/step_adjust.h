@@ -6,11 +6,13 @@
 ///
 /// **Law** (docs/replanning.md derives it). In walking the DCM obeys ξ̇ = (ξ − v)/b (3.7) with the VRP v. If the VRP
 /// keeps to its plan v_ref(t), the error e = ξ − ξ_ref obeys ė = e/b, so the error at the swing's touchdown T is
-///   e_T = e(t) · exp((T − t)/b).
-/// Every later VRP waypoint of the walk sits on a later foothold; moving the footstep landing at T by e_T moves the
-/// VRPs on it by e_T as well and leaves the DCM's offset to them — the quantity the plan's recursion (3.24) is built
-/// on — as planned: the nominal plan of the rest, translated. The Replanner's free targets then absorb what the
-/// clamps below left (Replanner::replan from the measured state, on the adjusted scenario).
+///   e_T = e(t) · exp((T − t)/b),
+/// and the measured DCM is capturable only by moving VRPs that come after t. The plan's DCM at t is affine in the
+/// footholds (the global system of 5.2 is linear): moving the landing footstep by Δ moves ξ_ref(t) by g Δ, with one
+/// gain g that the planner itself gives (one plan with the footstep moved 1 m). The footstep moves by Δ = e(t)/g, so
+/// that the adjusted plan's DCM at t is the measured one and the replan (Replanner::replan from the measured state, on
+/// the adjusted scenario) leaves the VRPs where the plan had them. Were the later footholds moved along, (3.24) would
+/// give g = exp(−(T − t)/b) and Δ = e_T, the capture-point rule; they stay, so g is smaller.
 ///
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
@@ -21,6 +23,7 @@
 #include <optional>
 
 #include "walkrun/core/plan.h"
+#include "walkrun/core/planner.h"
 #include "walkrun/core/replan.h"
 #include "walkrun/core/scenario.h"
 
@@ -43,6 +46,7 @@ struct StepAdjustment {
   std::size_t footstep = 0;                          ///<   .footsteps[footstep]
   double touchdown = 0.0;                            ///< T: the plan time its swing lands (s)
   Eigen::Vector2d predicted_error = Eigen::Vector2d::Zero();  ///< e_T (m, world x/y)
+  double gain = 0.0;  ///< g = ∂ξ_ref(t)/∂(this footstep), from the planner (dimensionless, the same for x and y)
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< the applied move from the nominal footstep, clamped (m)
   bool clamped = false;                              ///< a limit cut the wanted shift
 };
@@ -54,7 +58,8 @@ struct StepAdjustment {
 ///        DCM ξ_ref(t) and its swings
 /// @param state the measured CoM state; ξ = x + b ẋ (3.1)
 /// @return nothing when state.time is not in a walking single support, is less than `min_time_left` before the
-///         touchdown, or |e_T| ≤ deadband; otherwise the adjustment (shift = the plan's current shift + e_T, clamped)
+///         touchdown, or |e_T| ≤ deadband; otherwise the adjustment (shift = the plan's current shift + e(t)/g,
+///         clamped). Costs two plans of the scenario (make_plan) when it adjusts.
 /// @throws std::invalid_argument if an option is not positive and finite, state is not finite or state.time is
 ///         outside the plan, or the plan's swings do not match the scenario's footsteps (count)
 [[nodiscard]] std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, const Plan& plan,

@@ -15,6 +15,7 @@
 #include "walkrun/core/plan.h"
 #include "walkrun/core/replan.h"
 #include "walkrun/core/scenario.h"
+#include "walkrun/core/step_adjust.h"
 #include "walkrun/sim/contact.h"
 #include "walkrun/sim/robot_model.h"
 #include "walkrun/sim/whole_body_controller.h"
@@ -44,6 +45,11 @@ struct SimulationOptions {
   /// grows ill-conditioned as the time left to come to rest shrinks (docs/replanning.md).
   double replan_dcm_threshold = 0.01;
   double replan_stop_before_end = 0.5;  ///< (s)
+  /// Step adjustment in the closed loop (issue 18, item 2; adjust_next_footstep): when set and the Replanner was built
+  /// from a scenario, in every walking single support tick whose DCM error predicted at the touchdown exceeds the
+  /// deadband, the landing footstep moves, a Replanner is built on the adjusted scenario and the reference replanned
+  /// from the measured state. Unset: footsteps as planned.
+  std::optional<StepAdjustmentOptions> step_adjustment;
   WholeBodyControllerOptions controller;
   /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to.
   /// Unset: the bottom-face centre of the feet's box geometry in the URDF (collision, else visual), the same for
@@ -131,6 +137,14 @@ struct SimulationResult {
   std::vector<Push> pushes;              ///< the pushes applied (SimulationOptions::pushes, plan time)
   std::vector<double> replans;           ///< plan times of the replans (closed loop), in order
   int replan_failures = 0;               ///< replans the Replanner refused (PlanningError): the reference was kept
+  /// One footstep moved by the closed loop's step adjustment.
+  struct StepShift {
+    double t = 0.0;                  ///< plan time of the adjustment (s)
+    std::size_t sequence = 0, footstep = 0;  ///< which footstep (Scenario::sequences indices)
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< from its nominal position (m, world x/y)
+    bool clamped = false;            ///< a kinematic limit cut it (StepAdjustment::clamped)
+  };
+  std::vector<StepShift> step_shifts;  ///< in time order
   std::vector<Eigen::Vector3d> settle_com;  ///< CoM at each tick while settling (plan time < 0) (m)
   [[nodiscard]] double realtime_factor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0.0; }
 };
