@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <tuple>
 #include <chrono>
 #include <fmt/core.h>
@@ -215,6 +216,9 @@ namespace {
 SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const SimulationOptions& o, Replanner* replanner);
 }  // namespace
 
+/// Each stepping stone's footprint is the sole plus this on every side (m).
+constexpr double kStoneMargin = 0.03;
+
 SimulationResult simulate(const RobotModel& model, const Plan& plan, const SimulationOptions& o) {
   return simulate_impl(model, plan, o, nullptr);
 }
@@ -288,7 +292,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       if (seen) continue;
       const double h = 0.5 * (p.z() - setup.floor_z);
       setup.stones.push_back({Eigen::Vector3d(p.x(), p.y(), setup.floor_z + h),
-                              Eigen::Vector3d(0.5 * pc.foot_length + 0.03, 0.5 * pc.foot_width + 0.03, h), yaw});
+                              Eigen::Vector3d(0.5 * pc.foot_length + kStoneMargin, 0.5 * pc.foot_width + kStoneMargin, h), yaw});
     }
   }
   detail::SimbodyWorld world(model, setup);
@@ -351,11 +355,14 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   Replanner* active = replanner;
   std::unique_ptr<Replanner> adjusted_replanner;
   std::optional<Scenario> adjusted_scenario;
+  StepAdjustmentOptions step_options = o.step_adjustment.value_or(StepAdjustmentOptions{});
   if (replanner != nullptr && o.step_adjustment) {
     if (replanner->scenario() == nullptr)
       throw std::invalid_argument("simulate: step adjustment: expected a Replanner built from a scenario, got one "
                                   "built from stages");
     adjusted_scenario = *replanner->scenario();
+    // On stepping stones a foothold may move only within its stone: the stone is the sole plus kStoneMargin.
+    if (!setup.stones.empty()) step_options.max_shift = std::min(step_options.max_shift, kStoneMargin);
   }
 
   const detail::ControlCallback control = [&](const RobotState& s, const detail::WorldMeasurements& m,
@@ -370,7 +377,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         const Plan& current = replanned ? *replanned : plan;
         std::optional<StepAdjustment> a;
         try {
-          a = adjust_next_footstep(*replanner->scenario(), current, measured, *o.step_adjustment);
+          a = adjust_next_footstep(*replanner->scenario(), current, measured, step_options);
         } catch (const std::invalid_argument&) {
           a.reset();  // a state the law does not take (e.g. not finite): the fall checks below see it
         }

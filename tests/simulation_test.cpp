@@ -426,3 +426,30 @@ BOOST_AUTO_TEST_CASE(the_tick_mass_matrix_and_jacobians_equal_simbodys_operators
                               other.robot_state(detail::DynamicsRoute::simbody_operators).mass_matrix);
   BOOST_TEST(off > 1e-6);
 }
+
+BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning_and_step_adjustment) {
+  // Issue 18's closed-loop test. thesis.yaml, pushed forward at the torso's mass centre in the first walk's single
+  // support (t = 1.2 s, 500 N ≈ 0.64 m g for 0.1 s, 50 N s): open loop the robot falls (at 2.25 s); replanning from
+  // the measured state with the landing footsteps adjusted (adjust_next_footstep) it walks on. Until 4 s: the
+  // open-loop fall comes 1 s after the push, and by 4 s the robot is running, two steps after the last adjustment.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 4.0;
+  o.frame_period = 0.0;
+  o.pushes = {Push{1.2, 0.1, Eigen::Vector3d(500.0, 0.0, 0.0)}};
+  const SimulationResult open = simulate(model, make_plan(sc), o);
+  BOOST_TEST(open.fell);
+  o.step_adjustment = StepAdjustmentOptions{};
+  Replanner replanner(sc);
+  const SimulationResult closed = simulate(model, replanner, o);
+  BOOST_TEST(!closed.fell, closed.fall_reason);
+  BOOST_TEST_REQUIRE(!closed.step_shifts.empty());
+  // The adjustments follow the push (one before it corrects the start's small transient) and move the feet forward.
+  double largest_forward = 0.0;
+  for (const SimulationResult::StepShift& k : closed.step_shifts) {
+    BOOST_TEST(k.shift.norm() <= StepAdjustmentOptions{}.max_shift + 1e-12);
+    if (k.t >= 1.2) largest_forward = std::max(largest_forward, k.shift.x());
+  }
+  BOOST_TEST(largest_forward > 0.1);
+}
