@@ -94,7 +94,6 @@ class ControlHandler : public SimTK::PeriodicEventHandler {
 };
 
 struct SimbodyWorld::Impl {
-  RobotModel model;
   WorldSetup setup;
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
@@ -123,7 +122,9 @@ struct SimbodyWorld::Impl {
   mutable std::vector<std::array<SimTK::SpatialVec, 6>> hinge;
   mutable std::vector<SimTK::Vec3> origin;
 
-  Impl(const RobotModel& m, const WorldSetup& s) : model(m), setup(s) {
+  // The RobotModel is read here only, never copied: its implicit copy constructor, instantiated in this C++17 TU,
+  // would differ from the C++20 TUs' (tests/odr_check.sh).
+  Impl(const RobotModel& m, const WorldSetup& s) : setup(s) {
     const ContactParameters& c = s.contact;
     const SimTK::ContactMaterial material(c.stiffness, c.dissipation, c.static_friction, c.dynamic_friction,
                                           c.viscous_friction);

@@ -374,6 +374,7 @@ BOOST_AUTO_TEST_CASE(negative_non_finite_or_malformed_cli_numbers_exit_2_naming_
       {"simulate " + walk + " --no-render --push 1,100,x,0,0.1", "--push", "x"},
       {"simulate " + walk + " --no-render --push 1,100,0,0,0", "--push", "0"},
       {"simulate " + walk + " --no-render --push 1,100,0", "--push", "1,100,0"},
+      {"simulate " + walk + " --no-render --step-adjust", "--step-adjust", "--replan"},
       {"verify --sweep -3", "--sweep", "-3"},
       {"verify --sweep 2.5", "--sweep", "2.5"},
       {"verify --sweep 3 --seed -1", "--seed", "-1"},

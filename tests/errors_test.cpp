@@ -1142,6 +1142,12 @@ ERROR_ROW(cli, push) {
               "error: --push: expected a start time T >= 0 s in T,FX,FY,FZ,DURATION, got '-1'");
 }
 
+ERROR_ROW(cli, step_adjust) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("simulate " + s + " --no-render --step-adjust --out out", 2,
+              "error: --step-adjust: expected --replan as well, got --step-adjust alone");
+}
+
 // ---- the registry ---------------------------------------------------------------------------------------------
 
 BOOST_AUTO_TEST_CASE(the_rows_of_docs_errors_md_are_the_rows_tested_here) {
