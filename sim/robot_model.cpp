@@ -34,6 +34,17 @@ std::vector<const RobotJoint*> RobotModel::actuated() const {
   return a;
 }
 
+RobotModel with_scaled_masses(const RobotModel& model, double factor) {
+  if (!(std::isfinite(factor) && factor > 0.0))
+    throw std::invalid_argument("with_scaled_masses: expected a finite factor > 0, got " + format_number(factor));
+  RobotModel scaled = model;
+  for (RobotLink& l : scaled.links) {
+    l.mass *= factor;
+    l.inertia *= factor;
+  }
+  return scaled;
+}
+
 const RobotLink& RobotModel::link(const std::string& n) const {
   for (const RobotLink& l : links)
     if (l.name == n) return l;

@@ -197,6 +197,9 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   nlohmann::json pushes = nlohmann::json::array();
   for (const Push& p : r.pushes) pushes.push_back({{"t", p.start}, {"duration_s", p.duration}, {"force_n", vec(p.force)}});
   j["pushes"] = std::move(pushes);
+  nlohmann::json floor_errors = nlohmann::json::array();
+  for (const FloorError& e : r.floor_errors) floor_errors.push_back({{"footstep", e.footstep}, {"dz_m", e.dz}});
+  j["disturbances"] = {{"mass_error", r.mass_error}, {"floor_errors", std::move(floor_errors)}, {"delay_s", r.delay}};
   j["top_speed_mps"] = {{"sim", s.sim_top_speed}, {"plan", s.ref_top_speed}, {"window_s", kTopSpeedWindow}};
   nlohmann::json peak = nlohmann::json::object(), limit = nlohmann::json::object();
   for (std::size_t i = 0; i < r.joint_names.size(); ++i) {

@@ -12,6 +12,8 @@
 #include <stdexcept>
 
 #include "simbody_world.h"
+#include "walkrun/core/sole.h"
+#include "walkrun/sim/delay_line.h"
 
 namespace walkrun {
 
@@ -181,7 +183,143 @@ std::vector<StanceKnee> stance_knees(const RobotModel& model, const RobotLinkNam
   return out;
 }
 
+/// How far p lies outside the sole at `centre` with `yaw` along the sole's own axes (m, the larger of the two
+/// excesses; negative inside): the widest margin a stone around the sole may have without reaching p (StoneContact's
+/// footprint test in the box's frame).
+double outside_sole(const Eigen::Vector2d& p, const Eigen::Vector3d& centre, double yaw, double length, double width) {
+  const Eigen::Vector2d d = p - centre.head<2>(), u = sole_axis(yaw);
+  return std::max(std::abs(u.dot(d)) - 0.5 * length, std::abs(u.x() * d.y() - u.y() * d.x()) - 0.5 * width);
+}
+
+/// A foothold of the plan with its stone: the start ones and every touchdown's.
+struct Hold {
+  Eigen::Vector3d x;
+  double yaw = 0.0;
+  std::string name;        ///< "footstep K" (plan_touchdowns() order, from 1) or "the left/right start foothold"
+  double dz = 0.0;         ///< its floor error (m)
+  bool perturbed = false;  ///< a floor error is given for it (also dz = 0: the same stones, no error)
+};
+
+/// The stones' margin around the sole (m): thesis Fig. 6.8's stones are the sole plus 3 cm on each side.
+constexpr double kStoneMargin = 0.03;
+/// How far a standing sole may stray from its foothold and still be on its own stone only (m): the least margin and
+/// clearance stone_margin() keeps where a floor error makes neighbouring stones differ in height. The soles stray up
+/// to 9.2 mm from their footholds (along the sole's axes, landing error and creep) in the stances of thesis.yaml
+/// (4.8 mm running), 4.6 mm on stepping-stones.yaml (measured from the foot poses; docs/simulation.md,
+/// "Disturbances").
+constexpr double kLandingTolerance = 0.01;
+
+/// The margin of the stone under `i` (m): kStoneMargin, less where a floor error makes it differ in height from a
+/// neighbour's (StoneContact takes the highest top under a corner, so an overlap would put a corner at the other's
+/// height). Between a stone with a floor error and another foothold's sole corners the gap is split in half: its
+/// margin at most half the corners' distance outside its sole, and the same for every other stone against the corners
+/// of a foothold with a floor error.
+/// @throws std::invalid_argument when that leaves less than kLandingTolerance
+double stone_margin(const std::vector<Hold>& holds, std::size_t i, double length, double width) {
+  double margin = kStoneMargin;
+  const Hold& h = holds[i];
+  for (std::size_t j = 0; j < holds.size(); ++j) {
+    const Hold& other = holds[j];
+    if (j == i || !(h.perturbed || other.perturbed)) continue;
+    for (const Eigen::Vector2d& c : sole_corners(other.x, other.yaw, length, width)) {
+      const double half = 0.5 * outside_sole(c, h.x, h.yaw, length, width);
+      if (!(half >= kLandingTolerance))
+        throw std::invalid_argument(fmt::format(
+            "floor error on {}: expected every sole corner of {} at least {} m outside the sole of {} (half of it the "
+            "stone's margin, half clearance), got {:.4g} m",
+            h.perturbed ? h.name : other.name, other.name, 2 * kLandingTolerance, h.name, 2 * half));
+      margin = std::min(margin, half);
+    }
+  }
+  return margin;
+}
+
 }  // namespace
+
+std::vector<Touchdown> plan_touchdowns(const Plan& plan) {
+  std::vector<Touchdown> out;
+  for (const Foot foot : {Foot::left, Foot::right}) {
+    const std::vector<FootTrack::Swing>& swings = (foot == Foot::left ? plan.left_foot() : plan.right_foot()).swings();
+    for (std::size_t i = 0; i < swings.size(); ++i)
+      out.push_back({foot, i, swings[i].t0 + swings[i].spec.duration, swings[i].spec.to, swings[i].spec.to_yaw});
+  }
+  // The feet alternate (scenario validation): two touchdowns never share a time. stable_sort: left first if they did.
+  std::stable_sort(out.begin(), out.end(), [](const Touchdown& a, const Touchdown& b) { return a.t < b.t; });
+  return out;
+}
+
+std::optional<long long> delay_in_ticks(double delay, double control_period) {
+  if (!(std::isfinite(delay) && delay >= 0.0 && std::isfinite(control_period) && control_period > 0.0)) return std::nullopt;
+  const double ticks = delay / control_period;
+  // 1e-9 relative: 0.003 / 0.001 is 3 to a few ulps (1e-16), while the nearest non-multiple a user types (a
+  // microsecond off at 1 kHz) is 1e-3 of a tick away. 2^53: beyond it a double does not hold every integer.
+  if (!(ticks < 9007199254740992.0) || std::abs(ticks - std::round(ticks)) > 1e-9 * std::max(1.0, ticks))
+    return std::nullopt;
+  return std::llround(ticks);
+}
+
+
+SimulationGround simulation_ground(const Plan& plan, const std::vector<FloorError>& floor_errors) {
+  const std::vector<Touchdown> touchdowns = plan_touchdowns(plan);
+  for (std::size_t i = 0; i < floor_errors.size(); ++i) {
+    const FloorError& e = floor_errors[i];
+    if (!(e.footstep >= 1 && static_cast<std::size_t>(e.footstep) <= touchdowns.size()))
+      throw std::invalid_argument(fmt::format("floor error: expected a footstep in [1, {}] (the plan's "
+                                              "touchdowns in time order), got {}", touchdowns.size(), e.footstep));
+    if (!(std::abs(e.dz) <= kMaxFloorError))
+      throw std::invalid_argument(fmt::format("floor error: expected a height error within ±{} m, got {} m "
+                                              "on footstep {}", kMaxFloorError, e.dz, e.footstep));
+    for (std::size_t j = 0; j < i; ++j)
+      if (floor_errors[j].footstep == e.footstep)
+        throw std::invalid_argument(fmt::format("floor error: expected each footstep at most once, got "
+                                                "footstep {} twice", e.footstep));
+  }
+  const double length = plan.constants().foot_length, width = plan.constants().foot_width;
+  SimulationGround g;
+  // Footholds off the floor (thesis Fig. 6.8), or floor errors: every foothold gets a stone, its top at the foothold
+  // (plus its floor error), its footprint the sole plus kStoneMargin on each side (stone_margin()); the floor goes
+  // 10 cm below the lowest one.
+  std::vector<Hold> footholds = {{plan.left_foot().start_position(), plan.left_foot().start_yaw(), "the left start foothold"},
+                                 {plan.right_foot().start_position(), plan.right_foot().start_yaw(), "the right start foothold"}};
+  for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()})
+    for (const FootTrack::Swing& sw : track->swings()) footholds.push_back({sw.spec.to, sw.spec.to_yaw, ""});
+  const auto hold_of = [&](const Touchdown& d) -> Hold& {  // footholds: the starts, the left swings, the right swings
+    return footholds[2 + (d.foot == Foot::left ? 0 : plan.left_foot().swings().size()) + d.swing];
+  };
+  for (std::size_t k = 0; k < touchdowns.size(); ++k) hold_of(touchdowns[k]).name = "footstep " + std::to_string(k + 1);
+  for (const FloorError& e : floor_errors) {
+    Hold& h = hold_of(touchdowns[static_cast<std::size_t>(e.footstep - 1)]);
+    h.dz = e.dz;
+    h.perturbed = true;
+  }
+  const bool stones = !floor_errors.empty() || std::any_of(footholds.begin(), footholds.end(), [](const Hold& p) {
+    return std::abs(p.x.z()) > 1e-9;  // footholds are given to mm in scenarios: 1e-9 m separates 0 from any of them
+  });
+  if (stones) {
+    double lowest = footholds.front().x.z() + footholds.front().dz;
+    for (const Hold& p : footholds) lowest = std::min(lowest, p.x.z() + p.dz);
+    g.floor_z = lowest - 0.10;
+    std::vector<bool> perturbed;  // per stone: it carries a floor error (never shared with another foothold)
+    for (std::size_t i = 0; i < footholds.size(); ++i) {
+      const Hold& h = footholds[i];
+      const Eigen::Vector3d& p = h.x;
+      const double top = p.z() + h.dz;
+      bool seen = false;  // a stone at the same place and height, not one with a floor error
+      for (std::size_t k = 0; k < g.stones.size() && !h.perturbed && !seen; ++k) {
+        const GroundBox& b = g.stones[k];
+        seen = !perturbed[k] && (b.center.head<2>() - p.head<2>()).norm() < 0.01 &&
+               std::abs(b.center.z() + b.half_extents.z() - top) < 1e-9;
+      }
+      if (seen) continue;
+      const double margin = stone_margin(footholds, i, length, width);
+      const double half = 0.5 * (top - g.floor_z);
+      g.stones.push_back({Eigen::Vector3d(p.x(), p.y(), g.floor_z + half),
+                          Eigen::Vector3d(0.5 * length + margin, 0.5 * width + margin, half), h.yaw});
+      perturbed.push_back(h.perturbed);
+    }
+  }
+  return g;
+}
 
 
 // The plan's robot against the simulated one: the DCM law and the plan use the scenario's mass, the QP and the
@@ -215,7 +353,14 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
       throw std::invalid_argument(fmt::format("simulate: push: expected a start ≥ 0 s, a positive duration and a finite "
                                               "force, got start {} s, duration {} s, force [{}, {}, {}] N",
                                               p.start, p.duration, p.force.x(), p.force.y(), p.force.z()));
+  if (!(std::isfinite(o.mass_error) && o.mass_error > -1.0))
+    throw std::invalid_argument(fmt::format("simulate: mass error: expected a number > -1, got {}", o.mass_error));
+  const std::optional<long long> delay_ticks = delay_in_ticks(o.delay, o.control_period);
+  if (!delay_ticks || !(o.delay <= kMaxDelay))
+    throw std::invalid_argument(fmt::format("simulate: delay: expected a multiple of the control period {} s in [0, {}] "
+                                            "s, got {} s", o.control_period, kMaxDelay, o.delay));
   check_link_names(model, o.links);
+  // The plan against the nominal robot: the disturbances below change the simulated one only.
   check_robot_matches_plan(model, o.links, plan.constants());
   SimulationResult result;
   result.scenario_hash = plan.constants().scenario_hash;
@@ -245,34 +390,19 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
     setup.pushes.push_back(p);
   }
   result.pushes = o.pushes;
-  // Footholds off the floor (thesis Fig. 6.8): every foothold gets a stone, its top at the foothold, its footprint
-  // the sole plus 3 cm on each side; the floor goes 10 cm below the lowest one.
-  struct Hold {
-    Eigen::Vector3d x;
-    double yaw;
-  };
-  std::vector<Hold> footholds = {{plan.left_foot().start_position(), plan.left_foot().start_yaw()},
-                                 {plan.right_foot().start_position(), plan.right_foot().start_yaw()}};
-  for (const FootTrack* track : {&plan.left_foot(), &plan.right_foot()})
-    for (const FootTrack::Swing& sw : track->swings()) footholds.push_back({sw.spec.to, sw.spec.to_yaw});
-  const bool stones = std::any_of(footholds.begin(), footholds.end(), [](const Hold& p) {
-    return std::abs(p.x.z()) > 1e-9;  // footholds are given to mm in scenarios: 1e-9 m separates 0 from any of them
-  });
-  if (stones) {
-    double lowest = footholds.front().x.z();
-    for (const Hold& p : footholds) lowest = std::min(lowest, p.x.z());
-    setup.floor_z = lowest - 0.10;
-    for (const auto& [p, yaw] : footholds) {
-      const bool seen = std::any_of(setup.stones.begin(), setup.stones.end(), [&](const GroundBox& b) {
-        return (b.center.head<2>() - p.head<2>()).norm() < 0.01 && std::abs(b.center.z() + b.half_extents.z() - p.z()) < 1e-9;
-      });
-      if (seen) continue;
-      const double h = 0.5 * (p.z() - setup.floor_z);
-      setup.stones.push_back({Eigen::Vector3d(p.x(), p.y(), setup.floor_z + h),
-                              Eigen::Vector3d(0.5 * pc.foot_length + 0.03, 0.5 * pc.foot_width + 0.03, h), yaw});
-    }
+  try {
+    const SimulationGround ground = simulation_ground(plan, o.floor_errors);
+    setup.floor_z = ground.floor_z;
+    setup.stones = ground.stones;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("simulate: ") + e.what());
   }
-  detail::SimbodyWorld world(model, setup);
+  result.mass_error = o.mass_error;
+  result.floor_errors = o.floor_errors;
+  result.delay = o.delay;
+  // The simulated robot; the controller and the checks above keep `model`, the nominal one.
+  const RobotModel simulated = with_scaled_masses(model, 1.0 + o.mass_error);
+  detail::SimbodyWorld world(simulated, setup);
 
   const PlanSample start = plan.evaluate(0.0);
   Eigen::Isometry3d base;
@@ -318,6 +448,12 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
   Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
+  // What the controller reads: the measured state delay_ticks ticks late, the dynamics as the nominal model's. A
+  // uniform mass scaling (with_scaled_masses) scales M, h (gravity and velocity terms alike) and L by 1 + F and
+  // leaves the kinematics and the mass centre unchanged, so dividing those three by 1 + F gives the nominal model
+  // at the measured state (to rounding). Without a delay or mass error the controller reads the state itself.
+  const bool measurement_disturbed = *delay_ticks > 0 || o.mass_error != 0.0;
+  DelayLine<RobotState> delayed(static_cast<std::size_t>(*delay_ticks));
 
   const detail::ControlCallback control = [&](const RobotState& s, const detail::WorldMeasurements& m,
                                               Eigen::VectorXd& tau) -> bool {
@@ -329,8 +465,18 @@ SimulationResult simulate(const RobotModel& model, const Plan& plan, const Simul
     ref.right_contact = tp < 0.0 ? 1.0 : schedule[1].scale(tp, o.contact_fade);
     ControllerCommand cmd;
     bool qp_ok = true;
+    const RobotState* measured = &s;
+    if (measurement_disturbed) {
+      RobotState nominal = s;
+      if (o.mass_error != 0.0) {
+        nominal.mass_matrix /= 1.0 + o.mass_error;
+        nominal.bias /= 1.0 + o.mass_error;
+        nominal.angular_momentum /= 1.0 + o.mass_error;
+      }
+      measured = &delayed.push(std::move(nominal));
+    }
     try {
-      cmd = controller.compute(s, ref);
+      cmd = controller.compute(*measured, ref);
       qp_ok = cmd.qp_status == BoxQpStatus::optimal;
     } catch (const std::exception&) {
       qp_ok = false;

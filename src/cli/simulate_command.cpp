@@ -34,6 +34,8 @@ struct Args {
   std::string stop;  // not given: the plan end + hold
   std::vector<std::string> links;  // ROLE=NAME, --link
   std::vector<std::string> pushes;  // T,FX,FY,FZ,DURATION, --push
+  std::string mass_error = "0", delay = "0";  // --mass-error F, --delay S
+  std::vector<std::string> floor_errors;  // K,DZ, --floor-error
   // Whether --stop and --robot were given: `--stop ''` and `--robot ''` are bad input, not the defaults.
   const CLI::Option* stop_option = nullptr;
   const CLI::Option* robot_option = nullptr;
@@ -156,10 +158,38 @@ Push parse_push(const std::string& spec) {
   return p;
 }
 
+/// `--floor-error K,DZ`: footstep K (1 … the plan's touchdowns, checked against the plan in run()) on a floor DZ m
+/// off the planned one, |DZ| ≤ kMaxFloorError.
+FloorError parse_floor_error(const std::string& spec) {
+  const std::size_t comma = spec.find(',');
+  if (comma == std::string::npos || spec.find(',', comma + 1) != std::string::npos)
+    throw BadInput{"--floor-error: expected K,DZ (a footstep and a height in m), got '" + spec + "'"};
+  FloorError e;
+  e.footstep = static_cast<int>(integer_option("--floor-error", spec.substr(0, comma), 1, std::numeric_limits<int>::max(),
+                                               "a footstep K >= 1 in K,DZ"));
+  e.dz = number_option("--floor-error", spec.substr(comma + 1), -kMaxFloorError, kMaxFloorError,
+                       fmt::format("a height error DZ in [-{0}, {0}] m in K,DZ", kMaxFloorError));
+  return e;
+}
+
 int run(const Args& a) {
   // Every input check comes before the first write, so bad input leaves no output behind.
   SimulationOptions o;
   for (const std::string& spec : a.pushes) o.pushes.push_back(parse_push(spec));
+  o.mass_error = number_option("--mass-error", a.mass_error, std::nextafter(-1.0, 0.0), std::numeric_limits<double>::max(),
+                               "a number > -1");
+  o.delay = number_option("--delay", a.delay, 0.0, kMaxDelay,
+                          fmt::format("a multiple of the {} s control period in [0, {}] s", o.control_period, kMaxDelay));
+  if (!delay_in_ticks(o.delay, o.control_period))
+    throw BadInput{fmt::format("--delay: expected a multiple of the {} s control period in [0, {}] s, got '{}'",
+                               o.control_period, kMaxDelay, a.delay)};
+  for (const std::string& spec : a.floor_errors) {
+    o.floor_errors.push_back(parse_floor_error(spec));
+    for (std::size_t k = 0; k + 1 < o.floor_errors.size(); ++k)
+      if (o.floor_errors[k].footstep == o.floor_errors.back().footstep)
+        throw BadInput{"--floor-error: expected each footstep at most once, got '" + spec + "' after '" +
+                       a.floor_errors[k] + "'"};
+  }
   if (a.stop_option->count() > 0)
     o.stop_time = number_option("--stop", a.stop, 0.0, std::numeric_limits<double>::max(), "a plan time >= 0 s");
   std::vector<std::string> names = {"sim.csv", "sim.json", "snapshots", "frames", "side.mp4"};
@@ -173,6 +203,19 @@ int run(const Args& a) {
     check_robot_matches_plan(robot, o.links, plan.constants());
   } catch (const std::invalid_argument& e) {
     throw BadInput{a.scenario + " against " + robot_file + ": " + e.what()};
+  }
+  // Each floor error against the plan, in the order given: the first one the plan's ground cannot take is named.
+  const std::size_t touchdowns = plan_touchdowns(plan).size();
+  for (std::size_t k = 0; k < o.floor_errors.size(); ++k) {
+    if (static_cast<std::size_t>(o.floor_errors[k].footstep) > touchdowns)
+      throw BadInput{fmt::format("--floor-error: expected a footstep K in [1, {}] ({}'s touchdowns in time order), got "
+                                 "'{}'", touchdowns, a.scenario, a.floor_errors[k])};
+    try {
+      (void)simulation_ground(plan, {o.floor_errors.begin(), o.floor_errors.begin() + static_cast<std::ptrdiff_t>(k + 1)});
+    } catch (const std::invalid_argument& e) {
+      throw BadInput{fmt::format("--floor-error: expected a footstep on a floor of its own, got '{}' ({})",
+                                 a.floor_errors[k], e.what())};
+    }
   }
   const double simulated = o.settle + (o.stop_time ? *o.stop_time : plan.duration() + o.hold);
   if (const double ticks = std::ceil(simulated / o.control_period); !(ticks <= kMaxSimulationTicks))
@@ -275,6 +318,16 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--push", args->pushes,
                   "T,FX,FY,FZ,DURATION: push the torso's mass centre with the world-frame force (FX, FY, FZ) N from plan "
                   "time T s for DURATION s; repeatable");
+  sub->add_option("--mass-error", args->mass_error,
+                  "F: the simulated robot's link masses and inertias x (1 + F), F > -1; the plan and the controller keep "
+                  "the nominal model");
+  sub->add_option("--floor-error", args->floor_errors,
+                  fmt::format("K,DZ: the floor under footstep K (the plan's K-th touchdown in time order, from 1) is DZ m "
+                              "higher than planned, |DZ| <= {}; every foothold then stands on a stone; repeatable",
+                              kMaxFloorError));
+  sub->add_option("--delay", args->delay,
+                  fmt::format("S: the controller reads the state measured S s late (a multiple of the {} s control "
+                              "period, <= {} s)", SimulationOptions{}.control_period, kMaxDelay));
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
   sub->add_flag("!--no-render", args->render, "Skip the OSMesa snapshots and the animation");
   sub->add_flag("--torque-limits", args->torque_limits,

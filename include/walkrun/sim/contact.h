@@ -39,4 +39,12 @@ struct Push {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< F (N), world frame
 };
 
+/// A floor error (issue 18, item 4): the ground under one footstep of the plan is `dz` higher than planned, unknown
+/// to the plan and the controller. Footstep K is the plan's K-th touchdown in time order, counted from 1 over both
+/// feet (plan_touchdowns() in simulation.h); for a scenario with explicit footsteps, the K-th footstep listed.
+struct FloorError {
+  int footstep = 1;  ///< K, 1 … the plan's number of touchdowns
+  double dz = 0.0;   ///< the floor's height error (m): positive higher, negative lower than planned
+};
+
 }  // namespace walkrun

@@ -48,6 +48,12 @@ struct RobotModel {
   [[nodiscard]] const RobotLink& link(const std::string& name) const;
 };
 
+/// The model with every link's mass and central inertia × `factor` (each link uniformly denser: its mass centre,
+/// shape and joints unchanged). The whole robot's mass centre stays where it was, and its mass matrix, gravity and
+/// Coriolis forces and momenta all scale by `factor` (`walkrun simulate --mass-error F`: factor 1 + F).
+/// @throws std::invalid_argument for a factor that is not finite and > 0
+[[nodiscard]] RobotModel with_scaled_masses(const RobotModel& model, double factor);
+
 /// The joints on the path from the root to `link`, root side first.
 /// @throws std::invalid_argument if `link` is not in the tree
 [[nodiscard]] std::vector<const RobotJoint*> joint_chain(const RobotModel& model, const std::string& link);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -34,6 +35,16 @@ struct SimulationOptions {
   ContactParameters contact;
   /// Pushes on the torso's mass centre (start in plan time; `walkrun simulate --push T,FX,FY,FZ,DURATION`).
   std::vector<Push> pushes;
+  /// Mass error F (`--mass-error F`, > −1): the simulated robot's every link has mass × (1 + F) and inertia × (1 + F)
+  /// (a uniformly denser or lighter link: its mass centre and shape unchanged), while the plan and the controller
+  /// keep the nominal model — the controller's M, h and L are the nominal model's at the measured state.
+  double mass_error = 0.0;
+  /// Floors off the plan (`--floor-error K,DZ`): each footstep at most once, |dz| ≤ kMaxFloorError. When any is
+  /// given every foothold stands on a stone (docs/simulation.md, "Disturbances").
+  std::vector<FloorError> floor_errors;
+  /// Measurement delay (s, `--delay S`): the controller at tick n reads the RobotState of tick n − S/control_period
+  /// (before that, the first tick's); a multiple of control_period (delay_in_ticks()) in [0, kMaxDelay].
+  double delay = 0.0;
   WholeBodyControllerOptions controller;
   /// Sole centre in each foot link's frame (m): the point the plan's foot trajectories and footholds refer to.
   /// Unset: the bottom-face centre of the feet's box geometry in the URDF (collision, else visual), the same for
@@ -108,9 +119,56 @@ struct SimulationResult {
   double robot_mass = 0.0;
   std::vector<StanceKnee> stance_knees;  ///< every walking single support and running stance the run reached
   std::vector<Push> pushes;              ///< the pushes applied (SimulationOptions::pushes, plan time)
+  double mass_error = 0.0;               ///< SimulationOptions::mass_error applied
+  std::vector<FloorError> floor_errors;  ///< SimulationOptions::floor_errors applied
+  double delay = 0.0;                    ///< SimulationOptions::delay applied (s)
   std::vector<Eigen::Vector3d> settle_com;  ///< CoM at each tick while settling (plan time < 0) (m)
   [[nodiscard]] double realtime_factor() const { return wall_seconds > 0 ? simulated_seconds / wall_seconds : 0.0; }
 };
+
+/// The largest floor error (m): StoneContact (sim/simbody_world.cpp) ignores penetrations beyond a stone's 5 cm top
+/// layer, so a sole moving sideways onto a top raised by more could pass into the stone instead of hitting it.
+constexpr double kMaxFloorError = 0.05;
+/// The longest measurement delay (s): the delay line holds delay / control_period RobotStates (≈ 12 kB each for the
+/// shipped Toro: M is 31 × 31), 12 MB at 1 s and 1 kHz — three orders beyond a real robot's milliseconds.
+constexpr double kMaxDelay = 1.0;
+
+/// One touchdown of the plan: a swing's landing.
+struct Touchdown {
+  Foot foot = Foot::left;
+  std::size_t swing = 0;   ///< index into that foot's FootTrack::swings()
+  double t = 0.0;          ///< touchdown time (s): the swing's t0 + duration
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the foothold, the swing's `to` (m)
+  double yaw = 0.0;        ///< the foothold's yaw (rad)
+};
+
+/// The plan's touchdowns in time order (both feet): entry K − 1 is footstep K of FloorError. For a scenario with
+/// explicit footsteps these are its footsteps in the order listed (every footstep is one swing).
+[[nodiscard]] std::vector<Touchdown> plan_touchdowns(const Plan& plan);
+
+/// The ground a run stands on (world frame, m).
+struct SimulationGround {
+  double floor_z = 0.0;            ///< the floor half-space's top
+  std::vector<GroundBox> stones;   ///< stepping stones on it
+};
+
+/// The ground of a plan and its floor errors. Every foothold on z = 0 and no floor error: the floor at 0, no stones
+/// (the thesis' flat ground). Else (thesis Fig. 6.8) every foothold — the two start ones and each touchdown's —
+/// gets a stone, its top at the foothold's height plus its floor error, its footprint the sole plus 3 cm on each
+/// side, and the floor goes 10 cm below the lowest top. Footholds at the same place and height share a stone, except
+/// one with a floor error: its stone is its own, and between it and every other foothold the gap from a sole to the
+/// other's sole corners is split in half, margin and clearance (the highest top under a corner is the one it stands
+/// on), each at least 1 cm (how far a standing sole strays from its foothold).
+/// @throws std::invalid_argument for a footstep outside 1 … plan_touchdowns(plan).size(), one given twice, |dz| >
+///         kMaxFloorError or not finite, or a footstep with a floor error whose sole and another foothold's corners
+///         (or whose corners and another foothold's sole) are less than 2 cm apart — at the same place one floor
+///         cannot be at two heights
+[[nodiscard]] SimulationGround simulation_ground(const Plan& plan, const std::vector<FloorError>& floor_errors = {});
+
+/// A delay as a whole number of control ticks: delay / control_period when that is within 1e-9 of an integer
+/// (relative: decimal inputs such as 0.003 / 0.001 are integers only to rounding) and ≥ 0; nullopt otherwise (also
+/// for a non-finite or non-positive period).
+[[nodiscard]] std::optional<long long> delay_in_ticks(double delay, double control_period);
 
 /// Checks that the plan was made for the simulated robot: the scenario's robot.mass within 1 % of the URDF's total
 /// mass, robot.foot.length and width within 1 % of the feet's box geometry.
@@ -123,8 +181,10 @@ void check_robot_matches_plan(const RobotModel& model, const RobotLinkNames& nam
 /// other than a foot near the ground, a diverging state or the watchdog) ends the run and is reported, never thrown.
 /// @param model the robot (needs links left_foot and right_foot)
 /// @param plan the reference, with the sole size it was planned for (footholds above/below the floor become stones)
-/// @throws std::invalid_argument for inconsistent options, feet without a sole (no box geometry and no
-///         sole_center) or a start state the legs cannot reach
+/// @throws std::invalid_argument for inconsistent options (also a mass error ≤ −1 or not finite, a floor error on
+///         a footstep that is not the plan's, twice, beyond kMaxFloorError or on a stone another foothold's sole
+///         reaches, a delay that is not a multiple of the control period in [0, kMaxDelay]), feet without a sole (no
+///         box geometry and no sole_center) or a start state the legs cannot reach
 [[nodiscard]] SimulationResult simulate(const RobotModel& model, const Plan& plan,
                                         const SimulationOptions& options = {});
 
