@@ -1142,6 +1142,32 @@ ERROR_ROW(cli, push) {
               "error: --push: expected a start time T >= 0 s in T,FX,FY,FZ,DURATION, got '-1'");
 }
 
+ERROR_ROW(cli, mass_error) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("simulate " + s + " --no-render --mass-error -1 --out out", 2,
+              "error: --mass-error: expected a number > -1, got '-1'");
+  row.rejects("simulate " + s + " --no-render --mass-error nan --out out", 2,
+              "error: --mass-error: expected a number > -1, got 'nan'");
+}
+
+ERROR_ROW(cli, floor_error) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("simulate " + s + " --no-render --floor-error 3,0.01 --out out", 2,
+              "error: --floor-error: expected a footstep K in [1, 2] (walk.yaml's touchdowns in time order), got '3,0.01'");
+  row.rejects("simulate " + s + " --no-render --floor-error 2,0.06 --out out", 2,
+              "error: --floor-error: expected a height error DZ in [-0.05, 0.05] m in K,DZ, got '0.06'");
+  row.rejects("simulate " + s + " --no-render --floor-error 2,0.01 --floor-error 2,0.02 --out out", 2,
+              "error: --floor-error: expected each footstep at most once, got '2,0.02' after '2,0.01'");
+}
+
+ERROR_ROW(cli, delay) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("simulate " + s + " --no-render --delay 0.0015 --out out", 2,
+              "error: --delay: expected a multiple of the 0.001 s control period in [0, 1] s, got '0.0015'");
+  row.rejects("simulate " + s + " --no-render --delay -0.001 --out out", 2,
+              "error: --delay: expected a multiple of the 0.001 s control period in [0, 1] s, got '-0.001'");
+}
+
 // ---- the registry ---------------------------------------------------------------------------------------------
 
 BOOST_AUTO_TEST_CASE(the_rows_of_docs_errors_md_are_the_rows_tested_here) {
