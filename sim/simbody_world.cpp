@@ -110,6 +110,8 @@ struct SimbodyWorld::Impl {
   int nu = 0;
   ControlCallback control;
   IntegratorStats stats;
+  bool control_threw = false;
+  std::string integrator_failure;  ///< why the last run() stopped early, when the integrator failed
   StoneContact stone_contact;
   std::vector<Eigen::Vector3d> corner_stations;  // sphere centres in the foot frame
   /// The tree for the composite-rigid-body mass matrix and the frame Jacobians: per mobilized body (Simbody's
@@ -380,6 +382,8 @@ Eigen::Isometry3d SimbodyWorld::sole_pose(bool left) const {
 
 IntegratorStats SimbodyWorld::integrator_stats() const { return impl_->stats; }
 
+const std::string& SimbodyWorld::integrator_failure() const { return impl_->integrator_failure; }
+
 RobotState SimbodyWorld::robot_state(DynamicsRoute route) const { return impl_->read(route); }
 
 void StoneForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
@@ -413,7 +417,12 @@ bool ControlHandler::apply(SimbodyWorld::Impl& w, SimTK::State& state) {
     const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     WorldMeasurements m = w.measure();
     m.read_seconds = read_seconds;
-    go = w.control(rs, m, tau);
+    try {
+      go = w.control(rs, m, tau);
+    } catch (...) {
+      w.control_threw = true;  // run() rethrows what the controller threw, and reports only the integrator's own failures
+      throw;
+    }
   }
   SimTK::Vector f(w.nu, 0.0);
   for (std::size_t j = 0; j < w.joint_u.size(); ++j) f[w.joint_u[j]] = tau(static_cast<Eigen::Index>(j));
@@ -447,7 +456,16 @@ double SimbodyWorld::run(double t_end, const ControlCallback& control) {
   integ.setAccuracy(s.setup.integrator_accuracy);
   SimTK::TimeStepper ts(s.system, integ);
   ts.initialize(state);
-  ts.stepTo(t_end);
+  s.control_threw = false;
+  s.integrator_failure.clear();
+  try {
+    ts.stepTo(t_end);
+  } catch (const std::exception& e) {
+    // Simbody's integrator gives up (its step size collapses) on a state gone violent — a robot thrown by a push.
+    // That ends the run where it got to; what the controller threw is the caller's to see.
+    if (s.control_threw) throw;
+    s.integrator_failure = e.what();
+  }
   s.state = integ.getState();
   s.stats = {integ.getNumStepsTaken(), integ.getNumRealizations(), integ.getNumErrorTestFailures()};
   return s.state.getTime();

@@ -71,6 +71,9 @@ class SimbodyWorld {
   double run(double t_end, const ControlCallback& control);
   /// The integrator's counters of the last run() (zero before it).
   [[nodiscard]] IntegratorStats integrator_stats() const;
+  /// Why the last run() ended before t_end because the integrator failed (Simbody's message), or empty. What the
+  /// control callback throws is not caught: run() rethrows it.
+  [[nodiscard]] const std::string& integrator_failure() const;
 
   struct Impl;  // public so that the event handler in the .cpp can name it
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <tuple>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <stdexcept>
 
 #include "simbody_world.h"
@@ -650,6 +652,17 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   const double reached = world.run(t_end, control);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   result.simulated_seconds = reached;
+  if (!world.integrator_failure().empty() && !result.fell) {
+    // The integrator gave up on a violent state (a robot thrown by a push): a run that cannot go on is not survived.
+    result.fell = true;
+    result.fell_at = reached - o.settle;
+    std::string why;  // Simbody's message on one line, whitespace runs collapsed, at most 200 characters
+    for (const char c : world.integrator_failure())
+      if (!std::isspace(static_cast<unsigned char>(c))) why += c;
+      else if (!why.empty() && why.back() != ' ') why += ' ';
+    why = std::regex_replace(why, std::regex("SimTK Exception thrown at [^ ]*:[0-9]+: "), "");  // Simbody's source lines
+    result.fall_reason = "the integrator failed: " + why.substr(0, 200);
+  }
   const detail::IntegratorStats stats = world.integrator_stats();
   result.integrator_steps = stats.steps;
   result.integrator_realizations = stats.realizations;

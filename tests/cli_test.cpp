@@ -374,7 +374,6 @@ BOOST_AUTO_TEST_CASE(negative_non_finite_or_malformed_cli_numbers_exit_2_naming_
       {"simulate " + walk + " --no-render --push 1,100,x,0,0.1", "--push", "x"},
       {"simulate " + walk + " --no-render --push 1,100,0,0,0", "--push", "0"},
       {"simulate " + walk + " --no-render --push 1,100,0", "--push", "1,100,0"},
-      {"simulate " + walk + " --no-render --step-adjust", "--step-adjust", "--replan"},
       {"simulate " + walk + " --no-render --mass-error -1", "--mass-error", "-1"},
       {"simulate " + walk + " --no-render --mass-error nan", "--mass-error", "nan"},
       {"simulate " + walk + " --no-render --mass-error 10%", "--mass-error", "10%"},

@@ -453,3 +453,20 @@ BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning
   }
   BOOST_TEST(largest_forward > 0.1);
 }
+
+BOOST_AUTO_TEST_CASE(a_push_that_makes_the_integrator_give_up_is_a_fall_not_an_internal_error) {
+  // 700 N backward for 0.1 s at 1.2 s throws the robot so hard that Simbody's integrator cannot advance past 2.05 s
+  // (measured: "Unable to advance time past 2.05344"). That ended `walkrun simulate` with an internal error; now the
+  // run ends there as a fall, with Simbody's reason, and everything recorded so far is kept.
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 3.0;
+  o.frame_period = 0.0;
+  o.pushes = {Push{1.2, 0.1, Eigen::Vector3d(-700.0, 0.0, 0.0)}};
+  SimulationResult r;
+  BOOST_CHECK_NO_THROW(r = simulate(model, make_plan(scenario("thesis.yaml")), o));
+  BOOST_TEST(r.fell);
+  BOOST_TEST_MESSAGE("fell at " << r.fell_at << " s: " << r.fall_reason);
+  BOOST_TEST(!r.ticks.empty());
+  BOOST_TEST(r.fell_at <= 3.0);
+}
