@@ -38,6 +38,15 @@ void check_within_thesis_errors(const SimulationSummary& sum) {
   }
 }
 
+/// A world for the shipped toro.urdf: its 0.22 × 0.10 m soles, their centre 0.02 m ahead of and 0.10 m below the
+/// ankle (sole_from_urdf's value for it), everything else the WorldSetup defaults.
+detail::WorldSetup toro_world_setup() {
+  detail::WorldSetup setup;
+  setup.corners = sole_corners(0.22, 0.10);
+  setup.sole_center = Eigen::Vector3d(0.02, 0.0, -0.10);
+  return setup;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(standing_three_seconds_drifts_less_than_a_millimetre) {
@@ -231,9 +240,7 @@ BOOST_AUTO_TEST_CASE(a_controller_that_throws_leaves_the_world_as_it_was) {
   // the world holding the integrator's advanced state (issue 15). Now the world is as before run(): the robot,
   // falling with zero torques, had moved ≈ ½g(2 ms)² = 2e-5 m by the third tick, where the controller throws.
   const RobotModel robot = load_robot_model(toro_urdf_path());
-  detail::WorldSetup setup;
-  setup.corners = sole_corners(0.22, 0.10);
-  setup.sole_center = Eigen::Vector3d(0.02, 0.0, -0.10);
+  const detail::WorldSetup setup = toro_world_setup();
   detail::SimbodyWorld world(robot, setup);
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   base.translation().z() = 1.2;  // in the air: nothing but gravity acts
@@ -381,9 +388,7 @@ BOOST_AUTO_TEST_CASE(the_tick_mass_matrix_and_jacobians_equal_simbodys_operators
   // them by other recursions. 1e-12 relative: both are a few hundred flops of products of O(1) terms per element,
   // so rounding stays near 1e-15·‖M‖; a wrong shift, sign or missing ancestor term is O(‖M‖).
   const RobotModel robot = load_robot_model(toro_urdf_path());
-  detail::WorldSetup setup;
-  setup.corners = sole_corners(0.22, 0.10);
-  setup.sole_center = Eigen::Vector3d(0.02, 0.0, -0.10);
+  const detail::WorldSetup setup = toro_world_setup();
   detail::SimbodyWorld world(robot, setup);
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
