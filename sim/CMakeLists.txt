@@ -9,6 +9,7 @@ walkrun_add_library(sim
           ${CMAKE_CURRENT_SOURCE_DIR}/whole_body_controller.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simulation.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/simbody_world.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim_output.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/snapshots.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot_info.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/robustness.cpp
   PUBLIC_DEPS walkrun::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::URDFDOM ${Simbody_LIBRARIES} PkgConfig::OSMESA PNG::PNG fmt::fmt)
 target_include_directories(walkrun_sim PRIVATE ${Simbody_INCLUDE_DIR})

@@ -21,16 +21,18 @@ walkrun_add_library(io
 
 # The command-line tool build/bin/walkrun.
 add_executable(walkrun cli/main.cpp cli/plan_command.cpp cli/verify_command.cpp cli/scale_command.cpp
-                       cli/report_command.cpp cli/simulate_command.cpp cli/robot_command.cpp)
+                       cli/report_command.cpp cli/simulate_command.cpp cli/robot_command.cpp
+                       cli/robustness_command.cpp cli/mpi_support.cpp)
 target_include_directories(walkrun PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(walkrun PRIVATE ${WALKRUN_WARNINGS})
 target_link_libraries(walkrun PRIVATE walkrun::core walkrun::io walkrun::verify walkrun::sim walkrun::reports
                                       CLI11::CLI11 fmt::fmt)
 walkrun_sundials_before_simbody(walkrun)
-# Optional: `mpirun -np P walkrun verify --sweep N` shards a sweep over MPI ranks (Open MPI comes with
+# Optional: `mpirun -np P walkrun verify --sweep N` and `mpirun -np P walkrun robustness …` shard their work over
+# MPI ranks (src/cli/mpi_support.h; Open MPI comes with
 # libsundials-dev's dependencies; scripts/install-deps.sh names it too).
 find_package(MPI COMPONENTS CXX QUIET)
-option(WALKRUN_WITH_MPI "Build walkrun verify --sweep with MPI sharding" ${MPI_CXX_FOUND})
+option(WALKRUN_WITH_MPI "Build walkrun verify --sweep and walkrun robustness with MPI sharding" ${MPI_CXX_FOUND})
 if(WALKRUN_WITH_MPI)
   target_link_libraries(walkrun PRIVATE MPI::MPI_CXX)
   target_compile_definitions(walkrun PRIVATE WALKRUN_WITH_MPI)

@@ -48,6 +48,13 @@ walkrun_add_test(simulation LIBS walkrun::sim walkrun::verify_ipopt walkrun::io)
 walkrun_add_test(robot_info LIBS walkrun::sim)
 walkrun_add_test(sim_output LIBS walkrun::sim)
 walkrun_add_test(whole_body_controller LIBS walkrun::sim)
+# Robustness scans: the bisection, and a small scan through the CLI — under mpirun on two ranks where the build has
+# MPI (root in CI containers needs --allow-run-as-root, as verify_sweep_mpi) — re-simulated through the library.
+walkrun_add_test(robustness LIBS walkrun::sim walkrun::io)
+add_dependencies(robustness_test walkrun)
+if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(robustness_test PRIVATE WALKRUN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 # The Simbody TUs (C++17, -UNDEBUG) against every other object: their shared inline functions must be identical.
 # Not in sanitizer builds: instrumentation differs with the TUs' flags (their -UNDEBUG code has more to check),
 # and those builds never ship.

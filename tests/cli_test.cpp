@@ -383,6 +383,20 @@ BOOST_AUTO_TEST_CASE(negative_non_finite_or_malformed_cli_numbers_exit_2_naming_
       {"scale --sequences 1 --max-repeats -1", "--max-repeats", "-1"},
       {"scale --sequences 1 --dense-time-limit -5", "--dense-time-limit", "-5"},
       {"scale --sequences 1 --dense-memory-limit inf", "--dense-memory-limit", "inf"},
+      {"robustness " + walk + " --directions 0", "--directions", "0"},
+      {"robustness " + walk + " --directions 2.5", "--directions", "2.5"},
+      {"robustness " + walk + " --directions -8", "--directions", "-8"},
+      {"robustness " + walk + " --duration 0", "--duration", "0"},
+      {"robustness " + walk + " --duration nan", "--duration", "nan"},
+      {"robustness " + walk + " --max-force -1", "--max-force", "-1"},
+      {"robustness " + walk + " --max-force inf", "--max-force", "inf"},
+      {"robustness " + walk + " --tolerance 0", "--tolerance", "0"},
+      {"robustness " + walk + " --max-force 300 --tolerance 400", "--tolerance", "400"},
+      {"robustness " + walk + " --window -2", "--window", "-2"},
+      {"robustness " + walk + " --window forever", "--window", "forever"},
+      {"robustness " + walk + " --phases run", "--phases", "run"},
+      {"robustness " + walk + " --phases run_stance", "--phases", "run_stance"},
+      {"robustness " + walk + " --modes open,closed", "--modes", "open,closed"},
   };
   for (const Case& c : cases) {
     BOOST_TEST_CONTEXT(c.args) {

@@ -1037,7 +1037,8 @@ ERROR_ROW(output, parent_read_only) {
 ERROR_ROW(cli, no_command) { row.rejects("", 2, "error: A subcommand is required (walkrun --help lists the options)"); }
 
 ERROR_ROW(cli, unknown_command) {
-  row.rejects("frobnicate walk.yaml", 2, "error: COMMAND: expected plan, verify, scale, report, simulate or robot, got 'frobnicate'");
+  row.rejects("frobnicate walk.yaml", 2,
+              "error: COMMAND: expected plan, verify, scale, report, simulate, robot or robustness, got 'frobnicate'");
 }
 
 ERROR_ROW(cli, unknown_option) {
@@ -1076,7 +1077,11 @@ ERROR_ROW(cli, number) {
       {"plan " + s + " --dt", "--dt"},
       {"simulate " + s + " --no-render --stop", "--stop"},
       {"scale --sequences 1 --dense-time-limit", "--dense-time-limit"},
-      {"scale --sequences 1 --dense-memory-limit", "--dense-memory-limit"}};
+      {"scale --sequences 1 --dense-memory-limit", "--dense-memory-limit"},
+      {"robustness " + s + " --duration", "--duration"},
+      {"robustness " + s + " --max-force", "--max-force"},
+      {"robustness " + s + " --tolerance", "--tolerance"},
+      {"robustness " + s + " --window", "--window"}};
   for (const auto& [args, option] : options)
     for (const char* bad : {"nan", "inf", "-1", "1ms", "''"}) {
       const std::string shown = std::string(bad) == "''" ? "" : bad;
@@ -1084,6 +1089,11 @@ ERROR_ROW(cli, number) {
       row.expect(r, 2, "error: " + option + ": expected ");
       row.expect_contains(r, ", got '" + shown + "'");
     }
+  // A tolerance above the maximum force (given, or the plan's m g = 776.952 N).
+  row.rejects("robustness " + s + " --max-force 100 --tolerance 200 --out out", 2,
+              "error: --tolerance: expected a positive force in N, at most the maximum force 100 N, got '200'");
+  row.rejects("robustness " + s + " --tolerance 800 --out out", 2,
+              "error: --tolerance: expected a positive force in N, at most the maximum force 776.952 N, got '800'");
 }
 
 ERROR_ROW(cli, integer) {
@@ -1094,7 +1104,8 @@ ERROR_ROW(cli, integer) {
       {"verify --sweep 3 --seed", "--seed"},
       {"verify --sweep 3 --ode-every", "--ode-every"},
       {"verify " + s + " --symbolic-samples", "--symbolic-samples"},
-      {"scale --sequences 1 --max-repeats", "--max-repeats"}};
+      {"scale --sequences 1 --max-repeats", "--max-repeats"},
+      {"robustness " + s + " --directions", "--directions"}};
   for (const auto& [args, option] : options)
     for (const char* bad : {"-1", "2.5", "nan", "99999999999999999999", "''"}) {
       const std::string shown = std::string(bad) == "''" ? "" : bad;
@@ -1103,6 +1114,7 @@ ERROR_ROW(cli, integer) {
       row.expect_contains(r, ", got '" + shown + "'");
     }
   row.rejects("verify --sweep 3 --seed 4294967296 --out out", 2, "error: --seed: expected an integer in [0, 4294967295], got '4294967296'");
+  row.rejects("robustness " + s + " --directions 0 --out out", 2, "error: --directions: expected an integer in [1, 360], got '0'");
 }
 
 ERROR_ROW(cli, verify_mode) {
@@ -1140,6 +1152,25 @@ ERROR_ROW(cli, push) {
               "error: --push: expected a duration > 0 s in T,FX,FY,FZ,DURATION, got '0'");
   row.rejects("simulate " + s + " --no-render --push -1,100,0,0,0.1 --out out", 2,
               "error: --push: expected a start time T >= 0 s in T,FX,FY,FZ,DURATION, got '-1'");
+}
+
+ERROR_ROW(cli, robustness_lists) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("robustness " + s + " --phases stance --out out", 2,
+              "error: --phases: expected a comma-separated list of distinct phase classes walk_single_support, "
+              "walk_double_support, run_stance, run_flight, got 'stance'");
+  row.rejects("robustness " + s + " --phases run_flight,run_flight --out out", 2, "error: --phases: expected ");
+  row.rejects("robustness " + s + " --phases '' --out out", 2, "error: --phases: expected ");
+  row.rejects("robustness " + s + " --modes closed --out out", 2,
+              "error: --modes: expected a comma-separated list of distinct modes open, replan, got 'closed'");
+  row.rejects("robustness " + s + " --modes open,open --out out", 2, "error: --modes: expected ");
+}
+
+ERROR_ROW(cli, robustness_phase) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("robustness " + s + " --phases walk_single_support,run_stance --out out", 2,
+              "error: --phases: expected phase classes that " + s + "'s plan has (walk_single_support), got "
+              "'walk_single_support,run_stance' (run_stance has none)");
 }
 
 // ---- the registry ---------------------------------------------------------------------------------------------

@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("walkrun ") + walkrun::version() + " (" + walkrun::git_revision() + ")");
   app.require_subcommand(1);
   const std::vector<Command> commands = {add_plan_command(app), add_verify_command(app), add_scale_command(app),
-                                         add_report_command(app), add_simulate_command(app), add_robot_command(app)};
+                                         add_report_command(app), add_simulate_command(app), add_robot_command(app),
+                                         add_robustness_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -9,14 +9,9 @@
 #include <optional>
 
 #include "commands.h"
+#include "mpi_support.h"
 #include "walkrun/io/plan_writer.h"
 #include "walkrun/verify/verify.h"
-
-#ifdef WALKRUN_WITH_MPI
-#include <mpi.h>
-
-#include <cstdlib>
-#endif
 
 namespace walkrun::cli {
 
@@ -37,12 +32,6 @@ struct VerifyArgs {
 constexpr long long kIntMax = std::numeric_limits<int>::max();
 
 #ifdef WALKRUN_WITH_MPI
-/// True when started by mpirun/mpiexec (Open MPI or a PMI launcher): only then is MPI initialised, so a plain
-/// `walkrun verify --sweep` never pays for (or depends on) an MPI runtime.
-bool launched_by_mpi() {
-  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
-}
-
 nlohmann::json to_transport(const SweepReport& r) {
   nlohmann::json f = nlohmann::json::array();
   for (const SweepFailure& x : r.failures) f.push_back({x.seed, x.index, x.reason, x.yaml, static_cast<int>(x.outcome)});
@@ -74,36 +63,15 @@ SweepReport from_transport(const nlohmann::json& j, const SweepOptions& o) {
 /// Runs this rank's shard (scenarios k ≡ rank mod size) and gathers every shard's report on rank 0.
 /// Returns the merged report on rank 0 and nothing elsewhere.
 std::optional<SweepReport> mpi_sweep(SweepOptions o) {
-  int rank = 0, size = 1;
-  MPI_Init(nullptr, nullptr);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  o.shard = rank;
-  o.shards = size;
-  if (!o.journal.empty()) o.journal.replace_filename(fmt::format("sweep-in-progress-{}.yaml", rank));
-  const std::string mine = to_transport(run_sweep(o)).dump();
-  int len = static_cast<int>(mine.size());
-  std::vector<int> lens(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size));
-  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::string all;
-  if (rank == 0) {
-    int total = 0;
-    for (int i = 0; i < size; ++i) offsets[static_cast<std::size_t>(i)] = total, total += lens[static_cast<std::size_t>(i)];
-    all.resize(static_cast<std::size_t>(total));
-  }
-  MPI_Gatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
-  std::optional<SweepReport> merged;
-  if (rank == 0) {
-    std::vector<SweepReport> parts;
-    for (int i = 0; i < size; ++i)
-      parts.push_back(from_transport(
-          nlohmann::json::parse(all.substr(static_cast<std::size_t>(offsets[static_cast<std::size_t>(i)]),
-                                           static_cast<std::size_t>(lens[static_cast<std::size_t>(i)]))),
-          o));
-    merged = merge_sweeps(parts);
-  }
-  MPI_Finalize();
-  return merged;
+  const MpiSession mpi;
+  o.shard = mpi.rank();
+  o.shards = mpi.size();
+  if (!o.journal.empty()) o.journal.replace_filename(fmt::format("sweep-in-progress-{}.yaml", mpi.rank()));
+  const std::vector<std::string> all = mpi.gather(to_transport(run_sweep(o)).dump());
+  if (mpi.rank() != 0) return std::nullopt;
+  std::vector<SweepReport> parts;
+  for (const std::string& part : all) parts.push_back(from_transport(nlohmann::json::parse(part), o));
+  return merge_sweeps(parts);
 }
 #endif
 
