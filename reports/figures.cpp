@@ -1,7 +1,8 @@
 // The report's figures, drawn with PLplot: thesis Figs. 6.1–6.8 (plan), 5.3–5.5 (global system), the
-// verification figures and the scaling study. This file assembles them (make_figures) and renders one as SVG;
-// the figures are drawn in figures_plan.cpp, figures_global_system.cpp, figures_verification.cpp,
-// figures_scaling.cpp and figures_simulation.cpp (figures_draw.h) with the PLplot helpers of figures_plplot.cpp.
+// verification figures, the simulation's, the robustness scans' and the scaling study. This file assembles them
+// (make_figures) and renders one as SVG; the figures are drawn in figures_plan.cpp, figures_global_system.cpp,
+// figures_verification.cpp, figures_scaling.cpp, figures_simulation.cpp and figures_robustness.cpp (figures_draw.h)
+// with the PLplot helpers of figures_plplot.cpp.
 #include "figures.h"
 
 #include <plstream.h>
@@ -121,6 +122,20 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
                       "Peak |τ| per joint from sim.json" +
                           std::string(d.sim->torque_limit.empty() ? " (no torque_limit recorded)." : ", against the joint's torque limit (grey bar, black line)."),
                       0.5, [sp](plstream& p, const Frame& f) { draw_peak_torques(p, f, *sp); }});
+  }
+  if (d.robustness) {
+    const RobustnessRun* rp = &*d.robustness;
+    const std::string modes = d.robustness->modes.size() == 2 ? "open loop (blue) and with replanning (red)"
+                                                              : robustness_mode_name(d.robustness->modes.front());
+    for (const RobustnessRun::Phase& ph : d.robustness->phases)
+      figs.push_back({"robustness-" + ph.name, "Robustness",
+                      fmt::format("Largest survived push, {} (push at {:.3f} s)", ph.name, ph.push_t),
+                      fmt::format("Largest horizontal push of {:g} s on the torso's mass centre that the robot survives "
+                                  "to the plan end, per direction in the heading frame (0° forward, 90° left; outward is "
+                                  "the {} foot's side), {}; bisection on [0, {:.2g}] m g to {:.2g} m g (robustness.json).",
+                                  d.robustness->duration_s, ph.reference_foot, modes, d.robustness->max_force_mg,
+                                  d.robustness->tolerance_mg),
+                      0.85, [rp, name = ph.name](plstream& p, const Frame& f) { draw_robustness_polar(p, f, *rp, name); }});
   }
   if (!d.scaling.empty()) {
     const ReportData* dp = &d;

@@ -53,6 +53,8 @@ struct Snapshot {
 /// The simulation's peak leg torques per body mass (N m/kg) in walking and running beside the human references of
 /// human_torques.h, one row per leg joint of toro.urdf's naming (left and right merged as the larger). Needs data.sim.
 [[nodiscard]] Table human_torque_table(const ReportData& data);
+/// A robustness.json mode as the report names it: "open loop" or "replan (closed loop)".
+[[nodiscard]] std::string robustness_mode_name(const std::string& mode);
 /// "the robot did not fall", or "the robot fell at 4.250 s (reason)".
 [[nodiscard]] std::string fall_text(const SimRun& s);
 

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to walkrun::reports: the figures that make_figures() (figures.cpp) assembles, each drawn into a frame —
 // plan (figures_plan.cpp), global system (figures_global_system.cpp), verification (figures_verification.cpp),
-// scaling (figures_scaling.cpp) and simulation (figures_simulation.cpp).
+// scaling (figures_scaling.cpp), simulation (figures_simulation.cpp) and robustness (figures_robustness.cpp).
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -70,5 +70,10 @@ void draw_sim_errors(plstream& p, const Frame& f, const ReportData& d, const Sim
 void draw_sim_forces(plstream& p, const Frame& f, const ReportData& d, const SimRun& s, const SimCurves& c);
 void draw_sim_torques(plstream& p, const Frame& f, const ReportData& d, const SimRun& s, const SimCurves& c);
 void draw_peak_torques(plstream& p, const Frame& f, const SimRun& s);
+
+// Robustness scans (walkrun robustness), figures_robustness.cpp
+
+/// The largest survived push (m g) against its direction for one phase class, every mode of the scan (polar).
+void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, const std::string& phase);
 
 }  // namespace walkrun::report::figures_internal

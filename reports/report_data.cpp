@@ -248,11 +248,13 @@ SimRun read_sim_csv(const fs::path& p) {
   return s;  // possibly no rows: a robot that fell while settling has no control ticks
 }
 
-/// Reads sim.json's fields with "FILE: FIELD: expected …, got …" errors.
+/// Reads sim.json's (and robustness.json's) fields with "FILE: FIELD: expected …, got …" errors; `prefix` names
+/// an object inside the file ("cells[3].").
 class SimJson {
  public:
-  SimJson(const fs::path& file, nlohmann::json j) : file_(file), j_(std::move(j)) {
-    if (!j_.is_object()) fail("(top level)", "a JSON object", &j_);
+  SimJson(const fs::path& file, nlohmann::json j, std::string prefix = "")
+      : file_(file), j_(std::move(j)), prefix_(std::move(prefix)) {
+    if (!j_.is_object()) fail(prefix_.empty() ? "(top level)" : prefix_.substr(0, prefix_.size() - 1), "a JSON object", &j_);
   }
   [[noreturn]] void fail(const std::string& field, const std::string& expected, const nlohmann::json* got) const {
     std::string g = "nothing (the key is missing)";
@@ -260,7 +262,8 @@ class SimJson {
       g = got->dump();
       if (g.size() > 60) g = g.substr(0, 60) + "…";
     }
-    throw ReportInputError(file_.string() + ": " + field + ": expected " + expected + ", got " + g);
+    throw ReportInputError(file_.string() + ": " + (field.rfind(prefix_, 0) == 0 ? field : prefix_ + field) +
+                           ": expected " + expected + ", got " + g);
   }
   /// The value at a dotted path, or null when a key is missing.
   const nlohmann::json* find(const std::string& path) const {
@@ -330,6 +333,7 @@ class SimJson {
  private:
   fs::path file_;
   nlohmann::json j_;
+  std::string prefix_;
 };
 
 void read_sim_json(const fs::path& p, SimRun& s) {
@@ -380,7 +384,65 @@ void read_sim_json(const fs::path& p, SimRun& s) {
   if (const auto* v = j.find("animation"); v != nullptr && !v->is_null()) s.animation = j.string("animation");
 }
 
+/// The array at `path` of a JSON file (ReportInputError naming it otherwise).
+const nlohmann::json& array_at(const SimJson& j, const std::string& path, const std::string& of) {
+  const nlohmann::json& v = j.at(path, "an array of " + of);
+  if (!v.is_array()) j.fail(path, "an array of " + of, &v);
+  return v;
+}
+
 }  // namespace
+
+RobustnessRun read_robustness(const fs::path& p) {
+  const SimJson j(p, read_json(p));
+  RobustnessRun r;
+  r.scenario = j.string("scenario");
+  if (const auto* v = j.find("scenario_path"); v != nullptr && !v->is_null()) r.scenario_path = j.string("scenario_path");
+  r.weight_n = j.number("weight_n", true);
+  if (!(r.weight_n > 0.0)) j.fail("weight_n", "a positive force (N)", j.find("weight_n"));
+  r.duration_s = j.number("push.duration_s", true);
+  r.max_force_mg = j.number("push.max_force_mg", true);
+  r.tolerance_mg = j.number("push.tolerance_mg", true);
+  if (const auto* v = j.find("push.window_s"); v != nullptr && !v->is_null()) r.window_s = j.number("push.window_s", true);
+  r.directions = static_cast<int>(j.count("push.directions"));
+  const nlohmann::json& modes = array_at(j, "modes", "modes 'open' or 'replan'");
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    if (!modes[i].is_string() || (modes[i] != "open" && modes[i] != "replan"))
+      j.fail("modes[" + std::to_string(i) + "]", "'open' or 'replan'", &modes[i]);
+    r.modes.push_back(modes[i].get<std::string>());
+  }
+  const nlohmann::json& phases = array_at(j, "phases", "phase objects");
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const SimJson e(p, phases[i], "phases[" + std::to_string(i) + "].");
+    r.phases.push_back({e.string("phase"), e.number("push_t", true), e.string("reference_foot")});
+  }
+  const nlohmann::json& cells = array_at(j, "cells", "cell objects");
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const SimJson e(p, cells[i], "cells[" + std::to_string(i) + "].");
+    RobustnessRun::Cell c;
+    c.phase = e.string("phase");
+    if (std::none_of(r.phases.begin(), r.phases.end(), [&](const RobustnessRun::Phase& ph) { return ph.name == c.phase; }))
+      e.fail("phase", "a phase listed in phases", e.find("phase"));
+    c.mode = e.string("mode");
+    if (std::find(r.modes.begin(), r.modes.end(), c.mode) == r.modes.end()) e.fail("mode", "a mode listed in modes", e.find("mode"));
+    c.label = e.string("label");
+    c.direction = static_cast<int>(e.count("direction"));
+    if (c.direction >= r.directions) e.fail("direction", "an index below push.directions", e.find("direction"));
+    c.angle_deg = e.number("angle_deg");
+    if (const auto* v = e.find("largest_survived_mg"); v != nullptr && !v->is_null())
+      c.largest_mg = e.number("largest_survived_mg", true);
+    c.survived_max = e.boolean("survived_max");
+    c.unpushed_fell = e.boolean("unpushed_fell");
+    c.late_fall = e.boolean("late_fall");
+    if (!c.largest_mg && !c.unpushed_fell) e.fail("largest_survived_mg", "a force ≥ 0 (m g) unless unpushed_fell", e.find("largest_survived_mg"));
+    c.simulations = e.count("simulations");
+    r.cells.push_back(std::move(c));
+  }
+  r.simulations = j.count("simulations");
+  r.processes = static_cast<int>(j.count("processes"));
+  r.wall_s = j.number("wall_s", true);
+  return r;
+}
 
 SimRun read_sim(const fs::path& csv, const fs::path& json) {
   SimRun s = read_sim_csv(csv);
@@ -484,6 +546,8 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     d.sources.push_back("sim.csv");
     d.sources.push_back("sim.json");
   }
+  const fs::path robustness_file = dir / "robustness.json";
+  if (fs::exists(robustness_file)) d.robustness = read_robustness(robustness_file), d.sources.push_back("robustness.json");
   // Provenance: the files must come from one scenario and one walkrun build (walkrun/core/provenance.h).
   std::vector<std::pair<std::string, Provenance>> recorded;
   std::vector<std::string> without;
@@ -500,6 +564,7 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
     note("sim.json", provenance_from_json(read_json(sim_json)));
     note("sim.csv", csv_provenance(sim_csv));
   }
+  if (d.robustness) note("robustness.json", provenance_from_json(read_json(robustness_file)));
   const std::uint64_t recorded_scenario = check_provenance(dir, recorded, without);
 
   // The scenario: given, or recorded by plan/verify.
@@ -509,6 +574,7 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
   if (!sp && d.verify_json && d.verify_json->contains("scenario_path") && (*d.verify_json)["scenario_path"].is_string())
     sp = fs::path((*d.verify_json)["scenario_path"].get<std::string>());
   if (!sp && d.sim && !d.sim->scenario.empty()) sp = fs::path(d.sim->scenario);
+  if (!sp && d.robustness) sp = fs::path(d.robustness->scenario_path.value_or(d.robustness->scenario));
   if (sp && !fs::exists(*sp) && sp->is_relative() && fs::exists(dir / *sp)) sp = dir / *sp;
   if (sp) {
     if (!fs::exists(*sp)) throw ReportInputError(sp->string() + ": cannot open file (the scenario of the report)");
@@ -579,9 +645,10 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
       d.phases.push_back({p.t0, p.t1, p.gait, p.kind, {p.support.begin(), p.support.end()},
                           {p.support_yaw.begin(), p.support_yaw.end()}});
   }
-  if (!d.has_plan() && !d.verify_json && d.scaling.empty() && !d.sim)
-    throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json, scaling.csv or "
-                                          "sim.csv/sim.json (run walkrun plan, verify, scale or simulate with --out " +
+  if (!d.has_plan() && !d.verify_json && d.scaling.empty() && !d.sim && !d.robustness)
+    throw ReportInputError(dir.string() + ": expected plan.json/trajectory.csv, verify.json, scaling.csv, "
+                                          "sim.csv/sim.json or robustness.json (run walkrun plan, verify, scale, simulate "
+                                          "or robustness with --out " +
                            dir.string() + ")");
   return d;
 }

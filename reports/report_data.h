@@ -86,6 +86,36 @@ struct SimRun {
   [[nodiscard]] std::size_t size() const { return t.size(); }
 };
 
+/// A robustness scan (`walkrun robustness SCENARIO --out DIR`): DIR/robustness.json (docs/formats.md).
+struct RobustnessRun {
+  std::string scenario;                      ///< as given to walkrun robustness
+  std::optional<std::string> scenario_path;  ///< absolute
+  double weight_n = 0.0;                     ///< m g (N), the unit of the forces below
+  double duration_s = 0.0;                   ///< the pushes' duration
+  double max_force_mg = 0.0, tolerance_mg = 0.0;  ///< the bisection's bounds (m g)
+  std::optional<double> window_s;            ///< none: every run went to the plan end
+  int directions = 0;
+  std::vector<std::string> modes;            ///< "open" and/or "replan", in the scan's order
+  struct Phase {
+    std::string name;  ///< walk_single_support, walk_double_support, run_stance or run_flight
+    double push_t = 0.0;
+    std::string reference_foot;  ///< left or right: outward is its side
+  };
+  std::vector<Phase> phases;
+  struct Cell {
+    std::string phase, mode, label;
+    int direction = 0;
+    double angle_deg = 0.0;                  ///< heading frame: 0 forward, 90 left
+    std::optional<double> largest_mg;        ///< F* (m g); none when even the unpushed run fell
+    bool survived_max = false, unpushed_fell = false, late_fall = false;
+    long long simulations = 0;
+  };
+  std::vector<Cell> cells;
+  long long simulations = 0;
+  int processes = 1;
+  double wall_s = 0.0;
+};
+
 /// The thesis' RMS tracking errors in simulation (ch. 8), mm, [dcm, com, vrp][x, y, z].
 inline constexpr std::array<std::array<double, 3>, 3> kThesisRmsMm{{{6.3, 2.9, 12.1}, {4.8, 2.1, 10.0}, {12.6, 5.8, 24.1}}};
 
@@ -104,12 +134,17 @@ struct ReportData {
   double foot_length = 0.22, foot_width = 0.10;
   std::vector<ScalingRow> scaling;
   std::optional<SimRun> sim;  ///< iff DIR/sim.csv and DIR/sim.json exist
+  std::optional<RobustnessRun> robustness;  ///< iff DIR/robustness.json exists
   [[nodiscard]] bool has_plan() const { return !series.t.empty(); }
 };
 
 /// Reads DIR/sim.csv and DIR/sim.json.
 /// @throws ReportInputError naming the file and the field or column: "…/sim.json: rms_mm.dcm: expected …, got …"
 [[nodiscard]] SimRun read_sim(const std::filesystem::path& csv, const std::filesystem::path& json);
+
+/// Reads DIR/robustness.json.
+/// @throws ReportInputError naming the file and the field: "…/robustness.json: cells[3].mode: expected …, got …"
+[[nodiscard]] RobustnessRun read_robustness(const std::filesystem::path& json);
 
 /// Loads DIR (see write_report()).
 [[nodiscard]] ReportData load_report_data(const std::filesystem::path& dir,

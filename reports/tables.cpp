@@ -127,6 +127,16 @@ std::vector<Note> make_notes(const ReportData& d) {
     notes.push_back({"sim-anchors", "Simulation",
                      fmt::format("{} of 9 RMS tracking errors are within the thesis' anchors (ch. 8).", within), 0});
   }
+  if (d.robustness) {
+    const RobustnessRun& r = *d.robustness;
+    notes.push_back({"robustness-scan", "Robustness",
+                     fmt::format("{} cells ({} phase classes × {} directions × {} modes), {} simulations in {:.0f} s on {} "
+                                 "process{}; pushes of {:g} s, survival to {}.",
+                                 r.cells.size(), r.phases.size(), r.directions, r.modes.size(), r.simulations, r.wall_s,
+                                 r.processes, r.processes == 1 ? "" : "es", r.duration_s,
+                                 r.window_s ? fmt::format("{:g} s after the push", *r.window_s) : "the plan end"),
+                     0});
+  }
   return notes;
 }
 
@@ -451,6 +461,35 @@ std::vector<Table> make_tables(const ReportData& d) {
       row(tm, {"control tick, median / p99", "– (tick_us not recorded)"});
     }
     tables.push_back(std::move(tm));
+  }
+  if (d.robustness) {
+    const RobustnessRun& r = *d.robustness;
+    Table t{"robustness", "Robustness", "Largest survived push per phase class and direction",
+            fmt::format("F* in m g (m g = {:.1f} N) of a {:g} s push on the torso's mass centre, from robustness.json; "
+                        "θ in the heading frame (0° forward, 90° left), outward = the reference foot's side. ≥: the "
+                        "maximum {:.2g} m g was survived; late: the bisection's F* fell after its window and was bisected "
+                        "again to the end.",
+                        r.weight_n, r.duration_s, r.max_force_mg),
+            {"phase", "push at (s)", "reference foot", "θ (°)", "direction"}, {}, {}};
+    for (const std::string& m : r.modes) t.header.push_back(robustness_mode_name(m) + " (m g)");
+    for (const RobustnessRun::Phase& ph : r.phases)
+      for (int k = 0; k < r.directions; ++k) {
+        std::vector<std::string> row = {ph.name, fmt::format("{:.3f}", ph.push_t), ph.reference_foot, "", ""};
+        for (const std::string& m : r.modes) {
+          std::string cell = "–";
+          for (const RobustnessRun::Cell& c : r.cells)
+            if (c.phase == ph.name && c.mode == m && c.direction == k) {
+              row[3] = fmt::format("{:g}", c.angle_deg);
+              row[4] = c.label;
+              cell = c.unpushed_fell ? "falls unpushed"
+                                     : fmt::format("{}{:.2f}{}", c.survived_max ? "≥ " : "", c.largest_mg.value_or(0.0),
+                                                   c.late_fall ? " (late)" : "");
+            }
+          row.push_back(cell);
+        }
+        t.rows.push_back(std::move(row));
+      }
+    tables.push_back(std::move(t));
   }
   if (d.scaling_json && d.scaling_json->contains("fits")) {
     Table t{"scaling-fits", "Scaling", "Fitted exponents", "Least-squares slope of log(quantity) against log(N_wp).",

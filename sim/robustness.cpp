@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -244,12 +245,23 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
     o.stop_time = stop;
     o.frame_period = 0.0;  // no rendering
     o.progress = {};
-    const SimulationResult r = job.mode == ControlMode::replan ? simulate(model, *replanner, o) : simulate(model, plan, o);
     PushProbe p;
-    p.survived = !r.fell;
-    p.fell_at = r.fell ? r.fell_at : 0.0;
-    p.fall_reason = r.fall_reason;
-    p.wall_seconds = r.wall_seconds;
+    const auto wall0 = std::chrono::steady_clock::now();
+    try {
+      const SimulationResult r =
+          job.mode == ControlMode::replan ? simulate(model, *replanner, o) : simulate(model, plan, o);
+      p.survived = !r.fell;
+      p.fell_at = r.fell ? r.fell_at : 0.0;
+      p.fall_reason = r.fall_reason;
+    } catch (const std::invalid_argument&) {
+      throw;  // bad options or inputs: not a property of the push
+    } catch (const std::exception& e) {
+      p.failed = true;  // the integrator gave up on the pushed state: the run did not survive to its end
+      p.fall_reason = std::string("the simulation failed: ") + e.what();
+      for (char& c : p.fall_reason)
+        if (c == '\n') c = ' ';
+    }
+    p.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return p;
   };
   cell.bisection = bisect_with_window(simulate_push, cell.max_force, cell.tolerance, cell.stop_time, end,
@@ -301,7 +313,8 @@ namespace {
 nlohmann::json probe_json(const PushProbe& p) {
   return {{"force_n", p.force},
           {"survived", p.survived},
-          {"fell_at", p.survived ? nlohmann::json(nullptr) : nlohmann::json(p.fell_at)},
+          {"fell_at", p.survived || p.failed ? nlohmann::json(nullptr) : nlohmann::json(p.fell_at)},
+          {"failed", p.failed},
           {"fall_reason", p.fall_reason},
           {"stop_t", p.stop_time},
           {"wall_s", p.wall_seconds}};

@@ -873,7 +873,8 @@ ERROR_ROW(report, not_a_directory) {
 
 ERROR_ROW(report, nothing_to_report) {
   fs::create_directories(row.dir() / "out");
-  report_rejects(row, "report out", "error: out: expected plan.json/trajectory.csv, verify.json, scaling.csv or sim.csv/sim.json");
+  report_rejects(row, "report out",
+                 "error: out: expected plan.json/trajectory.csv, verify.json, scaling.csv, sim.csv/sim.json or robustness.json");
 }
 
 ERROR_ROW(report, not_json) {
@@ -953,6 +954,21 @@ ERROR_ROW(report, simulation_fields) {
   j["rms_mm"]["vrp"] = {1.0, 2.0};
   row.write("out/sim.json", j.dump(1));
   report_rejects(row, "report out", "error: out/sim.json: rms_mm.vrp: expected an array of 3 finite numbers [x, y, z] (mm), got ");
+}
+
+ERROR_ROW(report, robustness_fields) {
+  const std::string scenario = row.write("walk.yaml", kValid);
+  // The cheapest real scan: one direction, open loop, a tolerance of 0.9 m g (one probe and the maximum or F = 0).
+  const Result scan = row.run("robustness " + scenario + " --directions 1 --modes open --tolerance 700 --out out");
+  BOOST_TEST_REQUIRE(scan.status == 0, scan.err);
+  nlohmann::json j = nlohmann::json::parse(walkrun::test::read_file(row.dir() / "out/robustness.json"));
+  j["cells"][0]["mode"] = "closed";
+  row.write("out/robustness.json", j.dump(1));
+  report_rejects(row, "report out", "error: out/robustness.json: cells[0].mode: expected a mode listed in modes, got \"closed\"");
+  j["cells"][0]["mode"] = "open";
+  j["push"].erase("duration_s");
+  row.write("out/robustness.json", j.dump(1));
+  report_rejects(row, "report out", "error: out/robustness.json: push.duration_s: expected a finite number ≥ 0, got nothing");
 }
 
 // ---- the output folder (--out DIR, report DIR) ----------------------------------------------------------------

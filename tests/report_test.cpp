@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -24,6 +25,7 @@
 #include "walkrun/io/provenance_json.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/reports/report.h"
+#include "walkrun/sim/robustness.h"
 #include "walkrun/verify/scaling.h"
 #include "walkrun/verify/verify.h"
 
@@ -685,32 +687,35 @@ BOOST_AUTO_TEST_CASE(malformed_simulation_files_name_the_file_and_the_field) {
 
 namespace {
 
-/// Red pixels of a PNG: r − max(g, b) ≥ 80. The PDF's failed rows are PLplot colour 15, rgb(200, 0, 0), whose
+/// Red pixels of an RGB pixel: r − max(g, b) ≥ 80. The PDF's failed rows are PLplot colour 15, rgb(200, 0, 0), whose
 /// anti-aliased blend with white at coverage a has r − g = r − b = 200·a, so every pixel at least 40 % covered counts;
-/// black and grey text (r = g = b) and white never do.
-std::size_t red_pixels(const fs::path& file) {
-  const std::vector<unsigned char> px = png_pixels(file, PNG_FORMAT_RGB);
-  std::size_t n = 0;
-  for (std::size_t i = 0; i + 2 < px.size(); i += 3) n += px[i] >= std::max(px[i + 1], px[i + 2]) + 80;
-  return n;
-}
+/// black and grey text (r = g = b) and white never do. (The replan curves' rgb(214, 39, 40) counts likewise.)
+bool is_red(int r, int g, int b) { return r >= std::max(g, b) + 80; }
 
-/// The red pixels of the PDF page that holds `title` (rendered at 100 dpi), or fails when no page holds it.
-std::size_t red_pixels_on_page_with(const fs::path& pdf, const std::string& title) {
+/// The pixels of the PDF page that holds `title` (rendered at 100 dpi) for which `colour(r, g, b)` holds, or fails
+/// when no page holds it.
+std::size_t pixels_on_page_with(const fs::path& pdf, const std::string& title,
+                                const std::function<bool(int, int, int)>& colour) {
   for (int page = 1; page <= pdf_pages(pdf); ++page) {
     const std::string n = std::to_string(page);
     const auto [rc, text] = run("pdftotext -f " + n + " -l " + n + " '" + pdf.string() + "' -");
     BOOST_REQUIRE(rc == 0);
     if (text.find(title) == std::string::npos) continue;
-    const fs::path png = pdf.parent_path() / "torque-page";
+    const fs::path png = pdf.parent_path() / "colour-page";
     BOOST_REQUIRE(run("pdftoppm -f " + n + " -l " + n + " -singlefile -png -r 100 '" + pdf.string() + "' '" +
                       png.string() + "'").first == 0);
-    const std::size_t red = red_pixels(png.string() + ".png");
+    const std::vector<unsigned char> px = png_pixels(png.string() + ".png", PNG_FORMAT_RGB);
     fs::remove(png.string() + ".png");
-    return red;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i + 2 < px.size(); i += 3) count += colour(px[i], px[i + 1], px[i + 2]);
+    return count;
   }
   BOOST_ERROR("no page of " << pdf << " holds '" << title << "'");
   return 0;
+}
+
+std::size_t red_pixels_on_page_with(const fs::path& pdf, const std::string& title) {
+  return pixels_on_page_with(pdf, title, is_red);
 }
 
 }  // namespace
@@ -781,4 +786,107 @@ BOOST_AUTO_TEST_CASE(torque_section_compares_with_human_gait_and_marks_joints_ov
   const ReportResult within = write_report(dir);
   BOOST_TEST(slurp(within.html).find("ABOVE LIMIT") == std::string::npos);
   BOOST_TEST(red_pixels_on_page_with(within.pdf, title) == 0u);
+}
+
+namespace {
+
+/// A cell of a robustness scan of `plan` as run_robustness_job() would leave it, with F* = `fstar_mg` m g (the
+/// bisection's probes stand in as one survived and one fallen run).
+RobustnessCell robustness_cell(const Plan& plan, std::size_t index, PushPhase phase, ControlMode mode, int k,
+                               int directions, double fstar_mg) {
+  const double weight = plan.constants().mass * plan.constants().gravity;
+  RobustnessCell c;
+  c.job = {index, phase, k, mode};
+  c.instant = *push_instant(plan, phase);
+  c.angle = c.job.angle(directions);
+  c.world_angle = c.instant.heading + c.angle;
+  c.label = direction_label(c.angle, c.instant.reference_foot);
+  c.max_force = weight;
+  c.tolerance = 0.02 * weight;
+  c.duration = 0.1;
+  c.stop_time = c.end_time = plan.duration() + 0.5;
+  BisectionResult& b = c.bisection.result;
+  b.largest_survived = fstar_mg * weight;
+  b.smallest_fallen = (fstar_mg + 0.01) * weight;
+  PushProbe survived, fell;
+  survived.survived = true;
+  survived.force = b.largest_survived;
+  fell.force = *b.smallest_fallen;
+  fell.fell_at = c.instant.time + 1.0;
+  fell.fall_reason = "CoM below 60 % of its standing height";
+  b.probes = {survived, fell};
+  c.bisection.confirmed = true;
+  return c;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(robustness_scan_is_drawn_as_one_polar_figure_per_phase_with_both_modes) {
+  BOOST_REQUIRE(have("pdftotext") && have("pdftoppm") && have("chromium"));
+  // robustness.json as walkrun robustness writes it (robustness_json(), the writer of the CLI), alone in DIR: the
+  // report re-plans the scenario it records. Two phase classes × 4 directions × both modes; F* rises with the
+  // direction index, the replan curve 0.1 m g inside the open one; one cell survived the maximum, one fell
+  // unpushed, one fell late.
+  const fs::path dir = fresh_dir("robustness");
+  const Scenario s = load_scenario(kThesis);
+  const Plan plan = make_plan(s);
+  const int directions = 4;
+  RobustnessHeader h;
+  h.scenario = kThesis.string();
+  h.scenario_path = fs::absolute(kThesis).string();
+  h.robot = "toro.urdf";
+  h.scenario_hash = scenario_content_hash(s);
+  h.mass = plan.constants().mass;
+  h.gravity = plan.constants().gravity;
+  h.plan_duration = plan.duration();
+  h.hold = 0.5;
+  h.options.phases = {PushPhase::walk_single_support, PushPhase::run_flight};
+  h.options.directions = directions;
+  h.max_force = h.mass * h.gravity;
+  h.tolerance = 0.02 * h.max_force;
+  h.instants = {*push_instant(plan, PushPhase::walk_single_support), *push_instant(plan, PushPhase::run_flight)};
+  h.processes = 2;
+  h.wall_seconds = 123.0;
+  std::vector<nlohmann::json> cells;
+  for (const RobustnessJob& job : robustness_jobs(h.options)) {
+    RobustnessCell c = robustness_cell(plan, job.index, job.phase, job.mode, job.direction, directions,
+                                       (job.mode == ControlMode::open_loop ? 0.3 : 0.2) + 0.1 * job.direction);
+    if (job.index == 0) c.bisection.result = {h.max_force, std::nullopt, true, false, c.bisection.result.probes};
+    if (job.index == 1) c.bisection.late_fall = true;
+    if (job.index == 14) c.bisection.result = {0.0, 0.0, false, true, c.bisection.result.probes};
+    cells.push_back(robustness_cell_json(c, h.mass * h.gravity));
+  }
+  std::ofstream(dir / "robustness.json") << robustness_json(h, cells).dump(2);
+
+  const ReportResult r = write_report(dir);
+  for (const char* id : {"robustness-walk_single_support", "robustness-run_flight"}) BOOST_TEST(has(r.figures, id), id);
+  BOOST_TEST(has(r.figures, "top-view"));  // re-planned from robustness.json's scenario
+  BOOST_TEST(has(r.tables, "robustness"));
+  const std::string html = slurp(r.html);
+  BOOST_TEST(html.find("<h2 id=\"sec-Robustness\">") != std::string::npos);
+  BOOST_TEST(html.find("16 cells (2 phase classes × 4 directions × 2 modes), 32 simulations in 123 s on 2 processes") !=
+             std::string::npos);
+  // The table: one row per phase and direction, one column per mode (m g), with the flags. The reference feet:
+  // thesis.yaml's second walking single support stands on the right foot, the flight after the second stance lands on
+  // the right foot.
+  const auto at = [](double t) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(3) << t;
+    return "<td>" + o.str() + "</td>";
+  };
+  const std::string ss = "<td>walk_single_support</td>" + at(h.instants[0].time), fl = "<td>run_flight</td>" + at(h.instants[1].time);
+  for (const std::string& row :
+       {ss + "<td>right</td><td>0</td><td>forward</td><td>≥ 1.00</td><td>0.20</td>",
+        ss + "<td>right</td><td>90</td><td>inward</td><td>0.40 (late)</td><td>0.30</td>",
+        ss + "<td>right</td><td>270</td><td>outward</td><td>0.60</td><td>0.50</td>",
+        fl + "<td>right</td><td>180</td><td>backward</td><td>0.50</td><td>falls unpushed</td>"})
+    BOOST_TEST(html.find(row) != std::string::npos, row);
+  // The figure's page has the open-loop (blue, rgb(31, 119, 180)) and the replan (red) curves.
+  const std::string title = "Largest survived push, walk_single_support";
+  const std::size_t blue = pixels_on_page_with(r.pdf, title, [](int red, int g, int b) { return b >= red + 80 && b > g; });
+  const std::size_t red = pixels_on_page_with(r.pdf, title, is_red);
+  BOOST_TEST_MESSAGE("robustness figure: " << blue << " blue and " << red << " red pixels");
+  BOOST_TEST(blue > 200u);  // at 100 dpi a 2 pt closed curve over a ≈ 300 px wide polar plot covers ≥ 1000 px
+  BOOST_TEST(red > 200u);
+  check_html_in_browser(r.html, r.figures.size(), 0);
 }

@@ -13,6 +13,10 @@
 /// against the thesis' anchors (ch. 8), reference and simulated DCM/CoM with the desired VRP (Figs. 8.2/8.3), the
 /// tracking errors, the feet's contact forces, the legs' joint torques, peak torque per joint against its limit,
 /// the controller's timing, and the PNG snapshots sim.json lists (inline in the HTML, named in the PDF).
+///
+/// When DIR holds robustness.json (`walkrun robustness SCENARIO --out DIR`) the report has a Robustness section: per
+/// phase class a polar figure of the largest survived push (m g) against its direction, open loop and with
+/// replanning, and a table of every cell.
 
 #include <cstddef>
 #include <filesystem>
@@ -66,7 +70,8 @@ struct ReportResult {
 [[nodiscard]] std::string report_version();
 
 /// Writes DIR/report.html and DIR/report.pdf (both or neither: temporary names, renamed when complete).
-/// @throws ReportInputError if DIR has no plan.json, trajectory.csv, verify.json, scaling.csv or sim.csv/sim.json,
+/// @throws ReportInputError if DIR has no plan.json, trajectory.csv, verify.json, scaling.csv, sim.csv/sim.json or
+///         robustness.json,
 ///         one is malformed, or only one of sim.csv and sim.json is there
 /// @throws std::runtime_error if PLplot or the file system fails
 ReportResult write_report(const std::filesystem::path& dir, const ReportOptions& options = {});

@@ -109,8 +109,11 @@ struct PushInstant {
 struct PushProbe {
   double force = 0.0;         ///< |F| (N)
   bool survived = false;      ///< SimulationResult::fell was false at the end of the run
-  double fell_at = 0.0;       ///< plan time of the fall (s), when not survived
-  std::string fall_reason;    ///< SimulationResult::fall_reason, when not survived
+  double fell_at = 0.0;       ///< plan time of the fall (s), when not survived (and not failed)
+  std::string fall_reason;    ///< SimulationResult::fall_reason, when not survived; the exception's message if failed
+  /// simulate() threw (Simbody's integrator could not advance, once in the thesis scan, in a pushed run): the run
+  /// did not get to its end and counts as a fall, at an unknown time
+  bool failed = false;
   double stop_time = 0.0;     ///< the run's SimulationOptions::stop_time (plan time, s)
   double wall_seconds = 0.0;  ///< the simulation's wall time (s)
 };
@@ -221,7 +224,8 @@ struct RobustnessCell {
   [[nodiscard]] int simulations() const { return bisection.result.evaluations(); }
 };
 
-/// Runs one job: the bisection of its phase class, direction and mode (with the confirmation to the end).
+/// Runs one job: the bisection of its phase class, direction and mode (with the confirmation to the end). A run
+/// that simulate() cannot complete (it throws anything but std::invalid_argument) counts as a fall (PushProbe::failed).
 /// @param replanner used (reset before each run) in ControlMode::replan; may be null for open-loop jobs. It must be
 ///        the plan's scenario's (its nominal() is simulated, the push instant is `plan`'s).
 /// @throws std::invalid_argument for bad options, a replan job without a replanner, or a phase class the plan does
