@@ -36,6 +36,7 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
   for (const auto& c : r.cells)
     if (c.phase == phase && c.largest_mg) rmax = std::max(rmax, *c.largest_mg);
   if (!(rmax > 0.0)) rmax = 1.0;
+  // The outermost ring: rmax rounded up to a ring (1e-9: 1.0 / 0.25 in floating point is not rounded up to 5).
   const double step = ring_step(rmax), outer = std::ceil(rmax / step - 1e-9) * step;
   // Equal scales on both axes (circles stay round), with room left and right for the spokes' labels; in the
   // frame's upper part, the legend below it.
@@ -45,7 +46,7 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
   p.wind(-xlim, xlim, -ylim, ylim);
   // Rings and their labels (m g), between two spokes.
   p.schr(0, 0.7);
-  for (double ring = step; ring <= outer + 1e-9; ring += step) {
+  for (double ring = step; ring <= outer + 1e-9; ring += step) {  // 1e-9: the sum of steps' rounding
     std::vector<PLFLT> xs, ys;
     for (int k = 0; k <= 180; ++k) {
       const auto [x, y] = polar(ring, 2.0 * k);
@@ -71,9 +72,12 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
     p.width(0.6);
     p.join(0.0, 0.0, x, y);
     const auto [tx, ty] = polar(outer * 1.1, deg);
+    // Left of the centre right-aligned, right of it left-aligned; on the vertical (|x| below sin's rounding of 0° and
+    // 180°, 1e-16 relative) centred.
     const double just = tx < -1e-9 * outer ? 1.0 : tx > 1e-9 * outer ? 0.0 : 0.5;
     p.col0(kBlack);
     p.schr(0, 0.75);
+    // Labels below the centre one text height lower (0.04 of the radius), so that they hang below their spoke.
     p.ptex(tx, ty - (ty < -1e-9 * outer ? 0.04 * outer : 0.0), 1.0, 0.0, just,
            plot_text(fmt::format("{:g}°{}", deg, label.empty() ? "" : " " + label)).c_str());
   }

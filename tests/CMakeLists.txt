@@ -54,6 +54,7 @@ walkrun_add_test(robustness LIBS walkrun::sim walkrun::io)
 add_dependencies(robustness_test walkrun)
 if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(robustness_test PRIVATE WALKRUN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  set_tests_properties(robustness PROPERTIES PROCESSORS 2)  # its scan runs on two ranks: ctest -j counts both
 endif()
 # The Simbody TUs (C++17, -UNDEBUG) against every other object: their shared inline functions must be identical.
 # Not in sanitizer builds: instrumentation differs with the TUs' flags (their -UNDEBUG code has more to check),

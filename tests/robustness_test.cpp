@@ -190,7 +190,10 @@ BOOST_AUTO_TEST_CASE(push_instants_follow_the_documented_rule_and_directions_the
   BOOST_TEST((ph[fl->phase_index].kind == PhaseKind::flight));
   for (const auto& i : {ss, ds, st, fl}) {
     const PlanPhase& p = ph[i->phase_index];
-    BOOST_TEST(std::abs(i->time - 0.5 * (p.t0 + p.t1)) <= 0.5e-3 + 1e-12);  // the middle, rounded to the 1 ms tick
+    // The middle, rounded to the 1 ms tick: at most half a tick from it (1e-12 s: the rounding of t0 + t1 and of the
+    // product k · 1 ms).
+    BOOST_TEST(std::abs(i->time - 0.5 * (p.t0 + p.t1)) <= 0.5e-3 + 1e-12);
+    // On a tick: k · 1e-3 in floating point is within 1e-9 ms of an integer number of ms for t < 10⁴ s.
     BOOST_TEST(std::abs(i->time * 1e3 - std::round(i->time * 1e3)) < 1e-9);
     BOOST_TEST(i->heading == 0.0);  // thesis.yaml walks and runs along +x with unturned feet
   }
@@ -215,6 +218,7 @@ BOOST_AUTO_TEST_CASE(push_instants_follow_the_documented_rule_and_directions_the
   PushInstant turned = *ss;
   turned.heading = M_PI / 2;
   const Push p = heading_frame_push(turned, M_PI / 2, 100.0, 0.1);
+  // 1e-12 N: cos(π) and sin(π) are −1 and 1.2e-16 in floating point, times 100 N.
   BOOST_TEST((p.force - Eigen::Vector3d(-100.0, 0.0, 0.0)).norm() < 1e-12);
   BOOST_TEST(p.start == turned.time);
   BOOST_TEST(p.duration == 0.1);
@@ -261,7 +265,8 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
   // Structure.
   BOOST_TEST(j.at("processes").get<int>() == ranks);
   BOOST_TEST(j.at("push").at("directions").get<int>() == 2);
-  BOOST_TEST(j.at("push").at("tolerance_n").get<double>() == tolerance, boost::test_tools::tolerance(1e-6));  // %f
+  // 1e-6 relative: the command line carries the tolerance as std::to_string's %f, six decimals of ≈ 155 N.
+  BOOST_TEST(j.at("push").at("tolerance_n").get<double>() == tolerance, boost::test_tools::tolerance(1e-6));
   BOOST_TEST(j.at("push").at("max_force_n").get<double>() == weight);
   BOOST_TEST(j.at("phases").size() == 1u);
   BOOST_TEST(j.at("phases")[0].at("phase").get<std::string>() == "walk_single_support");
@@ -294,6 +299,7 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
       const double f = c.at("largest_survived_n").get<double>();
       BOOST_TEST(f > 0.0);
       BOOST_TEST(c.at("smallest_fallen_n").get<double>() - f <= tol);
+      // 1e-12 relative: one division or product, rounded once by the writer and once here.
       BOOST_TEST(c.at("largest_survived_mg").get<double>() == f / weight, boost::test_tools::tolerance(1e-12));
       BOOST_TEST(c.at("impulse_ns").get<double>() == f * 0.1, boost::test_tools::tolerance(1e-12));
       const double a = c.at("world_angle_deg").get<double>() * M_PI / 180.0;

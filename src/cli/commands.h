@@ -53,6 +53,11 @@ struct Command {
 /// @param given whether --robot was on the command line (an empty FILE is then refused)
 [[nodiscard]] RobotModel load_robot(const std::string& file, bool given, const std::vector<std::string>& link_specs,
                                     RobotLinkNames& links);
+/// load_robot(), then check_robot_matches_plan() against the plan of `scenario` (its file name, for the message): a
+/// robot that is not the scenario's becomes BadInput `SCENARIO against ROBOT: …`.
+[[nodiscard]] RobotModel load_robot_for_plan(const std::string& scenario, const PlanConstants& constants,
+                                             const std::string& file, bool given,
+                                             const std::vector<std::string>& link_specs, RobotLinkNames& links);
 
 Command add_plan_command(CLI::App& app);
 Command add_verify_command(CLI::App& app);

@@ -112,31 +112,28 @@ int run(const Args& a) {
   const Scenario scenario = load(a.scenario);
   const Plan plan = build_plan(plan_or_bad_input(scenario, a.scenario));
   const std::string robot_file = a.robot.empty() ? toro_urdf_path().string() : a.robot;
-  RobotModel robot = load_robot(a.robot, a.robot_option->count() > 0, a.links, o.simulation.links);
-  try {
-    check_robot_matches_plan(robot, o.simulation.links, plan.constants());
-  } catch (const std::invalid_argument& e) {
-    throw BadInput{a.scenario + " against " + robot_file + ": " + e.what()};
-  }
+  const RobotModel robot = load_robot_for_plan(a.scenario, plan.constants(), a.robot, a.robot_option->count() > 0,
+                                               a.links, o.simulation.links);
   // The phase classes: the given ones, each of which the plan must have; else every one it has.
   std::vector<PushInstant> instants;
   std::string has;
   for (PushPhase p : kPushPhases)
     if (const std::optional<PushInstant> i = push_instant(plan, p, o.simulation.control_period)) {
       has += (has.empty() ? "" : ", ") + std::string(to_string(p));
-      if (!phases || std::find(phases->begin(), phases->end(), p) != phases->end()) instants.push_back(*i);
-    } else if (phases && std::find(phases->begin(), phases->end(), p) != phases->end()) {
-      throw BadInput{fmt::format("--phases: expected phase classes that {}'s plan has ({}), got '{}' ({} has none)",
-                                 a.scenario, has.empty() ? "none" : has, a.phases, to_string(p))};
+      instants.push_back(*i);
     }
   if (instants.empty()) throw BadInput{a.scenario + ": robustness: expected a plan with a walking single support, "
                                                     "walking double support, running stance or flight, got none"};
   if (phases) {  // in the order given
-    std::vector<PushInstant> ordered;
-    for (PushPhase p : *phases)
-      for (const PushInstant& i : instants)
-        if (i.phase == p) ordered.push_back(i);
-    instants = ordered;
+    std::vector<PushInstant> given;
+    for (PushPhase p : *phases) {
+      const auto it = std::find_if(instants.begin(), instants.end(), [p](const PushInstant& i) { return i.phase == p; });
+      if (it == instants.end())
+        throw BadInput{fmt::format("--phases: expected phase classes that {}'s plan has ({}), got '{}' ({} has none)",
+                                   a.scenario, has, a.phases, to_string(p))};
+      given.push_back(*it);
+    }
+    instants = given;
   }
   o.phases.clear();
   for (const PushInstant& i : instants) o.phases.push_back(i.phase);

@@ -169,12 +169,8 @@ int run(const Args& a) {
   const Scenario scenario = load(a.scenario);
   const Plan plan = build_plan(plan_or_bad_input(scenario, a.scenario));
   const std::string robot_file = a.robot.empty() ? toro_urdf_path().string() : a.robot;
-  RobotModel robot = load_robot(a.robot, a.robot_option->count() > 0, a.links, o.links);
-  try {
-    check_robot_matches_plan(robot, o.links, plan.constants());
-  } catch (const std::invalid_argument& e) {
-    throw BadInput{a.scenario + " against " + robot_file + ": " + e.what()};
-  }
+  const RobotModel robot =
+      load_robot_for_plan(a.scenario, plan.constants(), a.robot, a.robot_option->count() > 0, a.links, o.links);
   const double simulated = o.settle + (o.stop_time ? *o.stop_time : plan.duration() + o.hold);
   if (const double ticks = std::ceil(simulated / o.control_period); !(ticks <= kMaxSimulationTicks))
     throw BadInput{fmt::format("{}: simulation: expected at most {:.0f} control ticks, got {:.0f} ({} s settling + {} s "
@@ -263,6 +259,17 @@ RobotModel load_robot(const std::string& file, bool given, const std::vector<std
     check_link_names(robot, links);
   } catch (const std::invalid_argument& e) {
     throw BadInput{robot_file + ": " + e.what()};
+  }
+  return robot;
+}
+
+RobotModel load_robot_for_plan(const std::string& scenario, const PlanConstants& constants, const std::string& file,
+                               bool given, const std::vector<std::string>& link_specs, RobotLinkNames& links) {
+  RobotModel robot = load_robot(file, given, link_specs, links);
+  try {
+    check_robot_matches_plan(robot, links, constants);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{scenario + " against " + (file.empty() ? toro_urdf_path().string() : file) + ": " + e.what()};
   }
   return robot;
 }
