@@ -50,6 +50,14 @@ walkrun_add_test(disturbances LIBS walkrun::sim walkrun::io)
 walkrun_add_test(robot_info LIBS walkrun::sim)
 walkrun_add_test(sim_output LIBS walkrun::sim)
 walkrun_add_test(whole_body_controller LIBS walkrun::sim)
+# Robustness scans: the bisection, and a small scan through the CLI — under mpirun on two ranks where the build has
+# MPI (root in CI containers needs --allow-run-as-root, as verify_sweep_mpi) — re-simulated through the library.
+walkrun_add_test(robustness LIBS walkrun::sim walkrun::io)
+add_dependencies(robustness_test walkrun)
+if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(robustness_test PRIVATE WALKRUN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  set_tests_properties(robustness PROPERTIES PROCESSORS 2)  # its scan runs on two ranks: ctest -j counts both
+endif()
 # The Simbody TUs (C++17, -UNDEBUG) against every other object: their shared inline functions must be identical.
 # Not in sanitizer builds: instrumentation differs with the TUs' flags (their -UNDEBUG code has more to check),
 # and those builds never ship.
@@ -57,7 +65,8 @@ if(WALKRUN_SANITIZE STREQUAL "")
   add_test(NAME odr_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/odr_check.sh ${CMAKE_BINARY_DIR})
 endif()
 walkrun_add_test(snapshots LIBS walkrun::sim walkrun::io)
-walkrun_add_test(report LIBS walkrun::reports PNG::PNG)
+# walkrun::sim for robustness_json(), the writer of the robustness.json the report reads.
+walkrun_add_test(report LIBS walkrun::reports walkrun::sim PNG::PNG)
 walkrun_add_test(dcm_tracking CORE LIBS walkrun::core walkrun::io)
 walkrun_add_test(scenario_yaml CORE LIBS walkrun::io)
 walkrun_add_test(plan_writer CORE LIBS walkrun::io)

@@ -873,7 +873,8 @@ ERROR_ROW(report, not_a_directory) {
 
 ERROR_ROW(report, nothing_to_report) {
   fs::create_directories(row.dir() / "out");
-  report_rejects(row, "report out", "error: out: expected plan.json/trajectory.csv, verify.json, scaling.csv or sim.csv/sim.json");
+  report_rejects(row, "report out",
+                 "error: out: expected plan.json/trajectory.csv, verify.json, scaling.csv, sim.csv/sim.json or robustness.json");
 }
 
 ERROR_ROW(report, not_json) {
@@ -953,6 +954,21 @@ ERROR_ROW(report, simulation_fields) {
   j["rms_mm"]["vrp"] = {1.0, 2.0};
   row.write("out/sim.json", j.dump(1));
   report_rejects(row, "report out", "error: out/sim.json: rms_mm.vrp: expected an array of 3 finite numbers [x, y, z] (mm), got ");
+}
+
+ERROR_ROW(report, robustness_fields) {
+  const std::string scenario = row.write("walk.yaml", kValid);
+  // The cheapest real scan: one direction, open loop, a tolerance of 0.9 m g (one probe and the maximum or F = 0).
+  const Result scan = row.run("robustness " + scenario + " --directions 1 --modes open --tolerance 700 --out out");
+  BOOST_TEST_REQUIRE(scan.status == 0, scan.err);
+  nlohmann::json j = nlohmann::json::parse(walkrun::test::read_file(row.dir() / "out/robustness.json"));
+  j["cells"][0]["mode"] = "closed";
+  row.write("out/robustness.json", j.dump(1));
+  report_rejects(row, "report out", "error: out/robustness.json: cells[0].mode: expected a mode listed in modes, got \"closed\"");
+  j["cells"][0]["mode"] = "open";
+  j["push"].erase("duration_s");
+  row.write("out/robustness.json", j.dump(1));
+  report_rejects(row, "report out", "error: out/robustness.json: push.duration_s: expected a finite number ≥ 0, got nothing");
 }
 
 // ---- the output folder (--out DIR, report DIR) ----------------------------------------------------------------
@@ -1037,7 +1053,8 @@ ERROR_ROW(output, parent_read_only) {
 ERROR_ROW(cli, no_command) { row.rejects("", 2, "error: A subcommand is required (walkrun --help lists the options)"); }
 
 ERROR_ROW(cli, unknown_command) {
-  row.rejects("frobnicate walk.yaml", 2, "error: COMMAND: expected plan, verify, scale, report, simulate or robot, got 'frobnicate'");
+  row.rejects("frobnicate walk.yaml", 2,
+              "error: COMMAND: expected plan, verify, scale, report, simulate, robot or robustness, got 'frobnicate'");
 }
 
 ERROR_ROW(cli, unknown_option) {
@@ -1076,7 +1093,11 @@ ERROR_ROW(cli, number) {
       {"plan " + s + " --dt", "--dt"},
       {"simulate " + s + " --no-render --stop", "--stop"},
       {"scale --sequences 1 --dense-time-limit", "--dense-time-limit"},
-      {"scale --sequences 1 --dense-memory-limit", "--dense-memory-limit"}};
+      {"scale --sequences 1 --dense-memory-limit", "--dense-memory-limit"},
+      {"robustness " + s + " --duration", "--duration"},
+      {"robustness " + s + " --max-force", "--max-force"},
+      {"robustness " + s + " --tolerance", "--tolerance"},
+      {"robustness " + s + " --window", "--window"}};
   for (const auto& [args, option] : options)
     for (const char* bad : {"nan", "inf", "-1", "1ms", "''"}) {
       const std::string shown = std::string(bad) == "''" ? "" : bad;
@@ -1084,6 +1105,11 @@ ERROR_ROW(cli, number) {
       row.expect(r, 2, "error: " + option + ": expected ");
       row.expect_contains(r, ", got '" + shown + "'");
     }
+  // A tolerance above the maximum force (given, or the plan's m g = 776.952 N).
+  row.rejects("robustness " + s + " --max-force 100 --tolerance 200 --out out", 2,
+              "error: --tolerance: expected a positive force in N, at most the maximum force 100 N, got '200'");
+  row.rejects("robustness " + s + " --tolerance 800 --out out", 2,
+              "error: --tolerance: expected a positive force in N, at most the maximum force 776.952 N, got '800'");
 }
 
 ERROR_ROW(cli, integer) {
@@ -1094,7 +1120,8 @@ ERROR_ROW(cli, integer) {
       {"verify --sweep 3 --seed", "--seed"},
       {"verify --sweep 3 --ode-every", "--ode-every"},
       {"verify " + s + " --symbolic-samples", "--symbolic-samples"},
-      {"scale --sequences 1 --max-repeats", "--max-repeats"}};
+      {"scale --sequences 1 --max-repeats", "--max-repeats"},
+      {"robustness " + s + " --directions", "--directions"}};
   for (const auto& [args, option] : options)
     for (const char* bad : {"-1", "2.5", "nan", "99999999999999999999", "''"}) {
       const std::string shown = std::string(bad) == "''" ? "" : bad;
@@ -1103,6 +1130,7 @@ ERROR_ROW(cli, integer) {
       row.expect_contains(r, ", got '" + shown + "'");
     }
   row.rejects("verify --sweep 3 --seed 4294967296 --out out", 2, "error: --seed: expected an integer in [0, 4294967295], got '4294967296'");
+  row.rejects("robustness " + s + " --directions 0 --out out", 2, "error: --directions: expected an integer in [1, 360], got '0'");
 }
 
 ERROR_ROW(cli, verify_mode) {
@@ -1172,6 +1200,25 @@ ERROR_ROW(cli, delay) {
               "error: --delay: expected a multiple of the 0.001 s control period in [0, 1] s, got '0.0015'");
   row.rejects("simulate " + s + " --no-render --delay -0.001 --out out", 2,
               "error: --delay: expected a multiple of the 0.001 s control period in [0, 1] s, got '-0.001'");
+}
+
+ERROR_ROW(cli, robustness_lists) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("robustness " + s + " --phases stance --out out", 2,
+              "error: --phases: expected a comma-separated list of distinct phase classes walk_single_support, "
+              "walk_double_support, run_stance, run_flight, got 'stance'");
+  row.rejects("robustness " + s + " --phases run_flight,run_flight --out out", 2, "error: --phases: expected ");
+  row.rejects("robustness " + s + " --phases '' --out out", 2, "error: --phases: expected ");
+  row.rejects("robustness " + s + " --modes closed --out out", 2,
+              "error: --modes: expected a comma-separated list of distinct modes open, replan, got 'closed'");
+  row.rejects("robustness " + s + " --modes open,open --out out", 2, "error: --modes: expected ");
+}
+
+ERROR_ROW(cli, robustness_phase) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("robustness " + s + " --phases walk_single_support,run_stance --out out", 2,
+              "error: --phases: expected phase classes that " + s + "'s plan has (walk_single_support), got "
+              "'walk_single_support,run_stance' (run_stance has none)");
 }
 
 // ---- the registry ---------------------------------------------------------------------------------------------

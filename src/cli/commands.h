@@ -53,6 +53,11 @@ struct Command {
 /// @param given whether --robot was on the command line (an empty FILE is then refused)
 [[nodiscard]] RobotModel load_robot(const std::string& file, bool given, const std::vector<std::string>& link_specs,
                                     RobotLinkNames& links);
+/// load_robot(), then check_robot_matches_plan() against the plan of `scenario` (its file name, for the message): a
+/// robot that is not the scenario's becomes BadInput `SCENARIO against ROBOT: …`.
+[[nodiscard]] RobotModel load_robot_for_plan(const std::string& scenario, const PlanConstants& constants,
+                                             const std::string& file, bool given,
+                                             const std::vector<std::string>& link_specs, RobotLinkNames& links);
 
 Command add_plan_command(CLI::App& app);
 Command add_verify_command(CLI::App& app);
@@ -60,6 +65,7 @@ Command add_scale_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
 Command add_robot_command(CLI::App& app);
+Command add_robustness_command(CLI::App& app);
 /// The names `--report` adds to a command's OutputDir.
 inline const std::vector<std::string> kReportNames = {"report.html", "report.pdf"};
 /// Writes report.html + report.pdf into `out`'s staging directory from what it holds (the command's new files and
