@@ -125,8 +125,12 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
   }
   if (d.robustness) {
     const RobustnessRun* rp = &*d.robustness;
-    const std::string modes = d.robustness->modes.size() == 2 ? "open loop (blue) and with replanning (red)"
-                                                              : robustness_mode_name(d.robustness->modes.front());
+    std::string modes;
+    for (std::size_t i = 0; i < d.robustness->modes.size(); ++i) {
+      const std::string& m = d.robustness->modes[i];
+      modes += (i == 0 ? "" : i + 1 == d.robustness->modes.size() ? " and " : ", ") + robustness_mode_name(m) +
+               (m == "open" ? " (blue)" : m == "replan" ? " (red)" : " (green)");
+    }
     for (const RobustnessRun::Phase& ph : d.robustness->phases)
       figs.push_back({"robustness-" + ph.name, "Robustness",
                       fmt::format("Largest survived push, {} (push at {:.3f} s)", ph.name, ph.push_t),

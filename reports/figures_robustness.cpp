@@ -10,7 +10,18 @@ namespace walkrun::report::figures_internal {
 
 namespace {
 
-constexpr int kOpen = kCom, kReplan = kDcm;  // blue, red
+constexpr int kOpen = kCom, kReplan = kDcm, kAdjust = kVrp;  // blue, red, green
+
+/// A mode's colour, point symbol (PLplot's poin codes: 4 circle, 6 square, 3 star), line style and symbol name.
+struct ModeStyle {
+  int colour, symbol, line;
+  const char* symbol_name;
+};
+ModeStyle mode_style(const std::string& mode) {
+  if (mode == "open") return {kOpen, 4, kSolid, "circles"};
+  if (mode == "replan") return {kReplan, 6, kDashed, "squares"};
+  return {kAdjust, 3, kDotted, "stars"};
+}
 
 /// The plot coordinates of radius r at heading-frame angle θ (deg): up is forward, left the robot's left.
 std::array<double, 2> polar(double r, double deg) {
@@ -86,7 +97,8 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
   std::vector<LegendItem> items;
   bool any_max = false, any_unpushed = false;
   for (const std::string& mode : r.modes) {
-    const int colour = mode == "open" ? kOpen : kReplan;
+    const ModeStyle style = mode_style(mode);
+    const int colour = style.colour;
     std::vector<PLFLT> xs, ys;
     for (int k = 0; k < r.directions; ++k)
       for (const auto& c : r.cells)
@@ -96,18 +108,17 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
           PLFLT px = x, py = y;
           p.col0(colour);
           p.schr(0, 0.9);
-          p.poin(1, &px, &py, c.unpushed_fell ? 5 : c.survived_max ? 7 : mode == "open" ? 4 : 6);
+          p.poin(1, &px, &py, c.unpushed_fell ? 5 : c.survived_max ? 7 : style.symbol);
           any_max = any_max || c.survived_max;
           any_unpushed = any_unpushed || c.unpushed_fell;
         }
     if (xs.size() >= 3) xs.push_back(xs.front()), ys.push_back(ys.front());
     p.col0(colour);
-    p.lsty(mode == "open" ? kSolid : kDashed);
+    p.lsty(style.line);
     p.width(2.0);
     if (xs.size() >= 2) p.line(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
     p.lsty(kSolid);
-    items.push_back({robustness_mode_name(mode) + (mode == "open" ? " (circles)" : " (squares)"), colour,
-                     mode == "open" ? kSolid : kDashed});
+    items.push_back({robustness_mode_name(mode) + " (" + style.symbol_name + ")", colour, style.line});
   }
   p.col0(kBlack);
   p.schr(0, 0.8);
@@ -127,6 +138,10 @@ void draw_robustness_polar(plstream& p, const Frame& f, const RobustnessRun& r, 
 
 namespace walkrun::report {
 
-std::string robustness_mode_name(const std::string& mode) { return mode == "open" ? "open loop" : "replan (closed loop)"; }
+std::string robustness_mode_name(const std::string& mode) {
+  if (mode == "open") return "open loop";
+  if (mode == "replan") return "replan (closed loop)";
+  return "replan + step adjustment";
+}
 
 }  // namespace walkrun::report

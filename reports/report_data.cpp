@@ -405,10 +405,10 @@ RobustnessRun read_robustness(const fs::path& p) {
   r.tolerance_mg = j.number("push.tolerance_mg", true);
   if (const auto* v = j.find("push.window_s"); v != nullptr && !v->is_null()) r.window_s = j.number("push.window_s", true);
   r.directions = static_cast<int>(j.count("push.directions"));
-  const nlohmann::json& modes = array_at(j, "modes", "modes 'open' or 'replan'");
+  const nlohmann::json& modes = array_at(j, "modes", "modes 'open', 'replan' or 'adjust'");
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    if (!modes[i].is_string() || (modes[i] != "open" && modes[i] != "replan"))
-      j.fail("modes[" + std::to_string(i) + "]", "'open' or 'replan'", &modes[i]);
+    if (!modes[i].is_string() || (modes[i] != "open" && modes[i] != "replan" && modes[i] != "adjust"))
+      j.fail("modes[" + std::to_string(i) + "]", "'open', 'replan' or 'adjust'", &modes[i]);
     r.modes.push_back(modes[i].get<std::string>());
   }
   const nlohmann::json& phases = array_at(j, "phases", "phase objects");

@@ -39,7 +39,8 @@ std::vector<T> parse_names(const std::string& list, const std::array<T, N>& all,
   return out;
 }
 
-constexpr std::array<ControlMode, 2> kControlModes = {ControlMode::open_loop, ControlMode::replan};
+constexpr std::array<ControlMode, 3> kControlModes = {ControlMode::open_loop, ControlMode::replan,
+                                                      ControlMode::step_adjust};
 
 bool is_walk(const PlanPhase& p, PhaseKind k) { return p.gait == Gait::walk && p.kind == k; }
 
@@ -72,7 +73,14 @@ const char* to_string(PushPhase p) {
   return "?";
 }
 
-const char* to_string(ControlMode m) { return m == ControlMode::open_loop ? "open" : "replan"; }
+const char* to_string(ControlMode m) {
+  switch (m) {
+    case ControlMode::open_loop: return "open";
+    case ControlMode::replan: return "replan";
+    case ControlMode::step_adjust: return "adjust";
+  }
+  return "?";
+}
 
 std::vector<PushPhase> parse_push_phases(const std::string& list) {
   return parse_names(list, kPushPhases,
@@ -81,7 +89,7 @@ std::vector<PushPhase> parse_push_phases(const std::string& list) {
 }
 
 std::vector<ControlMode> parse_control_modes(const std::string& list) {
-  return parse_names(list, kControlModes, "a comma-separated list of distinct modes open, replan");
+  return parse_names(list, kControlModes, "a comma-separated list of distinct modes open, replan, adjust");
 }
 
 std::optional<PushInstant> push_instant(const Plan& plan, PushPhase phase, double tick) {
@@ -225,8 +233,9 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
   if (!instant)
     throw std::invalid_argument(std::string("run_robustness_job: expected a plan with a ") + to_string(job.phase) +
                                 " push instant, got a plan without one");
-  if (job.mode == ControlMode::replan && replanner == nullptr)
-    throw std::invalid_argument("run_robustness_job: expected a Replanner for a replan job, got none");
+  if (job.mode != ControlMode::open_loop && replanner == nullptr)
+    throw std::invalid_argument(std::string("run_robustness_job: expected a Replanner for a ") + to_string(job.mode) +
+                                " job, got none");
   RobustnessCell cell;
   cell.job = job;
   cell.instant = *instant;
@@ -245,11 +254,15 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
     o.stop_time = stop;
     o.frame_period = 0.0;  // no rendering
     o.progress = {};
+    if (job.mode == ControlMode::replan)
+      o.step_adjustment.reset();
+    else if (job.mode == ControlMode::step_adjust && !o.step_adjustment)
+      o.step_adjustment = StepAdjustmentOptions{};
     PushProbe p;
     const auto wall0 = std::chrono::steady_clock::now();
     try {
       const SimulationResult r =
-          job.mode == ControlMode::replan ? simulate(model, *replanner, o) : simulate(model, plan, o);
+          job.mode == ControlMode::open_loop ? simulate(model, plan, o) : simulate(model, *replanner, o);
       p.survived = !r.fell;
       p.fell_at = r.fell ? r.fell_at : 0.0;
       p.fall_reason = r.fall_reason;

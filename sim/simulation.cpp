@@ -480,21 +480,25 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   int recorded = 0;
   Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
   std::array<std::optional<Eigen::Vector2d>, 2> stance_anchor;  // each sole where its current stance began
-  // Closed loop with step adjustment: the scenario with the footsteps moved so far, and the Replanner built on it.
+  // Closed loop with step adjustment: the adjuster (against the caller's scenario), the scenario with the footsteps
+  // moved so far, and a Replanner of its own on it (built at the first adjustment; later ones move its footsteps,
+  // Replanner::move_footsteps, keeping its factorisations). The caller's Replanner is never moved.
   Replanner* active = replanner;
   std::unique_ptr<Replanner> adjusted_replanner;
   std::optional<Scenario> adjusted_scenario;
-  StepAdjustmentOptions step_options = o.step_adjustment.value_or(StepAdjustmentOptions{});
+  std::optional<StepAdjuster> adjuster;
   if (replanner != nullptr && o.step_adjustment) {
     if (replanner->scenario() == nullptr)
       throw std::invalid_argument("simulate: step adjustment: expected a Replanner built from a scenario, got one "
                                   "built from stages");
     adjusted_scenario = *replanner->scenario();
+    StepAdjustmentOptions step_options = *o.step_adjustment;
     // On stones (stepping stones, floor errors) a foothold may move only within its stone: by at most the least
     // margin of a stone around its sole (kStoneMargin, less next to a floor error: stone_margin()).
     for (const GroundBox& b : setup.stones)
       step_options.max_shift = std::min({step_options.max_shift, b.half_extents.x() - 0.5 * pc.foot_length,
                                          b.half_extents.y() - 0.5 * pc.foot_width});
+    adjuster.emplace(*adjusted_scenario, step_options);
   }
   // What the controller reads: the measured state delay_ticks ticks late, the dynamics as the nominal model's. A
   // uniform mass scaling (with_scaled_masses) scales M, h (gravity and velocity terms alike) and L by 1 + F and
@@ -523,11 +527,11 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       const MeasuredState measured{std::max(0.0, sensed->time - o.settle), sensed->com, sensed->com_velocity};
       // Step adjustment first: a moved footstep needs a Replanner on the adjusted scenario, whose replan is then the
       // reference (and whose later replans continue it).
-      if (adjusted_scenario) {
+      if (adjuster) {
         const Plan& current = replanned ? *replanned : plan;
         std::optional<StepAdjustment> a;
         try {
-          a = adjust_next_footstep(*replanner->scenario(), current, measured, step_options);
+          a = adjuster->adjust(current, measured);
         } catch (const std::invalid_argument&) {
           a.reset();  // a state the law does not take (e.g. not finite): the fall checks below see it
         }
@@ -535,7 +539,10 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           Footstep& step = adjusted_scenario->sequences[a->sequence].footsteps[a->footstep];
           step.position.head<2>() = a->scenario.sequences[a->sequence].footsteps[a->footstep].position.head<2>();
           try {
-            adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
+            if (adjusted_replanner)
+              adjusted_replanner->move_footsteps(*adjusted_scenario);
+            else
+              adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
             replanned = adjusted_replanner->replan(measured);
             active = adjusted_replanner.get();
             result.replans.push_back(tp);

@@ -103,12 +103,15 @@ if(WALKRUN_WITH_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(verify_sweep_mpi PROPERTIES PASS_REGULAR_EXPRESSION "PASS \\(0 internal failures.*2 processes\\)")
 endif()
 
-# walkrun simulate through the CLI (exit 0 = the robot did not fall): every shipped scenario with the thesis'
-# setting (torque limits off, ch. 8), and the walk with the URDF torque limits enforced.
+# walkrun simulate through the CLI (exit 0 = the robot did not fall): every shipped scenario in the default closed
+# loop (replanning and step adjustment, issue 18) with the thesis' torque setting (limits off, ch. 8); the thesis
+# scenario in the thesis' open loop as well; and the walk with the URDF torque limits enforced.
 foreach(_s ${_scenarios})
   get_filename_component(_name ${_s} NAME_WE)
   add_test(NAME simulate_${_name} COMMAND walkrun simulate ${_s} --no-render --out ${PROJECT_BINARY_DIR}/sim-out/${_name})
 endforeach()
+add_test(NAME simulate_thesis_open_loop COMMAND walkrun simulate ${PROJECT_SOURCE_DIR}/scenarios/thesis.yaml --no-render
+                                        --no-replan --out ${PROJECT_BINARY_DIR}/sim-out/thesis-open-loop)
 add_test(NAME simulate_walk_torque_limits COMMAND walkrun simulate ${PROJECT_SOURCE_DIR}/scenarios/walk.yaml --torque-limits
                                           --out ${PROJECT_BINARY_DIR}/sim-out/walk-limits)
 

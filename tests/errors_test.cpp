@@ -1172,8 +1172,8 @@ ERROR_ROW(cli, push) {
 
 ERROR_ROW(cli, step_adjust) {
   const std::string s = row.write("walk.yaml", kValid);
-  row.rejects("simulate " + s + " --no-render --step-adjust --out out", 2,
-              "error: --step-adjust: expected --replan as well, got --step-adjust alone");
+  row.rejects("simulate " + s + " --no-render --no-replan --no-step-adjust --out out", 2,
+              "error: --no-step-adjust: expected the closed loop (no --no-replan), got --no-step-adjust with --no-replan");
 }
 
 ERROR_ROW(cli, mass_error) {
@@ -1210,7 +1210,7 @@ ERROR_ROW(cli, robustness_lists) {
   row.rejects("robustness " + s + " --phases run_flight,run_flight --out out", 2, "error: --phases: expected ");
   row.rejects("robustness " + s + " --phases '' --out out", 2, "error: --phases: expected ");
   row.rejects("robustness " + s + " --modes closed --out out", 2,
-              "error: --modes: expected a comma-separated list of distinct modes open, replan, got 'closed'");
+              "error: --modes: expected a comma-separated list of distinct modes open, replan, adjust, got 'closed'");
   row.rejects("robustness " + s + " --modes open,open --out out", 2, "error: --modes: expected ");
 }
 

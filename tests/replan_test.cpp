@@ -424,3 +424,45 @@ BOOST_AUTO_TEST_CASE(bad_arguments_throw_and_leave_the_replanner_unchanged) {
   BOOST_TEST((r.solution().targets.array() == r.stages().solution.targets.array()).all());
   BOOST_TEST((r.solution().waypoints.array() == r.stages().solution.waypoints.array()).all());
 }
+
+BOOST_AUTO_TEST_CASE(moving_footsteps_equals_a_replanner_built_on_the_moved_scenario) {
+  // move_footsteps keeps every phase system and its analysis; a Replanner built from scratch on the moved scenario
+  // factors its own. Both replan the same state with the same arithmetic on the same matrices (checked equal), so the
+  // plans agree bit for bit — in a walk (footstep 2 of the first walk) and in a run (a touchdown of the first run).
+  Scenario moved = thesis();
+  moved.sequences[0].footsteps[2].position.head<2>() += Eigen::Vector2d(0.04, -0.03);
+  moved.sequences[1].footsteps[1].position.head<2>() += Eigen::Vector2d(-0.02, 0.05);
+  Replanner r(thesis());
+  const std::size_t analyses = r.symbolic_analyses();
+  std::mt19937 rng(17);
+  (void)r.replan(perturbed(r.nominal(), 0.2 * r.nominal().duration(), rng));  // a replan state to be forgotten
+  r.move_footsteps(moved);
+  Replanner fresh(moved);
+  BOOST_TEST(r.symbolic_analyses() == analyses);  // nothing re-analysed
+  BOOST_TEST(r.scenario()->sequences[0].footsteps[2].position.x() == moved.sequences[0].footsteps[2].position.x());
+  const std::vector<double> all = grid_after(fresh.nominal(), 0.0, 0.01);
+  BOOST_TEST(max_difference(r.nominal(), fresh.nominal(), all) == 0.0);
+  // The moved footstep is where the foot lands: the nominal plans differ from the unmoved one's.
+  BOOST_TEST(max_difference(r.nominal(), Replanner(thesis()).nominal(), all) > 0.01);
+  for (double f : {0.15, 0.3, 0.45, 0.6}) {
+    const MeasuredState m = perturbed(fresh.nominal(), f * fresh.nominal().duration(), rng);
+    const Plan a = r.replan(m), b = fresh.replan(m);
+    BOOST_TEST(max_difference(a, b, grid_after(fresh.nominal(), m.time, 0.01)) == 0.0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(moving_footsteps_refuses_other_timings_and_leaves_the_replanner_unchanged) {
+  Replanner r(thesis());
+  const Plan before = r.nominal();
+  Scenario slower = thesis();
+  slower.sequences[0].footsteps[2].single_support = 0.65;  // thesis.yaml: 0.60 s
+  BOOST_CHECK_EXCEPTION(r.move_footsteps(slower), std::invalid_argument, [](const std::invalid_argument& e) {
+    const std::string w = e.what();
+    return w.find("expected a scenario that differs only in footstep x/y") != std::string::npos &&
+           w.find("got one whose plan differs in") != std::string::npos;
+  });
+  BOOST_TEST(max_difference(r.nominal(), before, grid_after(before, 0.0, 0.01)) == 0.0);
+  PlanStages stages = plan_stages(thesis());
+  Replanner from_stages(std::move(stages));
+  BOOST_CHECK_THROW(from_stages.move_footsteps(thesis()), std::invalid_argument);
+}

@@ -227,6 +227,9 @@ BOOST_AUTO_TEST_CASE(push_instants_follow_the_documented_rule_and_directions_the
               std::vector<PushPhase>{PushPhase::run_flight, PushPhase::walk_single_support}));
   BOOST_CHECK_THROW((void)parse_push_phases("run_flight,run_flight"), std::invalid_argument);
   BOOST_CHECK_THROW((void)parse_control_modes("open,closed"), std::invalid_argument);
+  BOOST_TEST((parse_control_modes("adjust,open,replan") ==
+              std::vector<ControlMode>{ControlMode::step_adjust, ControlMode::open_loop, ControlMode::replan}));
+  BOOST_TEST(std::string(to_string(ControlMode::step_adjust)) == "adjust");
   RobustnessOptions o;
   o.directions = 0;
   BOOST_CHECK_THROW((void)robustness_jobs(o), std::invalid_argument);
@@ -285,7 +288,7 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
     BOOST_TEST(c.at("confirmed").get<bool>());
   }
   BOOST_TEST(simulations == j.at("simulations").get<long long>());
-  BOOST_TEST((seen == std::set<std::pair<std::string, int>>{{"open", 0}, {"open", 1}, {"replan", 0}, {"replan", 1}}));
+  BOOST_TEST((seen == std::set<std::pair<std::string, int>>{{"open", 0}, {"open", 1}, {"adjust", 0}, {"adjust", 1}}));  // the default modes
 
   const double tol = j.at("push").at("tolerance_n").get<double>();
   // Re-simulated here, to the plan end + hold as survival is defined, with a push built from the JSON's push time,
@@ -308,8 +311,9 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
         o.frame_period = 0.0;
         o.pushes = {Push{c.at("push_t").get<double>(), c.at("duration_s").get<double>(),
                          force * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0)}};
-        const SimulationResult r =
-            c.at("mode").get<std::string>() == "replan" ? simulate(model, replanner, o) : simulate(model, plan, o);
+        const std::string mode = c.at("mode").get<std::string>();
+        if (mode == "adjust") o.step_adjustment = StepAdjustmentOptions{};
+        const SimulationResult r = mode == "open" ? simulate(model, plan, o) : simulate(model, replanner, o);
         BOOST_TEST_MESSAGE("  " << force << " N: " << (r.fell ? "fell at " + std::to_string(r.fell_at) : "survived"));
         return !r.fell;
       };

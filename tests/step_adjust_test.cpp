@@ -172,6 +172,16 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   const Eigen::Vector2d foothold = step.position.head<2>() + cross->shift;
   const Eigen::Vector2d d = Eigen::Rotation2Dd(-stance.yaw) * (foothold - stance.position.head<2>());
   BOOST_TEST(std::abs(side * d.y() - o.min_width) < 1e-12);
+  // No adjustment within min_time_after_liftoff of the lift-off or min_time_left of the touchdown; just outside both
+  // windows the same error is adjusted for.
+  const auto phase = std::find_if(plan.phases().begin(), plan.phases().end(),
+                                  [&](const PlanPhase& p) { return p.t0 <= t && t < p.t1; });
+  BOOST_TEST_REQUIRE((phase != plan.phases().end()));
+  for (const auto& [at, adjusted] :
+       {std::pair{phase->t0 + 0.9 * o.min_time_after_liftoff, false}, std::pair{phase->t0 + 1.1 * o.min_time_after_liftoff, true},
+        std::pair{phase->t1 - 0.9 * o.min_time_left, false}, std::pair{phase->t1 - 1.1 * o.min_time_left, true}})
+    BOOST_TEST(adjust_next_footstep(thesis(), plan, pushed(plan, at, {0.05, 0.0}), o).has_value() == adjusted,
+               "at " << at - phase->t0 << " s into the single support");
   // The adjusted scenarios are valid and plan.
   BOOST_CHECK_NO_THROW((void)make_plan(far->scenario));
   BOOST_CHECK_NO_THROW((void)make_plan(cross->scenario));
@@ -195,4 +205,38 @@ BOOST_AUTO_TEST_CASE(bad_options_and_states_throw_naming_them) {
   Scenario fewer = thesis();
   fewer.sequences.back().footsteps.pop_back();
   BOOST_CHECK_THROW((void)adjust_next_footstep(fewer, plan, m), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(a_reused_step_adjuster_equals_the_one_shot_and_plans_each_gain_once) {
+  // The StepAdjuster caches one gain plan per footstep (g(t) does not depend on the foothold); the one-shot
+  // adjust_next_footstep plans both again at every call. Same arithmetic on the same plans: equal bit for bit, over
+  // every walking single support of thesis.yaml, with a 3 cm DCM error that each of them adjusts for.
+  const Plan plan = make_plan(thesis());
+  StepAdjuster adjuster(thesis());
+  BOOST_TEST(adjuster.gain_plans() == 0u);
+  int adjusted = 0;
+  std::size_t single_supports = 0;
+  for (const PlanPhase& p : plan.phases()) {
+    if (p.gait != Gait::walk || p.kind != PhaseKind::single_support) continue;
+    ++single_supports;
+    for (double f : {0.2, 0.4, 0.6}) {
+      const MeasuredState m = pushed(plan, p.t0 + f * p.duration(), {0.03, -0.01});
+      const std::optional<StepAdjustment> a = adjuster.adjust(plan, m);
+      const std::optional<StepAdjustment> b = adjust_next_footstep(thesis(), plan, m);
+      BOOST_TEST_REQUIRE(a.has_value() == b.has_value());
+      if (!a) continue;
+      ++adjusted;
+      BOOST_TEST(a->sequence == b->sequence);
+      BOOST_TEST(a->footstep == b->footstep);
+      BOOST_TEST(a->gain == b->gain);
+      BOOST_TEST((a->shift.array() == b->shift.array()).all());
+    }
+  }
+  // The last single support of each walk before a run lands on the run's first footstep, a running touchdown, and
+  // is not adjusted: one per run.
+  const auto runs = static_cast<std::size_t>(std::count_if(thesis().sequences.begin(), thesis().sequences.end(),
+                                                           [](const Sequence& s) { return s.gait == Gait::run; }));
+  BOOST_TEST(runs == 2u);
+  BOOST_TEST(adjusted == 3 * static_cast<int>(single_supports - runs));
+  BOOST_TEST(adjuster.gain_plans() == single_supports - runs);  // one per walking footstep adjusted
 }

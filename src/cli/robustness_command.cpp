@@ -27,7 +27,7 @@ struct Args {
   std::vector<std::string> links;
   std::string directions = "8";
   std::string phases;  // not given: every phase class the plan has
-  std::string modes = "open,replan";
+  std::string modes = "open,adjust";
   std::string duration = "0.1";
   std::string max_force, tolerance;  // not given: 1.0 m g and 0.02 m g
   std::string window = "end";
@@ -144,7 +144,7 @@ int run(const Args& a) {
   }
   const std::pair<double, double> bounds = robustness_bounds(plan.constants(), o);
   std::optional<Replanner> replanner;
-  if (std::find(o.modes.begin(), o.modes.end(), ControlMode::replan) != o.modes.end()) {
+  if (std::any_of(o.modes.begin(), o.modes.end(), [](ControlMode m) { return m != ControlMode::open_loop; })) {
     try {
       replanner.emplace(scenario);
     } catch (const PlanningError& e) {
@@ -226,7 +226,8 @@ Command add_robustness_command(CLI::App& app) {
   args->phases_option = sub->add_option(
       "--phases", args->phases,
       "Phase classes: walk_single_support, walk_double_support, run_stance, run_flight (default: those the plan has)");
-  sub->add_option("--modes", args->modes, "open (open loop) and/or replan (closed loop)")->capture_default_str();
+  sub->add_option("--modes", args->modes, "of open (open loop), replan (closed loop, footsteps as planned) and adjust (closed loop with step "
+                  "adjustment, walkrun simulate's default)")->capture_default_str();
   sub->add_option("--duration", args->duration, "Push duration (s)")->capture_default_str();
   args->max_force_option = sub->add_option("--max-force", args->max_force, "Bisection upper bound (N; default 1.0 m g)");
   args->tolerance_option = sub->add_option("--tolerance", args->tolerance, "Bisection tolerance (N; default 0.02 m g)");

@@ -30,8 +30,8 @@ struct Args {
   std::string scenario, out, robot;
   bool report = false;
   bool torque_limits = false;
-  bool replan = false;  // --replan: the closed loop of issue 18
-  bool step_adjust = false;  // --step-adjust: with --replan, the step adjustment of issue 18
+  bool replan = true;  // !--no-replan: the closed loop of issue 18 (the thesis' open loop with --no-replan)
+  bool step_adjust = true;  // !--no-step-adjust: in the closed loop, the step adjustment of issue 18
   bool render = true;
   std::string stop;  // not given: the plan end + hold
   std::vector<std::string> links;  // ROLE=NAME, --link
@@ -177,8 +177,9 @@ FloorError parse_floor_error(const std::string& spec) {
 int run(const Args& a) {
   // Every input check comes before the first write, so bad input leaves no output behind.
   SimulationOptions o;
-  if (a.step_adjust && !a.replan) throw BadInput{"--step-adjust: expected --replan as well, got --step-adjust alone"};
-  if (a.step_adjust) o.step_adjustment = StepAdjustmentOptions{};
+  if (!a.step_adjust && !a.replan)
+    throw BadInput{"--no-step-adjust: expected the closed loop (no --no-replan), got --no-step-adjust with --no-replan"};
+  if (a.replan && a.step_adjust) o.step_adjustment = StepAdjustmentOptions{};
   for (const std::string& spec : a.pushes) o.pushes.push_back(parse_push(spec));
   o.mass_error = number_option("--mass-error", a.mass_error, std::nextafter(-1.0, 0.0), std::numeric_limits<double>::max(),
                                "a number > -1");
@@ -372,11 +373,12 @@ Command add_simulate_command(CLI::App& app) {
                               "period, <= {} s)", SimulationOptions{}.control_period, kMaxDelay));
   sub->add_flag("--report", args->report, "Also write DIR/report.html and DIR/report.pdf");
   sub->add_flag("!--no-render", args->render, "Skip the OSMesa snapshots and the animation");
-  sub->add_flag("--replan", args->replan,
-                "Replan from the measured CoM state at every touchdown and when the DCM error exceeds 1 cm (closed loop)");
-  sub->add_flag("--step-adjust", args->step_adjust,
-                "With --replan: move the landing footstep by the DCM error predicted at its touchdown in walking single "
-                "supports (issue 18; docs/replanning.md)");
+  sub->add_flag("!--no-replan", args->replan,
+                "Open loop, as in the thesis: follow the plan as planned. By default the reference is replanned from the "
+                "measured CoM state at every touchdown and when the DCM error exceeds 1 cm (closed loop, issue 18)");
+  sub->add_flag("!--no-step-adjust", args->step_adjust,
+                "Closed loop without step adjustment. By default the landing footstep moves by the DCM error predicted "
+                "at its touchdown in walking single supports (issue 18; docs/replanning.md)");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

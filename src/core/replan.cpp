@@ -264,6 +264,7 @@ struct Replanner::Impl {
   std::vector<PhaseSystem> systems;  ///< per phase
   GlobalSolution current;           ///< Σ and X of the last replan
   std::optional<Scenario> scenario;  ///< the scenario, when built from one
+  PlannerOptions options;            ///< the options it was planned with, when built from one
   std::vector<Segment> segments;    ///< the segments of the last replan
   Eigen::MatrixXd rhs;              ///< workspace, (N_wp + 2) × 2
 
@@ -319,6 +320,64 @@ void Replanner::Impl::rebuild_segments(std::size_t q, const MeasuredState& state
 Replanner::Replanner(const Scenario& scenario, const PlannerOptions& options)
     : Replanner(plan_stages(scenario, options), options.solver) {
   impl_->scenario = scenario;
+  impl_->options = options;
+}
+
+namespace {
+
+/// Whether two sparse matrices are equal entry by entry, pattern included (compressed, as the assembly leaves them).
+bool identical(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros() || !a.isCompressed() ||
+      !b.isCompressed())
+    return false;
+  const auto nnz = static_cast<std::size_t>(a.nonZeros());
+  return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + nnz, b.innerIndexPtr()) &&
+         std::equal(a.valuePtr(), a.valuePtr() + nnz, b.valuePtr());
+}
+
+/// What of `b` differs from `a` in what the phase systems are built from (assemble_phase, measured_rows): the
+/// matrices G and T, the stance maps, the timed phases and the constants; empty when nothing does.
+std::string structural_difference(const PlanStages& a, const PlanStages& b) {
+  if (!identical(a.system.G, b.system.G)) return "the global constraint matrix G";
+  if (!identical(a.system.T, b.system.T)) return "the global target matrix T";
+  if (a.phases.size() != b.phases.size()) return "the phase count";
+  for (std::size_t q = 0; q < a.phases.size(); ++q)
+    if (a.phases[q].t0 != b.phases[q].t0 || a.phases[q].t1 != b.phases[q].t1 || a.phases[q].kind != b.phases[q].kind)
+      return "the timing of phase " + std::to_string(q);
+  if (a.constants.b != b.constants.b) return "b (3.5)";
+  if (a.system.stance_maps.size() != b.system.stance_maps.size()) return "the run count";
+  for (std::size_t j = 0; j < a.system.stance_maps.size(); ++j) {
+    if (a.system.stance_maps[j].size() != b.system.stance_maps[j].size()) return "the stance count of a run";
+    for (std::size_t i = 0; i < a.system.stance_maps[j].size(); ++i) {
+      const HorizontalStanceMap& p = a.system.stance_maps[j][i];
+      const HorizontalStanceMap& r = b.system.stance_maps[j][i];
+      if (p.a_p != r.a_p || p.a_v != r.a_v || p.a_atd != r.a_atd || p.a_ato != r.a_ato || p.e_foot != r.e_foot)
+        return "the stance map (5.24) of run " + std::to_string(j) + " stance " + std::to_string(i);
+    }
+  }
+  // The vertical plan enters the segments (z) and, through the durations and b checked above, measured_rows.
+  return {};
+}
+
+}  // namespace
+
+void Replanner::move_footsteps(const Scenario& moved) {
+  Impl& m = *impl_;
+  if (!m.scenario)
+    throw std::invalid_argument("Replanner::move_footsteps: expected a Replanner built from a scenario, got one "
+                                "built from stages");
+  PlannerOptions options = m.options;
+  options.condition_estimate = false;  // condest is plan.json's; the phase systems have their own
+  PlanStages stages = plan_stages(moved, options);
+  if (const std::string what = structural_difference(m.stages, stages); !what.empty())
+    throw std::invalid_argument("Replanner::move_footsteps: expected a scenario that differs only in footstep x/y, "
+                                "got one whose plan differs in " + what);
+  Plan nominal = build_plan(stages);
+  m.stages = std::move(stages);
+  m.nominal = std::move(nominal);
+  m.scenario = moved;
+  reset();
 }
 
 const Scenario* Replanner::scenario() const { return impl_->scenario ? &*impl_->scenario : nullptr; }

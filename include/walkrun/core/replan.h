@@ -37,7 +37,8 @@
 ///
 /// **Not replanned:** the vertical direction (the measured z and ż are checked for finiteness and otherwise not used:
 /// the vertical plan fixes the flight times, and with them the timeline and the stance maps), the footsteps and the
-/// timings (a changed footstep needs a new Scenario and a new Replanner).
+/// timings. A footstep moved horizontally (step adjustment) changes the targets X and the foot tracks, not the
+/// replan systems: move_footsteps() swaps in the moved scenario's plan and keeps every factorisation.
 
 #include <Eigen/Core>
 #include <array>
@@ -92,6 +93,17 @@ class Replanner {
 
   /// Forgets every replan: targets and waypoints are the nominal plan's again.
   void reset();
+
+  /// The Replanner of `moved`, a scenario that differs from scenario() only in footstep positions x and y (step
+  /// adjustment): equivalent to `*this = Replanner(moved, options)` with this Replanner's options, at the cost of one
+  /// plan (plan_stages, build_plan) instead of one analysis and factorisation per phase. The footholds enter the
+  /// global system only through its targets X and the foot tracks; its matrices G, T, the stance maps and the timed
+  /// phases are the moved scenario's exactly (checked), so every phase system and its KLU analysis stays valid.
+  /// Afterwards nominal(), scenario() and stages() are the moved scenario's and the replan state is reset().
+  /// @throws ScenarioError, PlanningError as plan_stages(moved); the Replanner is then unchanged
+  /// @throws std::invalid_argument if the Replanner was built from stages, or `moved` plans to other timings, heights
+  ///         or matrices (anything but the footholds differs); the Replanner is then unchanged
+  void move_footsteps(const Scenario& moved);
 
   /// The plan of the scenario as planned (make_plan's).
   [[nodiscard]] const Plan& nominal() const;

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "walkrun/core/plan.h"
 #include "walkrun/core/planner.h"
@@ -29,7 +30,7 @@
 
 namespace walkrun {
 
-/// Options of adjust_next_footstep() (plain struct; the defaults fit thesis.yaml's robot: 0.2 m nominal width,
+/// Options of StepAdjuster (adjust_next_footstep()) (plain struct; the defaults fit thesis.yaml's robot: 0.2 m nominal width,
 /// 0.3–0.45 m steps, a 0.96 m leg).
 struct StepAdjustmentOptions {
   double deadband = 0.01;       ///< predicted touchdown DCM errors |e_T| at most this move nothing (m)
@@ -37,6 +38,12 @@ struct StepAdjustmentOptions {
   double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
   double min_time_left = 0.10;  ///< no adjustment later than this before the touchdown (s): the swing must follow
+  /// No adjustment earlier than this after the lift-off (s): the stance change's transient. In thesis.yaml's
+  /// unpushed closed loop the measured DCM swings by a few mm in the first 30 ms of every single support (the
+  /// lifting foot's contact force fades out, contact_fade), which the small early gain g turns into foothold jumps
+  /// of 2–4 cm back and forth (30 adjustments, all within 30 ms of a lift-off); 0.05 s leaves them out, and a push
+  /// in that window is answered 0.05 s later, with ≥ 0.45 s of the 0.6 s swing left.
+  double min_time_after_liftoff = 0.05;
 };
 
 /// One adjusted footstep.
@@ -51,17 +58,55 @@ struct StepAdjustment {
   bool clamped = false;                              ///< a limit cut the wanted shift
 };
 
-/// The footstep the swinging foot lands on next, moved so that the DCM error predicted at its touchdown is
-/// compensated (the law above), or nothing.
-/// @param nominal the scenario as first planned; shifts are measured from its footsteps
-/// @param plan the reference being followed (nominal or replanned; its footholds may already be shifted): its
-///        DCM ξ_ref(t) and its swings
-/// @param state the measured CoM state; ξ = x + b ẋ (3.1)
-/// @return nothing when state.time is not in a walking single support, is less than `min_time_left` before the
-///         touchdown, or |e_T| ≤ deadband; otherwise the adjustment (shift = the plan's current shift + e(t)/g,
-///         clamped). Costs two plans of the scenario (make_plan) when it adjusts.
-/// @throws std::invalid_argument if an option is not positive and finite, state is not finite or state.time is
-///         outside the plan, or the plan's swings do not match the scenario's footsteps (count)
+/// Step adjustment against one nominal scenario, with the planner's gains cached (Pinocchio's Model/Data split: the
+/// scenario's swings, their footsteps and the nominal plan are read once; the gain plan of a footstep is made the first
+/// time that footstep is adjusted). Not thread-safe: adjust() fills the cache.
+class StepAdjuster {
+ public:
+  /// @param nominal the scenario as first planned; shifts are measured from its footsteps
+  /// @throws std::invalid_argument if an option is not positive (deadband, min_time_left: non-negative) and finite
+  /// @throws ScenarioError, PlanningError as make_plan(nominal)
+  explicit StepAdjuster(const Scenario& nominal, const StepAdjustmentOptions& options = {});
+
+  /// The footstep the swinging foot lands on next, moved so that the DCM error predicted at its touchdown is
+  /// compensated (the law above), or nothing.
+  /// @param plan the reference being followed (nominal or replanned; its footholds may already be shifted): its
+  ///        DCM ξ_ref(t) and its swings
+  /// @param state the measured CoM state; ξ = x + b ẋ (3.1)
+  /// @return nothing when state.time is not in a walking single support, is less than `min_time_left` before the
+  ///         touchdown or `min_time_after_liftoff` after the lift-off, or |e_T| ≤ deadband; otherwise the adjustment (shift = the plan's current shift + e(t)/g,
+  ///         clamped). The first adjustment of a footstep costs one plan of the scenario (make_plan), later ones
+  ///         three plan evaluations.
+  /// @throws std::invalid_argument if state is not finite or state.time is outside the plan, or the plan's swings do
+  ///         not match the scenario's footsteps (count, touchdown times)
+  [[nodiscard]] std::optional<StepAdjustment> adjust(const Plan& plan, const MeasuredState& state);
+
+  /// The scenario shifts are measured from.
+  [[nodiscard]] const Scenario& nominal() const { return nominal_; }
+  /// The options.
+  [[nodiscard]] const StepAdjustmentOptions& options() const { return options_; }
+  /// Gain plans made so far (one per footstep adjusted at least once).
+  [[nodiscard]] std::size_t gain_plans() const;
+
+ private:
+  /// One swing of the nominal plan: it lands on footstep `footstep` of sequence `sequence`, the k-th footstep of
+  /// the scenario when it is the k-th touchdown.
+  struct Landing {
+    double liftoff = 0.0, touchdown = 0.0;  ///< (s)
+    bool left = false;                      ///< the left foot swings
+    std::size_t swing = 0;                  ///< index into that foot's FootTrack::swings()
+    std::size_t sequence = 0, footstep = 0;
+  };
+  Scenario nominal_;
+  StepAdjustmentOptions options_;
+  Plan nominal_plan_;
+  std::vector<Landing> landings_;               ///< by touchdown time
+  std::vector<std::optional<Plan>> unit_plans_;  ///< per landing: the footstep moved 1 m along x, when made
+};
+
+/// One-shot step adjustment: StepAdjuster(nominal, options).adjust(plan, state) (two plans of the scenario when it
+/// adjusts; a closed loop keeps one StepAdjuster instead).
+/// @throws as StepAdjuster::StepAdjuster and StepAdjuster::adjust
 [[nodiscard]] std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, const Plan& plan,
                                                                  const MeasuredState& state,
                                                                  const StepAdjustmentOptions& options = {});

@@ -60,14 +60,16 @@ inline constexpr std::array<PushPhase, 4> kPushPhases = {PushPhase::walk_single_
 /// @throws std::invalid_argument "expected a comma-separated list of distinct phase classes (…), got '…'"
 [[nodiscard]] std::vector<PushPhase> parse_push_phases(const std::string& list);
 
-/// Open loop (simulate(model, plan, options)) or with replanning (simulate(model, replanner, options)).
-enum class ControlMode { open_loop, replan };
+/// Open loop (simulate(model, plan, options)), with replanning alone (simulate(model, replanner, options) without
+/// SimulationOptions::step_adjustment), or with replanning and step adjustment (the closed loop `walkrun simulate`
+/// runs by default).
+enum class ControlMode { open_loop, replan, step_adjust };
 
-/// "open" or "replan".
+/// "open", "replan" or "adjust".
 [[nodiscard]] const char* to_string(ControlMode m);
 
-/// A comma-separated list of distinct modes, "open" and/or "replan".
-/// @throws std::invalid_argument "expected a comma-separated list of distinct modes open, replan, got '…'"
+/// A comma-separated list of distinct modes, of "open", "replan" and "adjust".
+/// @throws std::invalid_argument "expected a comma-separated list of distinct modes open, replan, adjust, got '…'"
 [[nodiscard]] std::vector<ControlMode> parse_control_modes(const std::string& list);
 
 /// The representative push instant of a phase class in a plan.
@@ -168,7 +170,8 @@ struct WindowedBisection {
 struct RobustnessOptions {
   std::vector<PushPhase> phases{kPushPhases.begin(), kPushPhases.end()};  ///< distinct, in scan order
   int directions = 8;                                                     ///< D ≥ 1: θ = 360°·k/D
-  std::vector<ControlMode> modes = {ControlMode::open_loop, ControlMode::replan};  ///< distinct
+  /// Distinct. The default compares the thesis' open loop with walkrun simulate's default closed loop.
+  std::vector<ControlMode> modes = {ControlMode::open_loop, ControlMode::step_adjust};
   double duration = 0.1;  ///< push duration (s), ≥ one control tick
   /// Bisection bounds and tolerance (N); unset: 1.0 m g and 0.02 m g with the plan's mass and gravity.
   std::optional<double> max_force, tolerance;
@@ -226,7 +229,8 @@ struct RobustnessCell {
 
 /// Runs one job: the bisection of its phase class, direction and mode (with the confirmation to the end). A run
 /// that simulate() cannot complete (it throws anything but std::invalid_argument) counts as a fall (PushProbe::failed).
-/// @param replanner used (reset before each run) in ControlMode::replan; may be null for open-loop jobs. It must be
+/// @param replanner used (reset before each run) in ControlMode::replan and step_adjust (with the default
+///        StepAdjustmentOptions unless options.simulation.step_adjustment sets others); may be null for open-loop jobs. It must be
 ///        the plan's scenario's (its nominal() is simulated, the push instant is `plan`'s).
 /// @throws std::invalid_argument for bad options, a replan job without a replanner, or a phase class the plan does
 ///         not have; as simulate()
