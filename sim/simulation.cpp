@@ -525,8 +525,25 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
     if (replanner != nullptr && tp >= 0.0 && tp < plan.duration() - o.replan_stop_before_end) {
       // The measurement is on the plan's clock at the tick it was taken (a delayed one at its own, earlier time).
       const MeasuredState measured{std::max(0.0, sensed->time - o.settle), sensed->com, sensed->com_velocity};
-      // Step adjustment first: a moved footstep needs a Replanner on the adjusted scenario, whose replan is then the
-      // reference (and whose later replans continue it).
+      // A moved footstep: the simulation's own Replanner moves to the adjusted scenario, and its replan from the
+      // measured state is the reference (and its later replans continue it).
+      const auto move_footstep = [&](const StepAdjustment& a) {
+        Footstep& step = adjusted_scenario->sequences[a.sequence].footsteps[a.footstep];
+        step.position.head<2>() = a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
+        try {
+          if (adjusted_replanner)
+            adjusted_replanner->move_footsteps(*adjusted_scenario);
+          else
+            adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
+          replanned = adjusted_replanner->replan(measured);
+          active = adjusted_replanner.get();
+          result.replans.push_back(tp);
+          result.step_shifts.push_back({tp, a.sequence, a.footstep, a.shift, a.clamped});
+        } catch (const std::exception&) {  // ScenarioError/PlanningError: the adjusted scenario does not plan
+          ++result.replan_failures;
+        }
+      };
+      // Walking step adjustment first (StepAdjuster::adjust).
       if (adjuster) {
         const Plan& current = replanned ? *replanned : plan;
         std::optional<StepAdjustment> a;
@@ -535,22 +552,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         } catch (const std::invalid_argument&) {
           a.reset();  // a state the law does not take (e.g. not finite): the fall checks below see it
         }
-        if (a) {
-          Footstep& step = adjusted_scenario->sequences[a->sequence].footsteps[a->footstep];
-          step.position.head<2>() = a->scenario.sequences[a->sequence].footsteps[a->footstep].position.head<2>();
-          try {
-            if (adjusted_replanner)
-              adjusted_replanner->move_footsteps(*adjusted_scenario);
-            else
-              adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
-            replanned = adjusted_replanner->replan(measured);
-            active = adjusted_replanner.get();
-            result.replans.push_back(tp);
-            result.step_shifts.push_back({tp, a->sequence, a->footstep, a->shift, a->clamped});
-          } catch (const std::exception&) {  // ScenarioError/PlanningError: the adjusted scenario does not plan
-            ++result.replan_failures;
-          }
-        }
+        if (a) move_footstep(*a);
       }
       bool due = false;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) ++next_touchdown, due = true;
@@ -559,11 +561,23 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         due = (sensed->com + pc.b * sensed->com_velocity - r.dcm).head<2>().norm() > o.replan_dcm_threshold;
       }
       if (due) {
+        bool replanned_now = false;
         try {
           replanned = active->replan(measured);
           result.replans.push_back(tp);
+          replanned_now = true;
         } catch (const PlanningError&) {
           ++result.replan_failures;  // keep the current reference
+        }
+        // Running: the next footstep follows the focus this replan moved (StepAdjuster::follow_focus).
+        if (adjuster && replanned_now && replanned->evaluate(measured.time).gait == Gait::run) {
+          std::optional<StepAdjustment> a;
+          try {
+            a = adjuster->follow_focus(*active, *replanned, measured);
+          } catch (const std::invalid_argument&) {
+            a.reset();  // as above
+          }
+          if (a) move_footstep(*a);
         }
       }
     }

@@ -240,3 +240,106 @@ BOOST_AUTO_TEST_CASE(a_reused_step_adjuster_equals_the_one_shot_and_plans_each_g
   BOOST_TEST(adjusted == 3 * static_cast<int>(single_supports - runs));
   BOOST_TEST(adjuster.gain_plans() == single_supports - runs);  // one per walking footstep adjusted
 }
+
+namespace {
+
+/// The n-th stance phase of a plan (index).
+std::size_t nth_stance(const Plan& plan, int n) {
+  for (std::size_t q = 0; q < plan.phases().size(); ++q)
+    if (plan.phases()[q].kind == PhaseKind::stance && n-- == 0) return q;
+  BOOST_FAIL("no such stance");
+  return 0;
+}
+
+/// The mean over a stance of where the leg force's line x + s F meets the focus plane z = z_f (the BID's
+/// intersection point, (4.21)), minus `focus` (m, x/y), weighted by the vertical force: read from the CoM trajectory
+/// alone (F = m(ẍ + g)), not from the planner's targets. 201 samples over the stance of smooth polynomials.
+Eigen::Vector2d mean_intersection_offset(const Plan& plan, std::size_t q, const Eigen::Vector3d& focus) {
+  const PlanPhase& p = plan.phases()[q];
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double weight = 0.0;
+  for (int k = 0; k <= 200; ++k) {
+    const PlanSample s = plan.evaluate_in_phase(q, p.duration() * k / 200.0);
+    const Eigen::Vector3d f = s.com_acceleration + Eigen::Vector3d(0.0, 0.0, plan.constants().gravity);
+    // f_z × (the intersection − the focus): weighted by the vertical force, which vanishes at touchdown and takeoff.
+    sum += f.z() * (s.com.head<2>() - focus.head<2>()) - (s.com.z() - focus.z()) * f.head<2>();
+    weight += f.z();
+  }
+  return sum / weight;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(in_running_the_next_footstep_follows_the_replanned_focus) {
+  // A replan in the first middle stance (thesis.yaml's run 1, stance 1 on (1.15, 0.1)) moves the focus of the next
+  // stance (on the footstep (1.55, −0.1)); follow_focus puts that footstep under it. The check reads the leg force
+  // off the CoM trajectory (F = m(ẍ + g)), not the targets: in the nominal plan its line meets the focus plane on
+  // average at d0 from the foot; replanned from a pushed state with the foot kept it is far from d0 (the leg force
+  // would pivot about a point off the foot), with the foot moved it is back at d0.
+  const Plan plan = make_plan(thesis());
+  const std::size_t q = nth_stance(plan, 1);
+  const PlanPhase& stance = plan.phases()[q];
+  const std::size_t next = nth_stance(plan, 2);
+  const Footstep& step = thesis().sequences[1].footsteps[1];
+  BOOST_TEST_REQUIRE(plan.phases()[next].focus.has_value());
+  // The BID geometry follow_focus relies on: a middle stance focuses below its own sole centre.
+  BOOST_TEST((plan.phases()[next].focus->head<2>() - step.position.head<2>()).norm() < 1e-12);
+  const double t = stance.t0 + 0.5 * stance.duration();
+  // A DCM error of 3 cm forward and 3 cm toward the right, the next foot's side (through the CoM velocity).
+  const MeasuredState m = pushed(plan, t, {0.03, -0.03});
+  Replanner replanner(thesis());
+  const Plan kept = replanner.replan(m);
+  StepAdjuster adjuster(thesis());
+  const std::optional<StepAdjustment> a = adjuster.follow_focus(replanner, kept, m);
+  BOOST_TEST_REQUIRE(a.has_value());
+  BOOST_TEST(a->sequence == 1u);
+  BOOST_TEST(a->footstep == 1u);
+  BOOST_TEST(!a->clamped);
+  BOOST_TEST(a->touchdown == plan.phases()[next].t0, boost::test_tools::tolerance(1e-12));
+  const Eigen::Index focus = replanner.free_targets(q)[0];
+  // 1e-12 m: the shift is the focus minus the footstep, added back to the footstep.
+  BOOST_TEST((step.position.head<2>() + a->shift - replanner.solution().targets.row(focus).transpose()).norm() < 1e-12);
+  BOOST_TEST(a->predicted_error.norm() > 0.01);
+  Replanner moved(a->scenario);
+  const Plan followed = moved.replan(m);
+  const Eigen::Vector3d new_focus = *moved.nominal().phases()[next].focus;
+  const Eigen::Vector2d d0 = mean_intersection_offset(plan, next, *plan.phases()[next].focus);
+  const Eigen::Vector2d d_kept = mean_intersection_offset(kept, next, *plan.phases()[next].focus);
+  const Eigen::Vector2d d_moved = mean_intersection_offset(followed, next, new_focus);
+  BOOST_TEST_MESSAGE("mean intersection offsets: nominal " << d0.transpose() << ", kept " << d_kept.transpose()
+                                                           << ", moved " << d_moved.transpose());
+  BOOST_TEST((d_kept - d0).norm() > 0.01);
+  // 1 mm: the focus is what (4.21) pulls the intersection toward, not where it is; the mean intersection is the
+  // focus plus a residual set by the stance's boundary values (0.2 mm nominally, d0), which the push changes by
+  // ≈ 0.2 mm more (measured) — against 11 cm with the foot kept.
+  BOOST_TEST((d_moved - d0).norm() < 1e-3);
+  // Replanned on the moved footstep, the focus has nowhere left to go: follow_focus moves nothing more.
+  BOOST_TEST(!StepAdjuster(thesis()).follow_focus(moved, followed, m).has_value());
+  // Toward the stance foot's side the focus moves beyond min_width (the right foot would cross under the left): the
+  // shift is cut there, and the leg force's line misses the foot by what was cut (within 1 mm: the intersection is
+  // the focus to rounding, moved by the cut).
+  const MeasuredState inward = pushed(plan, t, {0.0, 0.04});
+  Replanner r_in(thesis());
+  const Plan kept_in = r_in.replan(inward);
+  const std::optional<StepAdjustment> cut = adjuster.follow_focus(r_in, kept_in, inward);
+  BOOST_TEST_REQUIRE(cut.has_value());
+  BOOST_TEST(cut->clamped);
+  const Eigen::Vector3d cut_foot = step.position + Eigen::Vector3d(cut->shift.x(), cut->shift.y(), 0.0);
+  BOOST_TEST(std::abs((plan.phases()[q].support.front() - cut_foot).y() - StepAdjustmentOptions{}.min_width) < 1e-12);
+  Replanner r_cut(cut->scenario);
+  const Eigen::Vector2d d_cut = mean_intersection_offset(r_cut.replan(inward), next, *r_cut.nominal().phases()[next].focus);
+  const double missed = (r_in.solution().targets.row(r_in.free_targets(q)[0]).transpose() - cut_foot.head<2>()).norm();
+  BOOST_TEST_MESSAGE("cut: focus " << missed << " m off the foot; mean intersection offset " << d_cut.transpose());
+  BOOST_TEST(std::abs((d_cut - d0).norm() - missed) < 1e-3);
+  // The plan's own state moves nothing; walking phases and the stance before the run-to-walk stance are left alone.
+  Replanner own(thesis());
+  const PlanSample s = plan.evaluate(t);
+  const MeasuredState planned{t, s.com, s.com_velocity};
+  BOOST_TEST(!adjuster.follow_focus(own, own.replan(planned), planned).has_value());
+  for (const double tw : {mid_single_support(plan, 0), 0.5 * (plan.phases()[nth_stance(plan, 3)].t0 +
+                                                                plan.phases()[nth_stance(plan, 3)].t1)}) {
+    const MeasuredState w = pushed(plan, tw, {0.0, 0.04});
+    Replanner r(thesis());
+    BOOST_TEST(!adjuster.follow_focus(r, r.replan(w), w).has_value(), "at t = " << tw);
+  }
+}

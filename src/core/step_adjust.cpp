@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <tuple>
+#include <utility>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -30,6 +32,7 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("min_width", o.min_width, false);
   check_option("min_time_left", o.min_time_left, true);
   check_option("min_time_after_liftoff", o.min_time_after_liftoff, true);
+  check_option("running_min_time_left", o.running_min_time_left, true);
 }
 
 }  // namespace
@@ -61,17 +64,39 @@ std::size_t StepAdjuster::gain_plans() const {
       std::count_if(unit_plans_.begin(), unit_plans_.end(), [](const std::optional<Plan>& p) { return p.has_value(); }));
 }
 
-std::optional<StepAdjustment> StepAdjuster::adjust(const Plan& plan, const MeasuredState& state) {
-  const StepAdjustmentOptions& o = options_;
+void StepAdjuster::check(const Plan& plan, const MeasuredState& state, const char* who) const {
   if (!(std::isfinite(state.time) && state.time >= 0.0 && state.time < plan.duration()) ||
       !state.com.allFinite() || !state.com_velocity.allFinite())
-    throw std::invalid_argument("StepAdjuster::adjust: expected a finite state at a time in [0, " +
+    throw std::invalid_argument(std::string(who) + ": expected a finite state at a time in [0, " +
                                 format_number(plan.duration()) + ") s, got t = " + format_number(state.time) + " s");
   const std::size_t swings = plan.left_foot().swings().size() + plan.right_foot().swings().size();
   if (swings != landings_.size())
-    throw std::invalid_argument("StepAdjuster::adjust: expected the plan of the scenario, " +
+    throw std::invalid_argument(std::string(who) + ": expected the plan of the scenario, " +
                                 std::to_string(landings_.size()) + " footsteps, got a plan of " +
                                 std::to_string(swings) + " swings");
+}
+
+std::pair<Eigen::Vector2d, bool> StepAdjuster::limited_shift(const Landing& landing, const Eigen::Vector2d& wanted_xy,
+                                                             const Eigen::Vector2d& stance, double stance_yaw) const {
+  const StepAdjustmentOptions& o = options_;
+  const Eigen::Vector2d nominal_xy = nominal_.sequences[landing.sequence].footsteps[landing.footstep].position.head<2>();
+  const Eigen::Vector2d wanted = wanted_xy - nominal_xy;
+  Eigen::Vector2d shift = wanted;
+  if (shift.norm() > o.max_shift) shift *= o.max_shift / shift.norm();
+  // In the stance sole's frame (yaw ψ_s): sideways at least min_width toward the swinging foot's side, at most
+  // max_reach away.
+  const Eigen::Rotation2Dd to_world(stance_yaw);
+  Eigen::Vector2d d = to_world.inverse() * (nominal_xy + shift - stance);
+  const double side = landing.left ? 1.0 : -1.0;  // +y of the stance sole is the left
+  if (side * d.y() < o.min_width) d.y() = side * o.min_width;
+  if (d.norm() > o.max_reach) d *= o.max_reach / d.norm();
+  shift = stance + to_world * d - nominal_xy;
+  return {shift, (shift - wanted).norm() > 1e-12};  // 1e-12 m: rounding of the frame change, far below any limit
+}
+
+std::optional<StepAdjustment> StepAdjuster::adjust(const Plan& plan, const MeasuredState& state) {
+  const StepAdjustmentOptions& o = options_;
+  check(plan, state, "StepAdjuster::adjust");
   const double t = state.time;
   const PlanSample ref = plan.evaluate(t);
   if (ref.gait != Gait::walk || ref.phase != PhaseKind::single_support) return std::nullopt;
@@ -120,21 +145,69 @@ std::optional<StepAdjustment> StepAdjuster::adjust(const Plan& plan, const Measu
 
   // The wanted foothold: the plan's current one (earlier adjustments included) moved by Δ; then the limits.
   const Eigen::Vector2d nominal_xy = nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
-  const Eigen::Vector2d wanted = swing.spec.to.head<2>() - nominal_xy + error / gain;
-  Eigen::Vector2d shift = wanted;
-  if (shift.norm() > o.max_shift) shift *= o.max_shift / shift.norm();
-  // In the stance sole's frame (yaw ψ_s): sideways at least min_width toward the swinging foot's side, at most
-  // max_reach away.
   const FootState& stance = current->left ? ref.right_foot : ref.left_foot;
-  const Eigen::Rotation2Dd to_world(stance.yaw);
-  Eigen::Vector2d d = to_world.inverse() * (nominal_xy + shift - stance.position.head<2>());
-  const double side = current->left ? 1.0 : -1.0;  // +y of the stance sole is the left
-  if (side * d.y() < o.min_width) d.y() = side * o.min_width;
-  if (d.norm() > o.max_reach) d *= o.max_reach / d.norm();
-  a.shift = stance.position.head<2>() + to_world * d - nominal_xy;
-  a.clamped = (a.shift - wanted).norm() > 1e-12;  // 1e-12 m: rounding of the frame change, far below any limit
+  std::tie(a.shift, a.clamped) =
+      limited_shift(*current, swing.spec.to.head<2>() + error / gain, stance.position.head<2>(), stance.yaw);
   a.scenario = nominal_;
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() = nominal_xy + a.shift;
+  return a;
+}
+
+std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replanner, const Plan& plan,
+                                                        const MeasuredState& state) {
+  const StepAdjustmentOptions& o = options_;
+  check(plan, state, "StepAdjuster::follow_focus");
+  const std::vector<PlanPhase>& ph = plan.phases();
+  if (ph.size() != nominal_plan_.phases().size() || replanner.nominal().phases().size() != ph.size())
+    throw std::invalid_argument("StepAdjuster::follow_focus: expected the plan and Replanner of the scenario, " +
+                                std::to_string(nominal_plan_.phases().size()) + " phases, got " +
+                                std::to_string(ph.size()) + " and " +
+                                std::to_string(replanner.nominal().phases().size()));
+  const double t = state.time;
+  const auto it = std::upper_bound(ph.begin(), ph.end(), t, [](double time, const PlanPhase& p) { return time < p.t0; });
+  const auto q = static_cast<std::size_t>(it - ph.begin()) - 1;
+  if (ph[q].gait != Gait::run || (ph[q].kind != PhaseKind::stance && ph[q].kind != PhaseKind::flight))
+    return std::nullopt;
+  // The next stance, and whether it is a middle one (another stance of the run follows it); its place among the
+  // run's stances and the run's among the runs, which index GlobalSystem::focus_targets.
+  const std::size_t run_sequence = ph[q].sequence;
+  std::size_t next = q + 1;
+  while (next < ph.size() && ph[next].kind != PhaseKind::stance) ++next;
+  if (next >= ph.size() || ph[next].sequence != run_sequence) return std::nullopt;
+  bool middle = false;
+  for (std::size_t p = next + 1; p < ph.size() && ph[p].sequence == run_sequence; ++p)
+    middle = middle || ph[p].kind == PhaseKind::stance;
+  if (!middle) return std::nullopt;  // the run-to-walk stance: its focus is the next walk's VRP waypoint
+  std::size_t stance = 0;
+  for (std::size_t p = 0; p < next; ++p) stance += ph[p].kind == PhaseKind::stance && ph[p].sequence == run_sequence;
+  std::size_t run = 0;  // the runs before: scenario sequences of running gait with a smaller index
+  for (std::size_t j = 0; j < run_sequence; ++j) run += nominal_.sequences[j].gait == Gait::run;
+  const GlobalSystem& sys = replanner.stages().system;
+  WALKRUN_CHECK(run < sys.focus_targets.size() && stance < sys.focus_targets[run].size(), "a stance of a run");
+  const Eigen::Index focus = sys.focus_targets[run][stance];
+  if (replanner.free_targets(q)[0] != focus) return std::nullopt;  // not what this replan moved (replan.h)
+
+  // The footstep the next stance stands on: the landing at its touchdown.
+  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
+    return std::abs(l.touchdown - ph[next].t0) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
+  });
+  WALKRUN_CHECK(landing != landings_.end(), "a landing at every stance");
+  StepAdjustment a;
+  a.sequence = landing->sequence;
+  a.footstep = landing->footstep;
+  a.touchdown = landing->touchdown;
+  a.gain = 1.0;
+  if (a.touchdown - t < o.running_min_time_left) return std::nullopt;
+  const FootTrack::Swing& swing = (landing->left ? plan.left_foot() : plan.right_foot()).swings()[landing->swing];
+  const Eigen::Vector2d wanted = replanner.solution().targets.row(focus).transpose();
+  a.predicted_error = wanted - swing.spec.to.head<2>();
+  if (a.predicted_error.norm() <= o.deadband) return std::nullopt;
+  // The limits around the current stance's sole, in a flight the last stance's.
+  const PlanPhase& on = ph[q].kind == PhaseKind::stance ? ph[q] : ph[q - 1];
+  std::tie(a.shift, a.clamped) = limited_shift(*landing, wanted, on.support.front().head<2>(), on.support_yaw.front());
+  a.scenario = nominal_;
+  a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() =
+      nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>() + a.shift;
   return a;
 }
 

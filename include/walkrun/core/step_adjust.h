@@ -14,6 +14,13 @@
 /// the adjusted scenario) leaves the VRPs where the plan had them. Were the later footholds moved along, (3.24) would
 /// give g = exp(−(T − t)/b) and Δ = e_T, the capture-point rule; they stay, so g is smaller.
 ///
+/// **Running** (follow_focus()). A replan in a running stance or flight moves one free target, the focus point of the
+/// next stance (replan.h): the global solve puts the next leg force's focus where the measured state needs it, with
+/// every later stance's consequence included. A middle stance's focus lies `focus_depth` below its sole centre
+/// (timeline.h), so the foothold that keeps that geometry is the replanned focus itself, horizontally: the next
+/// footstep moves there (the same limits, measured from the current or last stance foot). Left as planned: the
+/// footstep of the run-to-walk stance, whose focus is the next walk's first VRP waypoint, and the stance timing.
+///
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
 /// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre. Timing is not
@@ -44,6 +51,9 @@ struct StepAdjustmentOptions {
   /// of 2–4 cm back and forth (30 adjustments, all within 30 ms of a lift-off); 0.05 s leaves them out, and a push
   /// in that window is answered 0.05 s later, with ≥ 0.45 s of the 0.6 s swing left.
   double min_time_after_liftoff = 0.05;
+  /// Running (follow_focus): no move later than this before the touchdown (s); the running swing is faster (a
+  /// 0.18 s flight in thesis.yaml).
+  double running_min_time_left = 0.05;
 };
 
 /// One adjusted footstep.
@@ -52,8 +62,10 @@ struct StepAdjustment {
   std::size_t sequence = 0;                          ///< the moved footstep: scenario.sequences[sequence]
   std::size_t footstep = 0;                          ///<   .footsteps[footstep]
   double touchdown = 0.0;                            ///< T: the plan time its swing lands (s)
-  Eigen::Vector2d predicted_error = Eigen::Vector2d::Zero();  ///< e_T (m, world x/y)
-  double gain = 0.0;  ///< g = ∂ξ_ref(t)/∂(this footstep), from the planner (dimensionless, the same for x and y)
+  /// Walking: e_T (m, world x/y). Running: the replanned focus's horizontal offset from the current foothold (m).
+  Eigen::Vector2d predicted_error = Eigen::Vector2d::Zero();
+  /// Walking: g = ∂ξ_ref(t)/∂(this footstep), from the planner (dimensionless, the same for x and y). Running: 1.
+  double gain = 0.0;
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< the applied move from the nominal footstep, clamped (m)
   bool clamped = false;                              ///< a limit cut the wanted shift
 };
@@ -81,6 +93,18 @@ class StepAdjuster {
   ///         not match the scenario's footsteps (count, touchdown times)
   [[nodiscard]] std::optional<StepAdjustment> adjust(const Plan& plan, const MeasuredState& state);
 
+  /// Running: the footstep of the next middle stance moved under the focus that the replanner's last replan gave it
+  /// (the law above, **Running**), or nothing.
+  /// @param replanner a Replanner of the scenario with the footsteps moved so far, whose last replan() was from
+  ///        `state`: its solution() holds the replanned focus
+  /// @param plan that replan's plan (its swings: the current footholds)
+  /// @return nothing when state.time is not in a running stance or flight followed by a middle stance, is less than
+  ///         `running_min_time_left` before that stance's touchdown, or the focus is at most `deadband` from the
+  ///         current foothold; otherwise the adjustment (clamped as in walking)
+  /// @throws std::invalid_argument as adjust(), or if the replanner's plan is not this scenario's (phase count)
+  [[nodiscard]] std::optional<StepAdjustment> follow_focus(const Replanner& replanner, const Plan& plan,
+                                                           const MeasuredState& state);
+
   /// The scenario shifts are measured from.
   [[nodiscard]] const Scenario& nominal() const { return nominal_; }
   /// The options.
@@ -102,6 +126,13 @@ class StepAdjuster {
   Plan nominal_plan_;
   std::vector<Landing> landings_;               ///< by touchdown time
   std::vector<std::optional<Plan>> unit_plans_;  ///< per landing: the footstep moved 1 m along x, when made
+
+  /// Checks the state and the plan's swings against the landings (adjust's and follow_focus's first step).
+  void check(const Plan& plan, const MeasuredState& state, const char* who) const;
+  /// The shift that puts the landing's footstep at `wanted` (world x/y), within the limits around the stance sole
+  /// `stance` (world position and yaw): StepAdjustment::shift, and whether a limit cut it.
+  [[nodiscard]] std::pair<Eigen::Vector2d, bool> limited_shift(const Landing& landing, const Eigen::Vector2d& wanted,
+                                                               const Eigen::Vector2d& stance, double stance_yaw) const;
 };
 
 /// One-shot step adjustment: StepAdjuster(nominal, options).adjust(plan, state) (two plans of the scenario when it
