@@ -821,11 +821,11 @@ RobustnessCell robustness_cell(const Plan& plan, std::size_t index, PushPhase ph
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(robustness_scan_is_drawn_as_one_polar_figure_per_phase_with_both_modes) {
+BOOST_AUTO_TEST_CASE(robustness_scan_is_drawn_as_one_polar_figure_per_phase_with_each_mode) {
   BOOST_REQUIRE(have("pdftotext") && have("pdftoppm") && have("chromium"));
   // robustness.json as walkrun robustness writes it (robustness_json(), the writer of the CLI), alone in DIR: the
-  // report re-plans the scenario it records. Two phase classes × 4 directions × both modes; F* rises with the
-  // direction index, the replan curve 0.1 m g inside the open one; one cell survived the maximum, one fell
+  // report re-plans the scenario it records. Two phase classes × 4 directions × the default modes (open loop and
+  // replan + step adjustment); F* rises with the direction index, the closed loop's curve 0.1 m g inside the open one; one cell survived the maximum, one fell
   // unpushed, one fell late.
   const fs::path dir = fresh_dir("robustness");
   const Scenario s = load_scenario(kThesis);
@@ -881,12 +881,15 @@ BOOST_AUTO_TEST_CASE(robustness_scan_is_drawn_as_one_polar_figure_per_phase_with
         ss + "<td>right</td><td>270</td><td>outward</td><td>0.60</td><td>0.50</td>",
         fl + "<td>right</td><td>180</td><td>backward</td><td>0.50</td><td>falls unpushed</td>"})
     BOOST_TEST(html.find(row) != std::string::npos, row);
-  // The figure's page has the open-loop (blue, rgb(31, 119, 180)) and the replan (red) curves.
+  // The figure's page has the open-loop (blue, rgb(31, 119, 180)) and the step-adjust (green, rgb(44, 160, 44))
+  // curves, and no replan-alone (red) one.
   const std::string title = "Largest survived push, walk_single_support";
   const std::size_t blue = pixels_on_page_with(r.pdf, title, [](int red, int g, int b) { return b >= red + 80 && b > g; });
+  const std::size_t green = pixels_on_page_with(r.pdf, title, [](int red, int g, int b) { return g >= red + 80 && g > b + 60; });
   const std::size_t red = pixels_on_page_with(r.pdf, title, is_red);
-  BOOST_TEST_MESSAGE("robustness figure: " << blue << " blue and " << red << " red pixels");
+  BOOST_TEST_MESSAGE("robustness figure: " << blue << " blue, " << green << " green and " << red << " red pixels");
   BOOST_TEST(blue > 200u);  // at 100 dpi a 2 pt closed curve over a ≈ 300 px wide polar plot covers ≥ 1000 px
-  BOOST_TEST(red > 200u);
+  BOOST_TEST(green > 200u);  // the same, dotted: about half of it inked
+  BOOST_TEST(red < 50u);     // anti-aliased edges of other colours at most
   check_html_in_browser(r.html, r.figures.size(), 0);
 }

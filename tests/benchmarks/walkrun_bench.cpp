@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "walkrun/core/planner.h"
 #include "walkrun/core/replan.h"
+#include "walkrun/core/step_adjust.h"
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/verify/verify.h"
 #include "walkrun/sim/qp_solver.h"
@@ -176,6 +178,37 @@ void replan_thesis(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(replanner.replan(states[i++ % states.size()]));
 }
 BENCHMARK(replan_thesis)->DenseRange(0, 1)->Repetitions(20)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
+/// One footstep move of the closed loop's step adjustment on the thesis scenario, as sim/simulation.cpp does it: the
+/// StepAdjuster's law (gain plans cached after the first call), Replanner::move_footsteps to the adjusted scenario,
+/// and the replan from the measured state. The state: mid single support of the first walk's second footstep with a
+/// 3 cm DCM error forward (the footstep moves ≈ 0.1 m). 0: the whole move; 1: the Replanner rebuilt on the adjusted
+/// scenario instead of move_footsteps (what every move cost before move_footsteps).
+void step_adjust_thesis(benchmark::State& state) {
+  walkrun::Replanner replanner(thesis_scenario());
+  const walkrun::Plan& nominal = replanner.nominal();
+  const walkrun::PlanPhase& ss = nominal.phases()[4];
+  const double t = 0.5 * (ss.t0 + ss.t1);
+  const walkrun::PlanSample s = nominal.evaluate(t);
+  const walkrun::MeasuredState m{t, s.com, s.com_velocity + Eigen::Vector3d(0.03 / nominal.constants().b, 0.0, 0.0)};
+  walkrun::StepAdjuster adjuster(thesis_scenario());
+  if (!adjuster.adjust(nominal, m)) {
+    state.SkipWithError("no adjustment at the benchmark's state");
+    return;
+  }
+  state.SetLabel(state.range(0) == 0 ? "adjust + move_footsteps + replan" : "adjust + new Replanner + replan");
+  for (auto _ : state) {
+    const std::optional<walkrun::StepAdjustment> a = adjuster.adjust(nominal, m);
+    if (state.range(0) == 0) {
+      replanner.move_footsteps(a->scenario);
+      benchmark::DoNotOptimize(replanner.replan(m));
+    } else {
+      walkrun::Replanner fresh(a->scenario);
+      benchmark::DoNotOptimize(fresh.replan(m));
+    }
+  }
+}
+BENCHMARK(step_adjust_thesis)->DenseRange(0, 1)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
 /// One sample of the thesis plan (walking, running and transition phases alike).
 void sample_thesis_plan(benchmark::State& state) {
