@@ -186,7 +186,7 @@ BENCHMARK(replan_thesis)->DenseRange(0, 1)->Repetitions(20)->ReportAggregatesOnl
 /// scenario instead of move_footsteps (what every move cost before move_footsteps).
 void step_adjust_thesis(benchmark::State& state) {
   walkrun::Replanner replanner(thesis_scenario());
-  const walkrun::Plan& nominal = replanner.nominal();
+  const walkrun::Plan nominal = replanner.nominal();  // a copy: move_footsteps changes the Replanner's
   const walkrun::PlanPhase& ss = nominal.phases()[4];
   const double t = 0.5 * (ss.t0 + ss.t1);
   const walkrun::PlanSample s = nominal.evaluate(t);
@@ -198,7 +198,11 @@ void step_adjust_thesis(benchmark::State& state) {
   }
   state.SetLabel(state.range(0) == 0 ? "adjust + move_footsteps + replan" : "adjust + new Replanner + replan");
   for (auto _ : state) {
-    const std::optional<walkrun::StepAdjustment> a = adjuster.adjust(nominal, m);
+    const std::optional<walkrun::StepAdjustment> a = adjuster.adjust(nominal, m);  // the same move every time
+    if (!a) {
+      state.SkipWithError("no adjustment");
+      break;
+    }
     if (state.range(0) == 0) {
       replanner.move_footsteps(a->scenario);
       benchmark::DoNotOptimize(replanner.replan(m));
