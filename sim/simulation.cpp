@@ -207,6 +207,11 @@ struct Hold {
   bool perturbed = false;  ///< a floor error is given for it (also dz = 0: the same stones, no error)
 };
 
+/// The longest hand-over of a swing to its moved footstep (s; FootBlend): a sixth of thesis.yaml's 0.6 s walking
+/// swing, so that the 150 m/s² a switched track would demand of the swing foot becomes ≈ 6 Δ/T² = 18 m/s² for a
+/// 3 cm move.
+constexpr double kFootBlend = 0.1;
+
 /// The stones' margin around the sole (m): thesis Fig. 6.8's stones are the sole plus 3 cm on each side.
 constexpr double kStoneMargin = 0.03;
 /// How far a standing sole may stray from its foothold and still be on its own stone only (m): the least margin and
@@ -462,9 +467,16 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   const PlanSamples reference = plan.sample(reference_times);
   // Closed loop: the current replanned plan, if any (the nominal plan's samples until the first replan).
   std::optional<Plan> replanned;
+  // Each foot's hand-over to a moved swing (FootBlend; started where a footstep moves, see move_footstep).
+  std::array<FootBlend, 2> foot_blends;
   auto reference_at = [&](double time) {
     const double tp = std::clamp(time - o.settle, 0.0, plan.duration());
-    if (replanned) return replanned->evaluate(tp);
+    if (replanned) {
+      PlanSample r = replanned->evaluate(tp);
+      r.left_foot = foot_blends[0].apply(tp, r.left_foot);
+      r.right_foot = foot_blends[1].apply(tp, r.right_foot);
+      return r;
+    }
     const long long k = std::llround(time / o.control_period);
     if (k >= 0 && k < reference.size() && reference.times(k) == tp) return reference.row(k);
     return plan.evaluate(tp);
@@ -530,6 +542,8 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       const auto move_footstep = [&](const StepAdjustment& a) {
         Footstep& step = adjusted_scenario->sequences[a.sequence].footsteps[a.footstep];
         step.position.head<2>() = a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
+        const std::size_t foot = step.foot == Foot::left ? 0 : 1;
+        const PlanSample before = reference_at(s.time);  // the swinging foot's reference so far, blend included
         try {
           if (adjusted_replanner)
             adjusted_replanner->move_footsteps(*adjusted_scenario);
@@ -537,6 +551,14 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
             adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
           replanned = adjusted_replanner->replan(measured);
           active = adjusted_replanner.get();
+          // The swing toward the moved footstep takes over within kFootBlend, or half the time to its touchdown
+          // (≥ 25 ms: moves stop min_time_left / running_min_time_left before it), so that it lands on the new track.
+          const double t_ref = std::clamp(s.time - o.settle, 0.0, plan.duration());
+          const PlanSample after = replanned->evaluate(t_ref);
+          if (a.touchdown - t_ref > 2.0 * o.control_period)  // (a delayed measurement may come later than that)
+            foot_blends[foot].start(t_ref, foot == 0 ? before.left_foot : before.right_foot,
+                                    foot == 0 ? after.left_foot : after.right_foot,
+                                    std::min(kFootBlend, 0.5 * (a.touchdown - t_ref)));
           result.replans.push_back(tp);
           result.step_shifts.push_back({tp, a.sequence, a.footstep, a.shift, a.clamped});
         } catch (const std::exception&) {  // ScenarioError/PlanningError: the adjusted scenario does not plan

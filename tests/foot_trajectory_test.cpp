@@ -119,3 +119,50 @@ BOOST_AUTO_TEST_CASE(foot_track_stands_between_swings) {
   BOOST_TEST((track.state(2.0).position - Eigen::Vector3d(0.3, 0.1, 0.05)).norm() == 0.0);
   BOOST_CHECK_THROW((void)swing_state(SwingSpec{}, 0.0), std::invalid_argument);
 }
+
+BOOST_AUTO_TEST_CASE(a_foot_blend_hands_over_continuously_and_ends_on_the_new_track) {
+  // Two swings from the same lift-off, the second's target moved 4 cm sideways and 3 cm back (a footstep move at
+  // t_m = 0.25 s of a 0.6 s swing). Blended over T = 0.1 s: at t_m the reference is the old swing's (position and
+  // velocity), from t_m + T on the new swing's, and in between its velocity and acceleration are the derivatives of
+  // its position — checked by central differences, not by the Hermite formulas.
+  const SwingSpec old_swing{{0.0, -0.1, 0.0}, {0.25, -0.1, 0.0}, 0.08, 0.6, 0.0, 0.0};
+  SwingSpec new_swing = old_swing;
+  new_swing.to += Eigen::Vector3d(-0.03, 0.04, 0.0);
+  const double tm = 0.25, T = 0.1;
+  FootBlend blend;
+  BOOST_TEST(!blend.active(tm));
+  blend.start(tm, swing_state(old_swing, tm), swing_state(new_swing, tm), T);
+  const auto at = [&](double t) { return blend.apply(t, swing_state(new_swing, t)); };
+  const FootState old_at = swing_state(old_swing, tm), start = at(tm);
+  // 1e-15 m, 1e-14 m/s: the offset is the difference itself, added back (one rounding each).
+  BOOST_TEST((start.position - old_at.position).norm() < 1e-15);
+  BOOST_TEST((start.velocity - old_at.velocity).norm() < 1e-14);
+  // Without the blend the reference jumps by the move times the swing's progress: ≈ 2 cm here.
+  BOOST_TEST((swing_state(new_swing, tm).position - old_at.position).norm() > 0.015);
+  for (double t : {tm + T, tm + T + 0.01, 0.59}) {
+    const FootState b = at(t), n = swing_state(new_swing, t);
+    BOOST_TEST((b.position - n.position).norm() == 0.0);
+    BOOST_TEST((b.velocity - n.velocity).norm() == 0.0);
+  }
+  // Central differences with h = 1e-5 s: truncation h²/6 |x'''| ≲ 1e-10 · 1e4 m/s³ = 1e-6 m/s, rounding
+  // ε|x|/h ≈ 2e-11 m/s; for the acceleration h²/12 |x''''| ≲ 1e-6 m/s² and rounding ε|ẋ|/h ≈ 1e-10 m/s².
+  const double h = 1e-5;
+  double worst_v = 0.0, worst_a = 0.0;
+  for (int k = 1; k < 100; ++k) {
+    const double t = tm + T * k / 100.0;
+    worst_v = std::max(worst_v, ((at(t + h).position - at(t - h).position) / (2 * h) - at(t).velocity).norm());
+    worst_a = std::max(worst_a, ((at(t + h).velocity - at(t - h).velocity) / (2 * h) - at(t).acceleration).norm());
+  }
+  BOOST_TEST(worst_v < 1e-5);
+  BOOST_TEST(worst_a < 1e-4);
+  // The blend never leaves the segment between the two tracks by more than their velocity difference allows: the
+  // largest distance from the new track is at t_m (|Δp|, the Hermite h₀₀ ≤ 1 decays) plus at most T|Δv|·4/27.
+  const double dp = (old_at.position - swing_state(new_swing, tm).position).norm();
+  const double dv = (old_at.velocity - swing_state(new_swing, tm).velocity).norm();
+  for (int k = 0; k <= 100; ++k) {
+    const double t = tm + T * k / 100.0;
+    BOOST_TEST((at(t).position - swing_state(new_swing, t).position).norm() <= dp + T * dv * 4.0 / 27.0 + 1e-15);
+  }
+  BOOST_CHECK_THROW(blend.start(tm, old_at, old_at, 0.0), std::invalid_argument);
+  BOOST_CHECK_THROW(blend.start(std::nan(""), old_at, old_at, T), std::invalid_argument);
+}

@@ -110,4 +110,29 @@ FootState FootTrack::state(double t) const {
   return standing(s.spec.to, s.spec.to_yaw);  // (6.4)
 }
 
+void FootBlend::start(double t_move, const FootState& from, const FootState& to, double duration) {
+  if (!std::isfinite(t_move) || !std::isfinite(duration) || duration <= 0.0)
+    throw std::invalid_argument("FootBlend::start: expected a finite move time and a positive finite duration, got t = " +
+                                format_number(t_move) + " s, T = " + format_number(duration) + " s");
+  started_ = true;
+  t0_ = t_move;
+  duration_ = duration;
+  dp_ = from.position - to.position;
+  dv_ = from.velocity - to.velocity;
+}
+
+FootState FootBlend::apply(double t, FootState track) const {
+  if (!active(t)) return track;
+  const double T = duration_, s = (t - t0_) / T;
+  // Cubic Hermite basis on [0, 1] for a value Δp and a slope T Δv at s = 0, both zero at s = 1, and its derivatives
+  // in t (d/dt = (1/T) d/ds).
+  const double h00 = (2.0 * s - 3.0) * s * s + 1.0, h10 = ((s - 2.0) * s + 1.0) * s;
+  const double d00 = (6.0 * s - 6.0) * s, d10 = (3.0 * s - 4.0) * s + 1.0;
+  const double a00 = 12.0 * s - 6.0, a10 = 6.0 * s - 4.0;
+  track.position += h00 * dp_ + h10 * T * dv_;
+  track.velocity += (d00 * dp_ + d10 * T * dv_) / T;
+  track.acceleration += (a00 * dp_ + a10 * T * dv_) / (T * T);
+  return track;
+}
+
 }  // namespace walkrun

@@ -88,4 +88,31 @@ class FootTrack {
   std::vector<Swing> swings_;
 };
 
+/// A smooth hand-over of one foot's reference when its swing's target moves mid-swing (the closed loop's footstep
+/// moves, StepAdjuster): the new track's state plus an offset that starts at the difference of the old reference and
+/// the new track and decays to zero over T, as the cubic Hermite blend
+///   o(t) = h₀₀(s) Δp + h₁₀(s) T Δv,  s = (t − t_m)/T ∈ [0, 1],  h₀₀ = 2s³ − 3s² + 1,  h₁₀ = s³ − 2s² + s,
+/// with Δp, Δv the position and velocity differences at t_m: the reference stays continuous in position and velocity
+/// (o(t_m) = Δp, ȯ(t_m) = Δv; o = ȯ = 0 from t_m + T on), where switching tracks would jump it by the move times the
+/// swing's progress. Without it the swing foot's PD (kp = 4900/s²) answers a 3 cm jump with 150 m/s², whose reaction
+/// on the body moves the measured DCM and with it the next adjustment: a chatter of ±3 cm every few ms (thesis.yaml,
+/// pushed in running, 2026-12-18). The yaw is not blended (a move keeps it).
+class FootBlend {
+ public:
+  /// Starts a blend at t_m (s) from `from`, the reference the foot had at t_m (with any blend in progress applied),
+  /// to `to`, the new track's state at t_m, over `duration` T (s). Restarting replaces the blend in progress.
+  /// @throws std::invalid_argument if t_m is not finite or T is not positive and finite
+  void start(double t_move, const FootState& from, const FootState& to, double duration);
+  /// The reference at t (s): `track`, the new track's state at t, plus the offset o(t) in position, ȯ(t) in
+  /// velocity and ö(t) in acceleration; `track` unchanged before t_m, after t_m + T and when no blend was started.
+  [[nodiscard]] FootState apply(double t, FootState track) const;
+  /// Whether a blend is in progress at t.
+  [[nodiscard]] bool active(double t) const { return started_ && t >= t0_ && t < t0_ + duration_; }
+
+ private:
+  bool started_ = false;
+  double t0_ = 0.0, duration_ = 0.0;
+  Eigen::Vector3d dp_ = Eigen::Vector3d::Zero(), dv_ = Eigen::Vector3d::Zero();
+};
+
 }  // namespace walkrun
