@@ -459,6 +459,33 @@ BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning
   BOOST_TEST(largest_forward > 0.1);
 }
 
+BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {
+  // Issue 18 in running. thesis.yaml, pushed toward the right (inward of the left stance foot) in the first run's
+  // first middle stance (t = 3.757 s, the robustness scan's run_stance instant), 311 N ≈ 0.4 m g for 0.1 s: open
+  // loop the robot falls (at 4.39 s, measured); in the closed loop the next footstep (the run's second, right foot)
+  // follows the replanned focus outward (StepAdjuster::follow_focus) and it runs on. Until 6 s: 1.6 s after the
+  // open-loop fall, through the run-to-walk transition and the next walk's first steps.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 6.0;
+  o.frame_period = 0.0;
+  o.pushes = {Push{3.757, 0.1, Eigen::Vector3d(0.0, -311.0, 0.0)}};
+  const SimulationResult open = simulate(model, make_plan(sc), o);
+  BOOST_TEST(open.fell);
+  o.step_adjustment = StepAdjustmentOptions{};
+  Replanner replanner(sc);
+  const SimulationResult closed = simulate(model, replanner, o);
+  BOOST_TEST(!closed.fell, closed.fall_reason);
+  // The run's second footstep (sequence 1, footstep 1) moved right during the push, by more than 0.1 m.
+  double largest_right = 0.0;
+  for (const SimulationResult::StepShift& k : closed.step_shifts) {
+    BOOST_TEST(k.shift.norm() <= StepAdjustmentOptions{}.max_shift + 1e-12);
+    if (k.sequence == 1 && k.footstep == 1) largest_right = std::max(largest_right, -k.shift.y());
+  }
+  BOOST_TEST(largest_right > 0.1);
+}
+
 BOOST_AUTO_TEST_CASE(a_push_that_makes_the_integrator_give_up_is_a_fall_not_an_internal_error) {
   // 700 N backward for 0.1 s at 1.2 s throws the robot so hard that Simbody's integrator cannot advance past 2.05 s
   // (measured: "Unable to advance time past 2.05344"). That ended `walkrun simulate` with an internal error; now the

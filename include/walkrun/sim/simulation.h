@@ -46,10 +46,13 @@ struct SimulationOptions {
   /// grows ill-conditioned as the time left to come to rest shrinks (docs/replanning.md).
   double replan_dcm_threshold = 0.01;
   double replan_stop_before_end = 0.5;  ///< (s)
-  /// Step adjustment in the closed loop (issue 18, item 2; adjust_next_footstep): when set and the Replanner was built
-  /// from a scenario, in every walking single support tick whose DCM error predicted at the touchdown exceeds the
-  /// deadband, the landing footstep moves, a Replanner is built on the adjusted scenario and the reference replanned
-  /// from the measured state. Unset: footsteps as planned.
+  /// Step adjustment in the closed loop (issue 18, item 2; StepAdjuster): when set and the Replanner was built from a
+  /// scenario, the landing footstep moves in every walking single support tick whose DCM error predicted at the
+  /// touchdown exceeds the deadband (StepAdjuster::adjust), and in running after every replan whose focus of the
+  /// next middle stance left its foothold (StepAdjuster::follow_focus). The simulation's own Replanner then moves to
+  /// the adjusted footsteps (Replanner::move_footsteps; the caller's is never changed), the reference is replanned
+  /// from the measured state, and the swinging foot's reference hands over to the new swing within 0.1 s
+  /// (FootBlend). Unset: footsteps as planned. `walkrun simulate` sets it (the default closed loop).
   std::optional<StepAdjustmentOptions> step_adjustment;
   /// Mass error F (`--mass-error F`, > −1): the simulated robot's every link has mass × (1 + F) and inertia × (1 + F)
   /// (a uniformly denser or lighter link: its mass centre and shape unchanged), while the plan and the controller
