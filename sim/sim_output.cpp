@@ -198,6 +198,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   for (const Push& p : r.pushes) pushes.push_back({{"t", p.start}, {"duration_s", p.duration}, {"force_n", vec(p.force)}});
   j["pushes"] = std::move(pushes);
   j["replans"] = {{"count", r.replans.size()}, {"failures", r.replan_failures}};
+  j["early_touchdowns"] = r.early_touchdowns;
   nlohmann::json shifts = nlohmann::json::array();
   for (const SimulationResult::StepShift& k : r.step_shifts)
     shifts.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},

@@ -54,7 +54,18 @@ struct ContactSchedule {
     }
     return std::clamp(s, 0.0, 1.0);
   }
+  /// The swing in progress at t, as [lift-off, touchdown], if any.
+  [[nodiscard]] std::optional<std::pair<double, double>> swing_at(double t) const {
+    const auto next = std::upper_bound(swings.begin(), swings.end(), t,
+                                       [](double x, const std::pair<double, double>& s) { return x < s.first; });
+    if (next == swings.begin() || t >= std::prev(next)->second) return std::nullopt;
+    return *std::prev(next);
+  }
 };
+
+/// Early touchdown (a floor higher than planned, `--floor-error K,+DZ`): a foot past half its swing that already
+/// carries more than this normal force (N) has landed. The stance-slip check's 50 N (below) is the same "carrying".
+constexpr double kEarlyTouchdownForce = 50.0;
 
 ContactSchedule schedule_of(const FootTrack& track) {
   ContactSchedule c;
@@ -492,6 +503,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   int recorded = 0;
   Eigen::VectorXd last_tau = Eigen::VectorXd::Zero(model.actuated_joints());
   std::array<std::optional<Eigen::Vector2d>, 2> stance_anchor;  // each sole where its current stance began
+  std::array<std::optional<double>, 2> early_landing;  // plan time a foot landed before its planned touchdown
   // Closed loop with step adjustment: the adjuster (against the caller's scenario), the scenario with the footsteps
   // moved so far, and a Replanner of its own on it (built at the first adjustment; later ones move its footsteps,
   // Replanner::move_footsteps, keeping its factorisations). The caller's Replanner is never moved.
@@ -607,6 +619,26 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
     ref.plan = reference_at(s.time);
     ref.left_contact = tp < 0.0 ? 1.0 : schedule[0].scale(tp, o.contact_fade);
     ref.right_contact = tp < 0.0 ? 1.0 : schedule[1].scale(tp, o.contact_fade);
+    // A foot that lands before its planned touchdown (a raised floor) is in contact from then on: its contact force
+    // fades in as after a touchdown and the controller stops driving it toward the planned foothold below the floor
+    // (which would lift the robot on that leg: docs/simulation.md, "Disturbances"). Until the planned touchdown,
+    // from which the schedule has it in contact anyway.
+    if (o.early_touchdown && tp >= 0.0)
+      for (std::size_t side = 0; side < 2; ++side) {
+        double& scale = side == 0 ? ref.left_contact : ref.right_contact;
+        const std::optional<std::pair<double, double>> swing = schedule[side].swing_at(tp);
+        if (!swing) {
+          early_landing[side].reset();
+          continue;
+        }
+        const double fz = (side == 0 ? m.left_force : m.right_force).z();
+        if (!early_landing[side] && tp > 0.5 * (swing->first + swing->second) && fz > kEarlyTouchdownForce) {
+          early_landing[side] = tp;
+          ++result.early_touchdowns;
+        }
+        if (early_landing[side])  // the fade of a touchdown at the detection tick (> 0 from that tick on)
+          scale = std::clamp((tp - *early_landing[side] + o.control_period) / o.contact_fade, 0.0, 1.0);
+      }
     ControllerCommand cmd;
     bool qp_ok = true;
     try {

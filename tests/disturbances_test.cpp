@@ -304,10 +304,10 @@ double mean_sole_z(const SimulationResult& r, const std::string& foot, double t0
 BOOST_AUTO_TEST_CASE(a_floor_error_lifts_its_footsteps_stance_by_dz_and_no_other) {
   // walk.yaml with footstep 3 (the right foot at x = 0.75 m) on a floor dz off the planned one. Against the run with
   // the same stones at the planned heights (dz = 0), the right sole stands dz higher in footstep 3's stance and the
-  // left sole's stances before and after it (footsteps 2 and 4) stand where they did. +1 cm and −2 cm: at +2 cm the
-  // swinging sole, 2.1 cm above the plan 0.12 s before its touchdown, meets the stone's top 2.5 cm short of the
-  // foothold, is held there by friction while the controller still drives it down, and lifts the robot 6 cm: the
-  // sole ends on the stone's edge, tilted (measured; docs/simulation.md, "Disturbances").
+  // left sole's stances before and after it (footsteps 2 and 4) stand where they did. +1 cm, +2 cm and −2 cm. At
+  // +2 cm the swinging sole meets the stone's top before its planned touchdown; it is then in contact
+  // (SimulationOptions::early_touchdown). Without that the controller drove it on toward the planned foothold below
+  // the top, and it lifted the robot 6 cm, the sole ending on the stone's edge, tilted (measured; the last check).
   const Plan plan = make_plan(scenario("walk.yaml"));
   const std::vector<Touchdown> steps = plan_touchdowns(plan);
   BOOST_REQUIRE(steps.size() == 6u);
@@ -321,12 +321,13 @@ BOOST_AUTO_TEST_CASE(a_floor_error_lifts_its_footsteps_stance_by_dz_and_no_other
   o.frame_period = 0.005;
   o.stop_time = stance(4).second;
   std::map<double, SimulationResult> runs;
-  for (const double dz : {0.0, 0.01, -0.02}) {
+  for (const double dz : {0.0, 0.01, 0.02, -0.02}) {
     o.floor_errors = {FloorError{3, dz}};
     runs[dz] = simulate(toro(), plan, o);
     BOOST_TEST(!runs[dz].fell, "dz " << dz << ": " << runs[dz].fall_reason);
   }
-  for (const double dz : {0.01, -0.02}) {
+  BOOST_TEST(runs[0.02].early_touchdowns >= 1);
+  for (const double dz : {0.01, 0.02, -0.02}) {
     BOOST_TEST_CONTEXT("dz " << dz) {
       const auto [a3, b3] = stance(3);
       const double lift = mean_sole_z(runs[dz], "right_foot", a3, b3) - mean_sole_z(runs[0.0], "right_foot", a3, b3);
@@ -344,6 +345,14 @@ BOOST_AUTO_TEST_CASE(a_floor_error_lifts_its_footsteps_stance_by_dz_and_no_other
       BOOST_TEST(runs[dz].floor_errors.size() == 1u);
     }
   }
+  // The check can fail: without early touchdowns the +2 cm footstep's sole ends far from 2 cm up.
+  o.early_touchdown = false;
+  o.floor_errors = {FloorError{3, 0.02}};
+  const SimulationResult driven = simulate(toro(), plan, o);
+  const auto [a3, b3] = stance(3);
+  const double lift = mean_sole_z(driven, "right_foot", a3, b3) - mean_sole_z(runs[0.0], "right_foot", a3, b3);
+  BOOST_TEST_MESSAGE("without early touchdowns: footstep 3's sole " << lift * 1e3 << " mm off the dz = 0 run's");
+  BOOST_TEST((driven.fell || std::abs(lift - 0.02) > 5e-3));
 }
 
 BOOST_AUTO_TEST_CASE(a_delay_holds_the_controllers_input_back_by_its_ticks_and_the_record_is_the_true_state) {

@@ -37,6 +37,9 @@ struct SimulationOptions {
   /// Stop at this plan time instead of the plan end + hold (s); e.g. a standing test on the start state.
   std::optional<double> stop_time;
   double contact_fade = 0.01;   ///< linear fade-in/out of a foot's contact force bound around touchdown/lift-off (s)
+  /// A swinging foot past half its swing that carries more than 50 N has landed (a floor higher than planned): it is
+  /// in contact from then on, its force fading in over contact_fade, instead of driven on toward its planned foothold.
+  bool early_touchdown = true;
   ContactParameters contact;
   /// Pushes on the torso's mass centre (start in plan time; `walkrun simulate --push T,FX,FY,FZ,DURATION`).
   std::vector<Push> pushes;
@@ -159,6 +162,7 @@ struct SimulationResult {
     bool clamped = false;            ///< a kinematic limit cut it (StepAdjustment::clamped)
   };
   std::vector<StepShift> step_shifts;  ///< in time order
+  int early_touchdowns = 0;  ///< feet that landed before their planned touchdown (SimulationOptions::early_touchdown)
   double mass_error = 0.0;               ///< SimulationOptions::mass_error applied
   std::vector<FloorError> floor_errors;  ///< SimulationOptions::floor_errors applied
   double delay = 0.0;                    ///< SimulationOptions::delay applied (s)
