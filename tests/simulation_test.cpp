@@ -432,22 +432,32 @@ BOOST_AUTO_TEST_CASE(the_tick_mass_matrix_and_jacobians_equal_simbodys_operators
   BOOST_TEST(off > 1e-6);
 }
 
-BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning_and_step_adjustment) {
-  // Issue 18's closed-loop test. thesis.yaml, pushed forward at the torso's mass centre in the first walk's single
-  // support (t = 1.2 s, 500 N ≈ 0.64 m g for 0.1 s, 50 N s): open loop the robot falls (at 2.25 s); replanning from
-  // the measured state with the landing footsteps adjusted (adjust_next_footstep) it walks on. Until 4 s: the
-  // open-loop fall comes 1 s after the push, and by 4 s the robot is running, two steps after the last adjustment.
+namespace {
+
+/// thesis.yaml pushed, simulated to `stop` (plan time, s) open loop and in the default closed loop (replanning and
+/// step adjustment).
+std::pair<SimulationResult, SimulationResult> open_and_closed_loop(const Push& push, double stop) {
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o;
-  o.stop_time = 4.0;
+  o.stop_time = stop;
   o.frame_period = 0.0;
-  o.pushes = {Push{1.2, 0.1, Eigen::Vector3d(500.0, 0.0, 0.0)}};
-  const SimulationResult open = simulate(model, make_plan(sc), o);
-  BOOST_TEST(open.fell);
+  o.pushes = {push};
+  SimulationResult open = simulate(model, make_plan(sc), o);
   o.step_adjustment = StepAdjustmentOptions{};
   Replanner replanner(sc);
-  const SimulationResult closed = simulate(model, replanner, o);
+  return {std::move(open), simulate(model, replanner, o)};
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning_and_step_adjustment) {
+  // Issue 18's closed-loop test. thesis.yaml, pushed forward at the torso's mass centre in the first walk's single
+  // support (t = 1.2 s, 500 N ≈ 0.64 m g for 0.1 s, 50 N s): open loop the robot falls (at 2.25 s); replanning from
+  // the measured state with the landing footsteps adjusted (StepAdjuster::adjust) it walks on. Until 4 s: the
+  // open-loop fall comes 1 s after the push, and by 4 s the robot is running, two steps after the last adjustment.
+  const auto [open, closed] = open_and_closed_loop(Push{1.2, 0.1, Eigen::Vector3d(500.0, 0.0, 0.0)}, 4.0);
+  BOOST_TEST(open.fell);
   BOOST_TEST(!closed.fell, closed.fall_reason);
   BOOST_TEST_REQUIRE(!closed.step_shifts.empty());
   // The adjustments follow the push (one before it corrects the start's small transient) and move the feet forward.
@@ -465,17 +475,8 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_th
   // loop the robot falls (at 4.39 s, measured); in the closed loop the next footstep (the run's second, right foot)
   // follows the replanned focus outward (StepAdjuster::follow_focus) and it runs on. Until 6 s: 1.6 s after the
   // open-loop fall, through the run-to-walk transition and the next walk's first steps.
-  const Scenario sc = scenario("thesis.yaml");
-  const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o;
-  o.stop_time = 6.0;
-  o.frame_period = 0.0;
-  o.pushes = {Push{3.757, 0.1, Eigen::Vector3d(0.0, -311.0, 0.0)}};
-  const SimulationResult open = simulate(model, make_plan(sc), o);
+  const auto [open, closed] = open_and_closed_loop(Push{3.757, 0.1, Eigen::Vector3d(0.0, -311.0, 0.0)}, 6.0);
   BOOST_TEST(open.fell);
-  o.step_adjustment = StepAdjustmentOptions{};
-  Replanner replanner(sc);
-  const SimulationResult closed = simulate(model, replanner, o);
   BOOST_TEST(!closed.fell, closed.fall_reason);
   // The run's second footstep (sequence 1, footstep 1) moved right during the push, by more than 0.1 m.
   double largest_right = 0.0;
