@@ -182,6 +182,16 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
         std::pair{phase->t1 - 0.9 * o.min_time_left, false}, std::pair{phase->t1 - 1.1 * o.min_time_left, true}})
     BOOST_TEST(adjust_next_footstep(thesis(), plan, pushed(plan, at, {0.05, 0.0}), o).has_value() == adjusted,
                "at " << at - phase->t0 << " s into the single support");
+  // A move shorter than min_move is left out: a 1 cm DCM error at mid single support moves the footstep by
+  // e/g ≈ 3.7 cm (g ≈ 0.27), kept with min_move 2 cm, left out with 5 cm.
+  StepAdjustmentOptions coarse = o;
+  coarse.min_move = 0.02;
+  const std::optional<StepAdjustment> kept = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.01, 0.0}), coarse);
+  BOOST_TEST_REQUIRE(kept.has_value());
+  BOOST_TEST(kept->shift.norm() > 0.02);
+  BOOST_TEST(kept->shift.norm() < 0.05);
+  coarse.min_move = 0.05;
+  BOOST_TEST(!adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.01, 0.0}), coarse).has_value());
   // The adjusted scenarios are valid and plan.
   BOOST_CHECK_NO_THROW((void)make_plan(far->scenario));
   BOOST_CHECK_NO_THROW((void)make_plan(cross->scenario));

@@ -33,6 +33,7 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("min_time_left", o.min_time_left, true);
   check_option("min_time_after_liftoff", o.min_time_after_liftoff, true);
   check_option("running_min_time_left", o.running_min_time_left, true);
+  check_option("min_move", o.min_move, true);
 }
 
 }  // namespace
@@ -148,6 +149,7 @@ std::optional<StepAdjustment> StepAdjuster::adjust(const Plan& plan, const Measu
   const FootState& stance = current->left ? ref.right_foot : ref.left_foot;
   std::tie(a.shift, a.clamped) =
       limited_shift(*current, swing.spec.to.head<2>() + error / gain, stance.position.head<2>(), stance.yaw);
+  if ((nominal_xy + a.shift - swing.spec.to.head<2>()).norm() < o.min_move) return std::nullopt;
   a.scenario = nominal_;
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() = nominal_xy + a.shift;
   return a;
@@ -205,6 +207,8 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   // The limits around the current stance's sole, in a flight the last stance's.
   const PlanPhase& on = ph[q].kind == PhaseKind::stance ? ph[q] : ph[q - 1];
   std::tie(a.shift, a.clamped) = limited_shift(*landing, wanted, on.support.front().head<2>(), on.support_yaw.front());
+  const Eigen::Vector2d nominal_xy = nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
+  if ((nominal_xy + a.shift - swing.spec.to.head<2>()).norm() < o.min_move) return std::nullopt;
   a.scenario = nominal_;
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() =
       nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>() + a.shift;

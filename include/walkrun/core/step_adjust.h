@@ -54,6 +54,11 @@ struct StepAdjustmentOptions {
   /// Running (follow_focus): no move later than this before the touchdown (s); the running swing is faster (a
   /// 0.18 s flight in thesis.yaml).
   double running_min_time_left = 0.05;
+  /// A move that would put the footstep less than this from where the plan has it already is left out (m). Where a
+  /// limit holds the footstep (on a stone: its 3 cm margin) the DCM error it could not remove stays above the
+  /// deadband, and without this the clamped foothold jumped around its limit every few ms following the error's
+  /// noise (thesis.yaml with a floor error, 2026-12-18: the shift's direction turning through 180° in 30 ms).
+  double min_move = 0.01;
 };
 
 /// One adjusted footstep.
