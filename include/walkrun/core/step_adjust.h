@@ -23,8 +23,9 @@
 ///
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
-/// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre. Timing is not
-/// adjusted. Running (flights, stances) is not adjusted.
+/// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre (in running from the
+/// current or last stance sole); no move shorter than `min_move`, none in the time windows of the options. Timing
+/// is not adjusted.
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
