@@ -182,12 +182,20 @@ void fall_line(plstream& p, const SimRun& s, const Range& r) {
 
 void sim_legend_extras(const ReportData& d, const SimRun& s, std::vector<LegendItem>& items) {
   if (s.fell) items.push_back({s.fell_at ? fmt::format("fell at {:.3f} s", *s.fell_at) : "fell", kFail, kDashed});
+  if (!s.pushes.empty()) items.push_back({"push", kForce, kSolid, LegendItem::box});
   for (const auto& it : phase_legend(d)) items.push_back(it);
 }
 
 void time_window(plstream& p, const ReportData& d, const SimRun& s, const SimCurves& c, const Range& r) {
   p.wind(c.t0, c.t1, r.lo, r.hi);
   shade_phases(p, d, r.lo, r.hi);
+  // Each push as an orange band over its interval (at least 0.02 s wide, to be seen on a 10 s axis).
+  for (const SimRun::PushMark& m : s.pushes) {
+    const double w = std::max(m.duration, 0.02);
+    PLFLT xs[4] = {m.t, m.t + w, m.t + w, m.t}, ys[4] = {r.lo, r.lo, r.hi, r.hi};
+    p.col0(kForce);
+    p.fill(4, xs, ys);
+  }
   grid(p);
   fall_line(p, s, r);
 }

@@ -382,6 +382,49 @@ void read_sim_json(const fs::path& p, SimRun& s) {
     }
   }
   if (const auto* v = j.find("animation"); v != nullptr && !v->is_null()) s.animation = j.string("animation");
+  if (const auto* v = j.find("control"); v != nullptr && !v->is_null()) {
+    s.control = j.string("control");
+    if (*s.control != "open_loop" && *s.control != "replan" && *s.control != "replan_step_adjust")
+      j.fail("control", "open_loop, replan or replan_step_adjust", v);
+  }
+  if (const auto* v = j.find("replans.count"); v != nullptr && !v->is_null()) s.replans = j.count("replans.count");
+  if (const auto* v = j.find("early_touchdowns"); v != nullptr && !v->is_null())
+    s.early_touchdowns = j.count("early_touchdowns");
+  if (const auto* v = j.find("step_adjustments"); v != nullptr && !v->is_null()) {
+    if (!v->is_array()) j.fail("step_adjustments", "an array of footstep moves", v);
+    s.footstep_moves = v->size();
+  }
+  if (const auto* v = j.find("pushes"); v != nullptr && !v->is_null()) {
+    if (!v->is_array()) j.fail("pushes", "an array of {t, duration_s, force_n}", v);
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const std::string at = "pushes[" + std::to_string(i) + "]";
+      const nlohmann::json& e = (*v)[i];
+      const bool ok = e.is_object() && e.contains("t") && e["t"].is_number() && e.contains("duration_s") &&
+                      e["duration_s"].is_number() && e.contains("force_n") && e["force_n"].is_array() &&
+                      e["force_n"].size() == 3 && e["force_n"][0].is_number() && e["force_n"][1].is_number() &&
+                      e["force_n"][2].is_number();
+      if (!ok) j.fail(at, "an object {t, duration_s, force_n: [x, y, z]} of numbers", &e);
+      const nlohmann::json& f = e["force_n"];
+      SimRun::PushMark m;
+      m.t = e["t"].get<double>();
+      m.duration = e["duration_s"].get<double>();
+      m.force = {f[0].get<double>(), f[1].get<double>(), f[2].get<double>()};
+      s.pushes.push_back(m);
+    }
+  }
+  if (const auto* v = j.find("disturbances"); v != nullptr && !v->is_null()) {
+    s.mass_error = j.number("disturbances.mass_error");
+    s.delay_s = j.number("disturbances.delay_s", true);
+    const nlohmann::json& fe = j.at("disturbances.floor_errors", "an array of {footstep, dz_m}");
+    if (!fe.is_array()) j.fail("disturbances.floor_errors", "an array of {footstep, dz_m}", &fe);
+    for (std::size_t i = 0; i < fe.size(); ++i) {
+      const nlohmann::json& e = fe[i];
+      if (!(e.is_object() && e.contains("footstep") && e["footstep"].is_number_integer() && e.contains("dz_m") &&
+            e["dz_m"].is_number()))
+        j.fail("disturbances.floor_errors[" + std::to_string(i) + "]", "an object {footstep, dz_m}", &e);
+      s.floor_errors.emplace_back(e["footstep"].get<long long>(), e["dz_m"].get<double>());
+    }
+  }
 }
 
 /// The array at `path` of a JSON file (ReportInputError naming it otherwise).

@@ -83,6 +83,18 @@ struct SimRun {
   std::vector<std::string> snapshots;            ///< PNG files relative to DIR
   std::optional<std::string> animation;
   std::size_t frames = 0;  ///< PNG files in DIR/frames/
+  // Control and disturbances (issue 18); each optional: sim.json before issue 18 has none of them.
+  std::optional<std::string> control;  ///< sim.json control: "open_loop", "replan" or "replan_step_adjust"
+  std::optional<long long> replans;     ///< sim.json replans.count
+  std::size_t footstep_moves = 0;       ///< entries of sim.json step_adjustments
+  std::optional<long long> early_touchdowns;
+  struct PushMark {
+    double t = 0.0, duration = 0.0;    ///< plan time and duration (s)
+    std::array<double, 3> force{};     ///< world frame (N)
+  };
+  std::vector<PushMark> pushes;        ///< sim.json pushes
+  double mass_error = 0.0, delay_s = 0.0;              ///< sim.json disturbances
+  std::vector<std::pair<long long, double>> floor_errors;  ///< (footstep K, dz in m)
   [[nodiscard]] std::size_t size() const { return t.size(); }
 };
 

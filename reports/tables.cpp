@@ -396,6 +396,26 @@ std::vector<Table> make_tables(const ReportData& d) {
     }
     row(run, {"side-view frames", s.frames ? fmt::format("{} PNG files in frames/ (not embedded)", s.frames) : "– (no frames/)"});
     row(run, {"snapshots", std::to_string(s.snapshots.size()) + " listed in sim.json"});
+    if (s.control) {
+      const std::string& c = *s.control;
+      row(run, {"control", c == "open_loop" ? "open loop, as in the thesis (--no-replan)"
+                           : c == "replan" ? "closed loop: replanning, footsteps as planned (--no-step-adjust)"
+                                           : "closed loop: replanning and step adjustment (the default)"});
+    }
+    if (s.replans) row(run, {"replans", fmt::format("{}; {} footstep moves", *s.replans, s.footstep_moves)});
+    if (s.early_touchdowns) row(run, {"early touchdowns", std::to_string(*s.early_touchdowns)});
+    if (!s.pushes.empty()) {
+      std::string text;
+      for (const SimRun::PushMark& m : s.pushes)
+        text += fmt::format("{}t = {:.3f} s for {:g} s, ({:.0f}, {:.0f}, {:.0f}) N", text.empty() ? "" : "; ", m.t,
+                            m.duration, m.force[0], m.force[1], m.force[2]);
+      row(run, {"pushes (orange bands on the time axes)", text});
+    }
+    if (s.mass_error != 0.0 || s.delay_s != 0.0 || !s.floor_errors.empty()) {
+      std::string text = fmt::format("mass × {:g}, state read {:g} ms late", 1.0 + s.mass_error, s.delay_s * 1e3);
+      for (const auto& [k, dz] : s.floor_errors) text += fmt::format(", footstep {} floor {:+.3f} m", k, dz);
+      row(run, {"disturbances", text});
+    }
     tables.push_back(std::move(run));
 
     Table tr{"sim-tracking", "Simulation", "Tracking errors against the thesis (ch. 8)",

@@ -199,6 +199,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["pushes"] = std::move(pushes);
   j["replans"] = {{"count", r.replans.size()}, {"failures", r.replan_failures}};
   j["early_touchdowns"] = r.early_touchdowns;
+  j["control"] = r.control;
   nlohmann::json shifts = nlohmann::json::array();
   for (const SimulationResult::StepShift& k : r.step_shifts)
     shifts.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},

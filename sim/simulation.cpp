@@ -511,6 +511,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   std::unique_ptr<Replanner> adjusted_replanner;
   std::optional<Scenario> adjusted_scenario;
   std::optional<StepAdjuster> adjuster;
+  if (replanner != nullptr) result.control = o.step_adjustment ? "replan_step_adjust" : "replan";
   if (replanner != nullptr && o.step_adjustment) {
     if (replanner->scenario() == nullptr)
       throw std::invalid_argument("simulate: step adjustment: expected a Replanner built from a scenario, got one "

@@ -260,7 +260,15 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
                       {"qp", {{"median_us", 37.5}, {"p99_us", 88.25}, {"max_us", 161.0}, {"failures", 0}}},
                       {"tick_us", {{"median", 212.5}, {"p99", 401.75}}},
                       {"snapshots", spec.snapshots},
-                      {"animation", "side.mp4"}};
+                      {"animation", "side.mp4"},
+                      {"control", "replan_step_adjust"},
+                      {"replans", {{"count", 37}, {"failures", 0}}},
+                      {"early_touchdowns", 1},
+                      {"step_adjustments", nlohmann::json::array({{{"t", 3.77}, {"sequence", 1}, {"footstep", 1},
+                                                                    {"shift_m", {0.01, -0.1}}, {"clamped", false}}})},
+                      {"pushes", nlohmann::json::array({{{"t", 3.757}, {"duration_s", 0.1}, {"force_n", {0.0, -311.0, 0.0}}}})},
+                      {"disturbances", {{"mass_error", 0.05}, {"floor_errors", nlohmann::json::array({{{"footstep", 6}, {"dz_m", 0.02}}})},
+                                        {"delay_s", 0.002}}}};
   for (std::size_t k = 0; k < joints.size(); ++k) {
     j["peak_torque"][joints[k]] = 10.0 + 5.0 * static_cast<double>(k);
     j["torque_limit"][joints[k]] = 180.0;
@@ -305,6 +313,38 @@ void expect_input_error(const fs::path& dir, const std::vector<std::string>& par
   }
   BOOST_TEST(!fs::exists(dir / "report.html"));
   BOOST_TEST(!fs::exists(dir / "report.pdf"));
+}
+
+
+/// Red pixels of an RGB pixel: r − max(g, b) ≥ 80. The PDF's failed rows are PLplot colour 15, rgb(200, 0, 0), whose
+/// anti-aliased blend with white at coverage a has r − g = r − b = 200·a, so every pixel at least 40 % covered counts;
+/// black and grey text (r = g = b) and white never do. (The replan curves' rgb(214, 39, 40) counts likewise.)
+bool is_red(int r, int g, int b) { return r >= std::max(g, b) + 80; }
+
+/// The pixels of the PDF page that holds `title` (rendered at 100 dpi) for which `colour(r, g, b)` holds, or fails
+/// when no page holds it.
+std::size_t pixels_on_page_with(const fs::path& pdf, const std::string& title,
+                                const std::function<bool(int, int, int)>& colour) {
+  for (int page = 1; page <= pdf_pages(pdf); ++page) {
+    const std::string n = std::to_string(page);
+    const auto [rc, text] = run("pdftotext -f " + n + " -l " + n + " '" + pdf.string() + "' -");
+    BOOST_REQUIRE(rc == 0);
+    if (text.find(title) == std::string::npos) continue;
+    const fs::path png = pdf.parent_path() / "colour-page";
+    BOOST_REQUIRE(run("pdftoppm -f " + n + " -l " + n + " -singlefile -png -r 100 '" + pdf.string() + "' '" +
+                      png.string() + "'").first == 0);
+    const std::vector<unsigned char> px = png_pixels(png.string() + ".png", PNG_FORMAT_RGB);
+    fs::remove(png.string() + ".png");
+    std::size_t count = 0;
+    for (std::size_t i = 0; i + 2 < px.size(); i += 3) count += colour(px[i], px[i + 1], px[i + 2]);
+    return count;
+  }
+  BOOST_ERROR("no page of " << pdf << " holds '" << title << "'");
+  return 0;
+}
+
+std::size_t red_pixels_on_page_with(const fs::path& pdf, const std::string& title) {
+  return pixels_on_page_with(pdf, title, is_red);
 }
 
 }  // namespace
@@ -484,6 +524,19 @@ BOOST_AUTO_TEST_CASE(simulation_section_html_and_pdf) {
   for (const char* cell : {"<td>37.5 µs</td>", "<td>88.2 µs</td>", "<td>161.0 µs</td>", "<td>212.5 µs</td>",
                            "<td>401.8 µs</td>", "<td>3.1</td>", "3 PNG files in frames/"})
     BOOST_TEST(html.find(cell) != std::string::npos, cell);
+  // The control and the disturbances of sim.json (issue 18), and the push on the time axes: an orange band
+  // (rgb(255, 127, 14)) on the DCM figure's page.
+  for (const char* cell : {"<td>closed loop: replanning and step adjustment (the default)</td>", "<td>37; 1 footstep moves</td>",
+                           "<td>t = 3.757 s for 0.1 s, (0, -311, 0) N</td>",
+                           "<td>mass × 1.05, state read 2 ms late, footstep 6 floor +0.020 m</td>"})
+    BOOST_TEST(html.find(cell) != std::string::npos, cell);
+  const std::size_t orange = pixels_on_page_with(r.pdf, "Reference and simulated DCM with the desired VRP", [](int red, int g, int b) {
+    return red > 220 && g > 90 && g < 160 && b < 60;
+  });
+  BOOST_TEST_MESSAGE("push band: " << orange << " orange pixels");
+  // Three panels × a 0.1 s band (≈ 8 px wide at 100 dpi on a 10 s axis) × ≈ 100 px high: 5180 measured; the
+  // legend's "push" box alone is ≈ 150 px, so a band not drawn fails this.
+  BOOST_TEST(orange > 1000u);
   // Snapshots: two inline, the missing and the broken one named with the reason.
   BOOST_TEST(html.find("src=\"data:image/png;base64,") != std::string::npos);
   BOOST_TEST(html.find("<td>embedded</td>") != std::string::npos);
@@ -685,40 +738,6 @@ BOOST_AUTO_TEST_CASE(malformed_simulation_files_name_the_file_and_the_field) {
   }
 }
 
-namespace {
-
-/// Red pixels of an RGB pixel: r − max(g, b) ≥ 80. The PDF's failed rows are PLplot colour 15, rgb(200, 0, 0), whose
-/// anti-aliased blend with white at coverage a has r − g = r − b = 200·a, so every pixel at least 40 % covered counts;
-/// black and grey text (r = g = b) and white never do. (The replan curves' rgb(214, 39, 40) counts likewise.)
-bool is_red(int r, int g, int b) { return r >= std::max(g, b) + 80; }
-
-/// The pixels of the PDF page that holds `title` (rendered at 100 dpi) for which `colour(r, g, b)` holds, or fails
-/// when no page holds it.
-std::size_t pixels_on_page_with(const fs::path& pdf, const std::string& title,
-                                const std::function<bool(int, int, int)>& colour) {
-  for (int page = 1; page <= pdf_pages(pdf); ++page) {
-    const std::string n = std::to_string(page);
-    const auto [rc, text] = run("pdftotext -f " + n + " -l " + n + " '" + pdf.string() + "' -");
-    BOOST_REQUIRE(rc == 0);
-    if (text.find(title) == std::string::npos) continue;
-    const fs::path png = pdf.parent_path() / "colour-page";
-    BOOST_REQUIRE(run("pdftoppm -f " + n + " -l " + n + " -singlefile -png -r 100 '" + pdf.string() + "' '" +
-                      png.string() + "'").first == 0);
-    const std::vector<unsigned char> px = png_pixels(png.string() + ".png", PNG_FORMAT_RGB);
-    fs::remove(png.string() + ".png");
-    std::size_t count = 0;
-    for (std::size_t i = 0; i + 2 < px.size(); i += 3) count += colour(px[i], px[i + 1], px[i + 2]);
-    return count;
-  }
-  BOOST_ERROR("no page of " << pdf << " holds '" << title << "'");
-  return 0;
-}
-
-std::size_t red_pixels_on_page_with(const fs::path& pdf, const std::string& title) {
-  return pixels_on_page_with(pdf, title, is_red);
-}
-
-}  // namespace
 
 BOOST_AUTO_TEST_CASE(torque_section_compares_with_human_gait_and_marks_joints_over_their_limit_red) {
   BOOST_REQUIRE(have("pdftotext") && have("pdftoppm"));

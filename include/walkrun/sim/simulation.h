@@ -163,6 +163,9 @@ struct SimulationResult {
   };
   std::vector<StepShift> step_shifts;  ///< in time order
   int early_touchdowns = 0;  ///< feet that landed before their planned touchdown (SimulationOptions::early_touchdown)
+  /// How the reference was made: "open_loop" (simulate(model, plan, …)), "replan" (with a Replanner, footsteps as
+  /// planned) or "replan_step_adjust" (with SimulationOptions::step_adjustment).
+  std::string control = "open_loop";
   double mass_error = 0.0;               ///< SimulationOptions::mass_error applied
   std::vector<FloorError> floor_errors;  ///< SimulationOptions::floor_errors applied
   double delay = 0.0;                    ///< SimulationOptions::delay applied (s)
