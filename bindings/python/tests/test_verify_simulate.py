@@ -64,7 +64,7 @@ TIMING_KEYS = {"wall_s", "realtime_factor", "qp", "tick_us", "scenario", "proven
 def test_short_simulation_equals_the_cli():
     scenario = SCENARIO_DIR / "walk.yaml"
     out = OUT / "cli-simulate" / "walk"
-    run_cli("simulate", scenario, "--stop", "0.3", "--no-render", "--out", out)
+    run_cli("simulate", scenario, "--stop", "0.3", "--no-render", "--no-replan", "--out", out)  # open loop, as here
     sim = walkrun.simulate(scenario, stop_time=0.3)
     assert not sim.fell
     lines = (out / "sim.csv").read_text().splitlines()

@@ -198,8 +198,10 @@ def verify(target, **options):
 def simulate(scenario, robot=None, **options):
     """Simulates the robot following the plan of a scenario (Simbody, whole-body QP controller; thesis ch. 7-8).
 
-    As ``walkrun simulate SCENARIO --no-render``: stands `settle` s in the start state, follows the plan, stands
-    `hold` s more (or stops at `stop_time`). A fall ends the run and is reported (Simulation.fell), never raised.
+    As ``walkrun simulate SCENARIO --no-render --no-replan``: stands `settle` s in the start state, follows the plan
+    open loop (the thesis' setting; the CLI's default closed loop with replanning and step adjustment is not bound
+    yet), stands `hold` s more (or stops at `stop_time`). A fall ends the run and is reported (Simulation.fell),
+    never raised.
 
     Args:
         scenario: a walkrun.Scenario, a scenario file path, a dict, or a walkrun.Plan.
