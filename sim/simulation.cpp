@@ -63,9 +63,10 @@ struct ContactSchedule {
   }
 };
 
-/// Early touchdown (a floor higher than planned, `--floor-error K,+DZ`): a foot past half its swing that already
-/// carries more than this normal force (N) has landed. The stance-slip check's 50 N (below) is the same "carrying".
-constexpr double kEarlyTouchdownForce = 50.0;
+/// A foot carries weight above this normal force (N): it has landed early (a floor higher than planned,
+/// `--floor-error K,+DZ`) when past half its swing, and it counts as a stance for the stance-slip figure. 50 N is
+/// 6 % of thesis.yaml's body weight (777 N).
+constexpr double kCarryingForce = 50.0;
 
 ContactSchedule schedule_of(const FootTrack& track) {
   ContactSchedule c;
@@ -258,18 +259,6 @@ double stone_margin(const std::vector<Hold>& holds, std::size_t i, double length
 }
 
 }  // namespace
-
-std::vector<Touchdown> plan_touchdowns(const Plan& plan) {
-  std::vector<Touchdown> out;
-  for (const Foot foot : {Foot::left, Foot::right}) {
-    const std::vector<FootTrack::Swing>& swings = (foot == Foot::left ? plan.left_foot() : plan.right_foot()).swings();
-    for (std::size_t i = 0; i < swings.size(); ++i)
-      out.push_back({foot, i, swings[i].t0 + swings[i].spec.duration, swings[i].spec.to, swings[i].spec.to_yaw});
-  }
-  // The feet alternate (scenario validation): two touchdowns never share a time. stable_sort: left first if they did.
-  std::stable_sort(out.begin(), out.end(), [](const Touchdown& a, const Touchdown& b) { return a.t < b.t; });
-  return out;
-}
 
 std::optional<long long> delay_in_ticks(double delay, double control_period) {
   if (!(std::isfinite(delay) && delay >= 0.0 && std::isfinite(control_period) && control_period > 0.0)) return std::nullopt;
@@ -633,7 +622,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           continue;
         }
         const double fz = (side == 0 ? m.left_force : m.right_force).z();
-        if (!early_landing[side] && tp > 0.5 * (swing->first + swing->second) && fz > kEarlyTouchdownForce) {
+        if (!early_landing[side] && tp > 0.5 * (swing->first + swing->second) && fz > kCarryingForce) {
           early_landing[side] = tp;
           ++result.early_touchdowns;
         }
@@ -665,7 +654,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
     if (tp >= -1e-12) {
       for (int side = 0; side < 2; ++side) {  // stance slip (SimulationResult::max_stance_slip)
         const bool carrying = (side == 0 ? ref.left_contact : ref.right_contact) >= 1.0 &&
-                              (side == 0 ? m.left_force : m.right_force).z() > 50.0;
+                              (side == 0 ? m.left_force : m.right_force).z() > kCarryingForce;
         const Eigen::Vector2d sole = (side == 0 ? s.left_foot : s.right_foot).pose.translation().head<2>();
         std::optional<Eigen::Vector2d>& anchor = stance_anchor[static_cast<std::size_t>(side)];
         if (!carrying) anchor.reset();

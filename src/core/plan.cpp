@@ -213,4 +213,16 @@ PlanSample PlanSamples::row(Eigen::Index k) const {
   return s;
 }
 
+std::vector<Touchdown> plan_touchdowns(const Plan& plan) {
+  std::vector<Touchdown> out;
+  for (const Foot foot : {Foot::left, Foot::right}) {
+    const std::vector<FootTrack::Swing>& swings = (foot == Foot::left ? plan.left_foot() : plan.right_foot()).swings();
+    for (std::size_t i = 0; i < swings.size(); ++i)
+      out.push_back({foot, i, swings[i].t0 + swings[i].spec.duration, swings[i].spec.to, swings[i].spec.to_yaw});
+  }
+  // The feet alternate (scenario validation): two touchdowns never share a time. stable_sort: left first if they did.
+  std::stable_sort(out.begin(), out.end(), [](const Touchdown& a, const Touchdown& b) { return a.t < b.t; });
+  return out;
+}
+
 }  // namespace walkrun

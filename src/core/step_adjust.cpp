@@ -41,14 +41,12 @@ void check_options(const StepAdjustmentOptions& o) {
 StepAdjuster::StepAdjuster(const Scenario& nominal, const StepAdjustmentOptions& o)
     : nominal_(nominal), options_(o), nominal_plan_((check_options(o), make_plan(nominal))) {
   // Every footstep of the scenario, in order, is the landing of one swing (walks and runs alike): the k-th
-  // touchdown lands on the k-th footstep.
-  for (const bool left : {true, false}) {
-    const std::vector<FootTrack::Swing>& swings = (left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings();
-    for (std::size_t i = 0; i < swings.size(); ++i)
-      landings_.push_back({swings[i].t0, swings[i].t0 + swings[i].spec.duration, left, i, 0, 0});
+  // touchdown (plan_touchdowns) lands on the k-th footstep.
+  for (const Touchdown& d : plan_touchdowns(nominal_plan_)) {
+    const bool left = d.foot == Foot::left;
+    const FootTrack::Swing& sw = (left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[d.swing];
+    landings_.push_back({sw.t0, d.t, left, d.swing, 0, 0});
   }
-  std::sort(landings_.begin(), landings_.end(),
-            [](const Landing& a, const Landing& b) { return a.touchdown < b.touchdown; });
   std::size_t k = 0;
   for (std::size_t j = 0; j < nominal.sequences.size(); ++j)
     for (std::size_t i = 0; i < nominal.sequences[j].footsteps.size(); ++i, ++k) {

@@ -127,4 +127,17 @@ class Plan {
   FootTrack left_foot_, right_foot_;
 };
 
+/// One touchdown of the plan: a swing's landing.
+struct Touchdown {
+  Foot foot = Foot::left;
+  std::size_t swing = 0;   ///< index into that foot's FootTrack::swings()
+  double t = 0.0;          ///< touchdown time (s): the swing's t0 + duration
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the foothold, the swing's `to` (m)
+  double yaw = 0.0;        ///< the foothold's yaw (rad)
+};
+
+/// The plan's touchdowns in time order (both feet): entry K − 1 is footstep K (FloorError, StepAdjuster). For a scenario with
+/// explicit footsteps these are its footsteps in the order listed (every footstep is one swing).
+[[nodiscard]] std::vector<Touchdown> plan_touchdowns(const Plan& plan);
+
 }  // namespace walkrun

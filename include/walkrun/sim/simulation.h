@@ -180,19 +180,6 @@ constexpr double kMaxFloorError = 0.05;
 /// shipped Toro: M is 31 × 31), 12 MB at 1 s and 1 kHz — three orders beyond a real robot's milliseconds.
 constexpr double kMaxDelay = 1.0;
 
-/// One touchdown of the plan: a swing's landing.
-struct Touchdown {
-  Foot foot = Foot::left;
-  std::size_t swing = 0;   ///< index into that foot's FootTrack::swings()
-  double t = 0.0;          ///< touchdown time (s): the swing's t0 + duration
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the foothold, the swing's `to` (m)
-  double yaw = 0.0;        ///< the foothold's yaw (rad)
-};
-
-/// The plan's touchdowns in time order (both feet): entry K − 1 is footstep K of FloorError. For a scenario with
-/// explicit footsteps these are its footsteps in the order listed (every footstep is one swing).
-[[nodiscard]] std::vector<Touchdown> plan_touchdowns(const Plan& plan);
-
 /// The ground a run stands on (world frame, m).
 struct SimulationGround {
   double floor_z = 0.0;            ///< the floor half-space's top
