@@ -205,6 +205,11 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
     shifts.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
                       {"shift_m", {k.shift.x(), k.shift.y()}}, {"clamped", k.clamped}});
   j["step_adjustments"] = shifts;
+  nlohmann::json timings = nlohmann::json::array();
+  for (const SimulationResult::StepRetime& k : r.step_timings)
+    timings.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
+                       {"previous_touchdown", k.previous_touchdown}, {"touchdown", k.touchdown}});
+  j["step_timings"] = timings;
   nlohmann::json floor_errors = nlohmann::json::array();
   for (const FloorError& e : r.floor_errors) floor_errors.push_back({{"footstep", e.footstep}, {"dz_m", e.dz}});
   j["disturbances"] = {{"mass_error", r.mass_error}, {"floor_errors", std::move(floor_errors)}, {"delay_s", r.delay}};

@@ -224,6 +224,9 @@ struct Hold {
 /// swing, so that the 150 m/s² a switched track would demand of the swing foot becomes ≈ 6 Δ/T² = 18 m/s² for a
 /// 3 cm move.
 constexpr double kFootBlend = 0.1;
+/// The closed loop's step timing checks at most this often (s; plan time): a check costs up to 15 plans
+/// (StepAdjuster::adapt_timing, ≈ 1.2 ms on thesis.yaml), and a retime of less than min_retime (10 ms) is left out.
+constexpr double kRetimePeriod = 0.01;
 /// A sole this far above or below its reference at lift-off (m) starts its swing from where it is (see the lift-off
 /// blend in simulate): 5 mm, above the ≤ 0.6 mm a loaded sole sinks into the compliant floor (measured at every
 /// lift-off of the shipped scenarios), so that the undisturbed runs keep their planned swings, and below the 1–5 cm
@@ -452,7 +455,12 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   result.stones = setup.stones;
 
   WholeBodyController controller(model, o.links, corners, pc, q0, o.controller);
-  const std::array<ContactSchedule, 2> schedule = {schedule_of(plan.left_foot()), schedule_of(plan.right_foot())};
+  // The contact schedule and duration of the reference's timing: the plan's, until a swing is retimed (step timing,
+  // StepAdjuster::adapt_timing), then the retimed scenario's.
+  std::array<ContactSchedule, 2> schedule = {schedule_of(plan.left_foot()), schedule_of(plan.right_foot())};
+  double duration = plan.duration();
+  const Plan* timing = &plan;  // the plan whose phases the reference keeps to
+  // The run ends at the plan's end + hold as planned: after a retime the hold is longer by the time gained.
   const double plan_end = o.stop_time ? *o.stop_time : plan.duration() + o.hold;
   const double t_end = o.settle + plan_end;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -483,7 +491,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   // Each foot's hand-over to a moved swing (FootBlend; started where a footstep moves, see move_footstep).
   std::array<FootBlend, 2> foot_blends;
   auto reference_at = [&](double time) {
-    const double tp = std::clamp(time - o.settle, 0.0, plan.duration());
+    const double tp = std::clamp(time - o.settle, 0.0, duration);
     const long long k = std::llround(time / o.control_period);
     PlanSample r = replanned                                                         ? replanned->evaluate(tp)
                    : k >= 0 && k < reference.size() && reference.times(k) == tp ? reference.row(k)
@@ -494,10 +502,16 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   };
   // Touchdowns of the plan (both feet), in time order: a replan at each.
   std::vector<double> touchdowns;
-  for (const ContactSchedule& c : schedule)
-    for (const auto& [liftoff, touchdown] : c.swings) touchdowns.push_back(touchdown);
-  std::sort(touchdowns.begin(), touchdowns.end());
   std::size_t next_touchdown = 0;
+  const auto list_touchdowns = [&](double after) {  // from `schedule`; the next one is the first later than `after`
+    touchdowns.clear();
+    for (const ContactSchedule& c : schedule)
+      for (const auto& [liftoff, touchdown] : c.swings) touchdowns.push_back(touchdown);
+    std::sort(touchdowns.begin(), touchdowns.end());
+    next_touchdown = static_cast<std::size_t>(std::upper_bound(touchdowns.begin(), touchdowns.end(), after) -
+                                              touchdowns.begin());
+  };
+  list_touchdowns(-std::numeric_limits<double>::infinity());
   long tick = 0;
   double next_frame = 0.0, next_progress = 0.0;
   int recorded = 0;
@@ -512,6 +526,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   std::unique_ptr<Replanner> adjusted_replanner;
   std::optional<Scenario> adjusted_scenario;
   std::optional<StepAdjuster> adjuster;
+  double next_timing_check = 0.0;  // plan time of the next step-timing check
   if (replanner != nullptr) result.control = o.step_adjustment ? "replan_step_adjust" : "replan";
   if (replanner != nullptr && o.step_adjustment) {
     if (replanner->scenario() == nullptr)
@@ -561,11 +576,22 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       }
       sensed = &delayed.push(std::move(nominal));
     }
-    if (replanner != nullptr && tp >= 0.0 && tp < plan.duration() - o.replan_stop_before_end) {
+    if (replanner != nullptr && tp >= 0.0 && tp < duration - o.replan_stop_before_end) {
       // The measurement is on the plan's clock at the tick it was taken (a delayed one at its own, earlier time).
       const MeasuredState measured{std::max(0.0, sensed->time - o.settle), sensed->com, sensed->com_velocity};
       // A moved footstep: the simulation's own Replanner moves to the adjusted scenario, and its replan from the
       // measured state is the reference (and its later replans continue it).
+      // The swing of `foot` toward a moved or retimed footstep takes over from `before` (its reference so far, blend
+      // included) within kFootBlend, or half the time to its touchdown (≥ 25 ms: moves stop min_time_left /
+      // running_min_time_left before it), so that it lands on the new track.
+      const auto take_over_swing = [&](std::size_t foot, const PlanSample& before, double touchdown) {
+        const double t_ref = std::clamp(s.time - o.settle, 0.0, duration);
+        const PlanSample after = replanned->evaluate(t_ref);
+        if (touchdown - t_ref > 2.0 * o.control_period)  // (a delayed measurement may come later than that)
+          foot_blends[foot].start(t_ref, foot == 0 ? before.left_foot : before.right_foot,
+                                  foot == 0 ? after.left_foot : after.right_foot,
+                                  std::min(kFootBlend, 0.5 * (touchdown - t_ref)));
+      };
       const auto move_footstep = [&](const StepAdjustment& a) {
         Footstep& step = adjusted_scenario->sequences[a.sequence].footsteps[a.footstep];
         step.position.head<2>() = a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>();
@@ -578,19 +604,41 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
             adjusted_replanner = std::make_unique<Replanner>(*adjusted_scenario);
           replanned = adjusted_replanner->replan(measured);
           active = adjusted_replanner.get();
-          // The swing toward the moved footstep takes over within kFootBlend, or half the time to its touchdown
-          // (≥ 25 ms: moves stop min_time_left / running_min_time_left before it), so that it lands on the new track.
-          const double t_ref = std::clamp(s.time - o.settle, 0.0, plan.duration());
-          const PlanSample after = replanned->evaluate(t_ref);
-          if (a.touchdown - t_ref > 2.0 * o.control_period)  // (a delayed measurement may come later than that)
-            foot_blends[foot].start(t_ref, foot == 0 ? before.left_foot : before.right_foot,
-                                    foot == 0 ? after.left_foot : after.right_foot,
-                                    std::min(kFootBlend, 0.5 * (a.touchdown - t_ref)));
+          take_over_swing(foot, before, a.touchdown);
           result.replans.push_back(tp);
           result.step_shifts.push_back({tp, a.sequence, a.footstep, a.shift, a.clamped});
         } catch (const std::exception&) {  // ScenarioError/PlanningError: the adjusted scenario does not plan
           ++result.replan_failures;
         }
+      };
+      // A retimed swing (StepAdjuster::adapt_timing): the scenario's footstep gets its new single support, the
+      // simulation's Replanner is rebuilt on it (another timing: other matrices, so no move_footsteps) and replans
+      // from the measured state, and the contact schedule, touchdowns and plan end follow the retimed plan.
+      const auto retime_swing = [&](const StepTiming& r) {
+        Footstep& step = adjusted_scenario->sequences[r.sequence].footsteps[r.footstep];
+        const std::optional<double> kept = step.single_support;
+        step.single_support = r.single_support;
+        const std::size_t foot = step.foot == Foot::left ? 0 : 1;
+        const PlanSample before = reference_at(s.time);
+        try {
+          auto rebuilt = std::make_unique<Replanner>(*adjusted_scenario);
+          Plan next = rebuilt->replan(measured);
+          adjuster->retime(r);
+          adjusted_replanner = std::move(rebuilt);
+          active = adjusted_replanner.get();
+          replanned = std::move(next);
+        } catch (const std::exception&) {  // ScenarioError/PlanningError: the retimed scenario does not plan
+          step.single_support = kept;
+          ++result.replan_failures;
+          return;
+        }
+        timing = &adjusted_replanner->nominal();
+        schedule = {schedule_of(timing->left_foot()), schedule_of(timing->right_foot())};
+        duration = timing->duration();
+        list_touchdowns(tp);
+        take_over_swing(foot, before, r.touchdown);
+        result.replans.push_back(tp);
+        result.step_timings.push_back({tp, r.sequence, r.footstep, r.previous_touchdown, r.touchdown});
       };
       // Walking step adjustment first, where the replanned eCMP would leave the sole (StepAdjuster::adjust(followed,
       // unreplanned, state)).
@@ -602,6 +650,19 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           a.reset();  // a state the law does not take (e.g. not finite): the fall checks below see it
         }
         if (a) move_footstep(*a);
+        // Step timing, where the eCMP still leaves the sole (a limit held the footstep), at most every
+        // kRetimePeriod: each check costs up to 15 plans (StepAdjuster::adapt_timing).
+        if (o.step_adjustment->adapt_timing && tp >= next_timing_check &&
+            StepAdjuster::ecmp_leaves_sole(replanned ? *replanned : plan, measured.time)) {
+          next_timing_check = tp + kRetimePeriod;
+          std::optional<StepTiming> r;
+          try {
+            r = adjuster->adapt_timing(*adjusted_scenario, measured);
+          } catch (const std::exception&) {
+            r.reset();  // a state or scenario the law does not take: the fall checks below see it
+          }
+          if (r) retime_swing(*r);
+        }
       }
       bool due = false;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) ++next_touchdown, due = true;
@@ -643,7 +704,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         const std::optional<std::pair<double, double>> swing = schedule[side].swing_at(tp);
         if (!swing || lifted[side] == swing->first) continue;
         lifted[side] = swing->first;
-        const double t_ref = std::clamp(tp, 0.0, plan.duration());
+        const double t_ref = std::clamp(tp, 0.0, duration);
         const PlanSample now = reference_at(s.time);  // with any blend in progress
         FootState from = side == 0 ? now.left_foot : now.right_foot;
         // The sole's start: its centre in the ground plane, and its highest corner's height. A foot that landed early
@@ -787,7 +848,8 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   result.integrator_steps = stats.steps;
   result.integrator_realizations = stats.realizations;
   result.integrator_error_test_failures = stats.error_test_failures;
-  result.stance_knees = stance_knees(model, o.links, plan, result);
+  result.plan_duration = duration;  // the retimed plan's, when a swing was retimed: the hold starts at its end
+  result.stance_knees = stance_knees(model, o.links, *timing, result);
   if (o.progress) o.progress(1.0);
   return result;
 }

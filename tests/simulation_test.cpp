@@ -4,6 +4,7 @@
 #include <boost/test/unit_test.hpp>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <iomanip>
 #include <random>
 #include <sstream>
@@ -526,6 +527,48 @@ BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning
     if (k.t >= 1.2) largest_forward = std::max(largest_forward, k.shift.x());
   }
   BOOST_TEST(largest_forward > 0.1);
+}
+
+BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_landing_earlier) {
+  // Step timing (StepAdjuster::adapt_timing). thesis.yaml pushed forward in mid single support (the robustness
+  // scan's walk_single_support instant, 1.82 s), 699 N ≈ 0.9 m g for 0.1 s: with the footsteps adjusted but the
+  // timing kept the robot falls (at 3.49 s, measured); with the default step timing the landing footstep, held at
+  // max_shift, is landed earlier, and it walks and runs on. Until 5 s: 1.5 s after the fall without timing.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 5.0;
+  o.frame_period = 0.0;
+  o.pushes = {Push{1.82, 0.1, Eigen::Vector3d(699.0, 0.0, 0.0)}};
+  o.step_adjustment = StepAdjustmentOptions{};
+  o.step_adjustment->adapt_timing = false;
+  Replanner replanner(sc);
+  const SimulationResult kept = simulate(model, replanner, o);
+  o.step_adjustment->adapt_timing = true;
+  const SimulationResult timed = simulate(model, replanner, o);
+  BOOST_TEST(kept.fell);
+  BOOST_TEST(kept.step_timings.empty());
+  BOOST_TEST(!timed.fell, timed.fall_reason);
+  BOOST_TEST_REQUIRE(!timed.step_timings.empty());
+  const SimulationResult::StepRetime& r = timed.step_timings.front();
+  BOOST_TEST(r.t >= 1.82);
+  BOOST_TEST(r.touchdown < r.previous_touchdown - StepAdjustmentOptions{}.min_retime);
+  // The other route to the retimed touchdown: the landing foot's measured normal force. The contact schedule follows
+  // the retimed plan, so the foot carries weight from about T' on, long before the T it had. Its first tick above
+  // 50 N after the retime is within 20 ms of T' (the swing lands on the compliant floor as planned, ±the sole's
+  // landing stray of a few mm at ≈ 0.5 m/s descent), and at least 50 ms before T.
+  const Foot landing = sc.sequences[r.sequence].footsteps[r.footstep].foot;
+  double landed = std::numeric_limits<double>::infinity();
+  for (const SimulationTick& k : timed.ticks)
+    if (k.t > r.t && (landing == Foot::left ? k.left_force : k.right_force).z() > 50.0) {
+      landed = k.t;
+      break;
+    }
+  BOOST_TEST_MESSAGE("retimed " << r.previous_touchdown << " -> " << r.touchdown << " s; landed at " << landed << " s");
+  BOOST_TEST(std::abs(landed - r.touchdown) < 0.02);
+  BOOST_TEST(landed < r.previous_touchdown - 0.05);
+  // The hold starts at the retimed plan's end.
+  BOOST_TEST(timed.plan_duration < make_plan(sc).duration());
 }
 
 BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {

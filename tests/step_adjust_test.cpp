@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -58,6 +59,23 @@ double vrp_excursion(const Plan& plan, double t0, double t1, const Eigen::Vector
   return worst;
 }
 
+/// The DCM error at T by the other route: RK4 on ξ̇ = (ξ − v_ref(t))/b (3.7) from the measured DCM at m.time to T with
+/// the plan's own VRP, minus the plan's ξ_ref(T).
+Eigen::Vector2d touchdown_error_by_ode(const Plan& plan, const MeasuredState& m, double T) {
+  const double b = plan.constants().b, t = m.time;
+  Eigen::Vector3d xi = m.com + b * m.com_velocity;
+  const int steps = static_cast<int>(std::ceil((T - t) / 1e-4));
+  const double h = (T - t) / steps;
+  auto f = [&](double s, const Eigen::Vector3d& x) { return ((x - plan.evaluate(s).vrp) / b).eval(); };
+  for (int k = 0; k < steps; ++k) {
+    const double s = t + k * h;
+    const Eigen::Vector3d k1 = f(s, xi), k2 = f(s + h / 2, xi + h / 2 * k1), k3 = f(s + h / 2, xi + h / 2 * k2),
+                          k4 = f(s + h, xi + h * k3);
+    xi += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return xi.head<2>() - plan.evaluate(T - 1e-12).dcm.head<2>();  // ξ_ref is continuous at T
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(the_predicted_touchdown_error_is_the_dcm_ode_integrated_with_the_planned_vrp) {
@@ -78,18 +96,8 @@ BOOST_AUTO_TEST_CASE(the_predicted_touchdown_error_is_the_dcm_ode_integrated_wit
     const std::optional<StepAdjustment> a = adjust_next_footstep(thesis(), plan, m, o);
     BOOST_TEST_REQUIRE(a.has_value());
     BOOST_TEST(!a->clamped);
-    Eigen::Vector3d xi = m.com + b * m.com_velocity;
     const double T = a->touchdown;
-    const int steps = static_cast<int>(std::ceil((T - t) / 1e-4));
-    const double h = (T - t) / steps;
-    auto f = [&](double s, const Eigen::Vector3d& x) { return ((x - plan.evaluate(s).vrp) / b).eval(); };
-    for (int k = 0; k < steps; ++k) {
-      const double s = t + k * h;
-      const Eigen::Vector3d k1 = f(s, xi), k2 = f(s + h / 2, xi + h / 2 * k1), k3 = f(s + h / 2, xi + h / 2 * k2),
-                            k4 = f(s + h, xi + h * k3);
-      xi += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-    }
-    const Eigen::Vector2d ode = xi.head<2>() - plan.evaluate(T - 1e-12).dcm.head<2>();  // ξ_ref is continuous at T
+    const Eigen::Vector2d ode = touchdown_error_by_ode(plan, m, T);
     BOOST_TEST((a->predicted_error - ode).norm() < 1e-9);
     BOOST_TEST(a->predicted_error.norm() > 2.0 * e0.norm());  // it grew: T − t = T_SS/2 = 0.3 s ≈ 1 b
     // Unclamped, the adjusted scenario's own plan has the measured DCM at t: the planner is affine in the footholds,
@@ -471,4 +479,125 @@ BOOST_AUTO_TEST_CASE(in_running_the_next_footstep_follows_the_replanned_focus) {
     Replanner r(thesis());
     BOOST_TEST(!adjuster.follow_focus(r, r.replan(w), w).has_value(), "at t = " << tw);
   }
+}
+
+BOOST_AUTO_TEST_CASE(step_timing_lands_earlier_where_the_foothold_is_held_and_finds_the_least_touchdown_error) {
+  // adapt_timing's claim: of the touchdowns T' within its bounds, the one whose predicted error e_T(T') — against the
+  // plan retimed to T' — is least. The other route: e_T by RK4 on the DCM ODE (3.7) with each retimed plan's own VRP
+  // (touchdown_error_by_ode), on a grid of 41 touchdowns, against the search's 8-point grid and golden section.
+  const Plan plan = make_plan(thesis());
+  const double t = mid_single_support(plan, 1);
+  StepAdjustmentOptions o;
+  StepAdjuster adjuster(thesis(), o);
+  // The plan's own state: e_T(T) = 0, nothing to gain.
+  BOOST_TEST(!adjuster.adapt_timing(thesis(), pushed(plan, t, {0.0, 0.0})).has_value());
+  // A forward DCM error of 0.15 m: the footstep moves forward by max_shift (clamped), and the touchdown comes earlier.
+  const MeasuredState m = pushed(plan, t, {0.15, 0.0});
+  const std::optional<StepAdjustment> a = adjuster.adjust(plan, m);
+  BOOST_TEST_REQUIRE(a.has_value());
+  BOOST_TEST_REQUIRE(a->clamped);
+  Scenario adjusted = thesis();
+  adjusted.sequences[a->sequence].footsteps[a->footstep].position = a->scenario.sequences[a->sequence].footsteps[a->footstep].position;
+  const std::optional<StepTiming> r = adjuster.adapt_timing(adjusted, m);
+  BOOST_TEST_REQUIRE(r.has_value());
+  BOOST_TEST(r->sequence == a->sequence);
+  BOOST_TEST(r->footstep == a->footstep);
+  BOOST_TEST(r->previous_touchdown == a->touchdown);
+  const PlanPhase* const phase = phase_at(plan, t);
+  BOOST_TEST(r->liftoff == phase->t0);
+  BOOST_TEST(r->touchdown < r->previous_touchdown - o.min_retime);
+  BOOST_TEST(r->touchdown >= std::max(r->liftoff + o.min_single_support, t + o.min_retimed_time_left) - 1e-9);
+  BOOST_TEST(r->plans <= 15);
+  BOOST_TEST_MESSAGE("touchdown " << r->previous_touchdown << " -> " << r->touchdown << " s, |e_T| "
+                                  << r->predicted_error_before << " -> " << r->predicted_error << " m, " << r->plans
+                                  << " plans");
+  // Its errors by the ODE: before (the adjusted scenario as timed) and after (retimed). 1e-9 m as in the first case.
+  const Plan before = make_plan(adjusted);
+  BOOST_TEST(std::abs(touchdown_error_by_ode(before, m, r->previous_touchdown).norm() - r->predicted_error_before) < 1e-9);
+  Scenario retimed = adjusted;
+  retimed.sequences[r->sequence].footsteps[r->footstep].single_support = r->single_support;
+  const Plan after = make_plan(retimed);
+  BOOST_TEST(std::abs(touchdown_error_by_ode(after, m, r->touchdown).norm() - r->predicted_error) < 1e-9);
+  BOOST_TEST(r->predicted_error <= r->predicted_error_before - o.deadband);
+  // The retimed plan: every phase before the swing's as planned, the swing ends at T', every later phase keeps its
+  // duration (1e-9 s: the same durations summed from another start).
+  BOOST_TEST_REQUIRE(after.phases().size() == before.phases().size());
+  for (std::size_t i = 0; i < after.phases().size(); ++i) {
+    const PlanPhase &p = after.phases()[i], &q = before.phases()[i];
+    if (q.t1 <= r->liftoff + 1e-12) {
+      BOOST_TEST(p.t0 == q.t0);
+      BOOST_TEST(p.t1 == q.t1);
+    } else if (q.t0 == r->liftoff) {
+      BOOST_TEST(std::abs(p.t1 - r->touchdown) < 1e-9);
+    } else {
+      BOOST_TEST(std::abs((p.t1 - p.t0) - (q.t1 - q.t0)) < 1e-9);
+    }
+  }
+  // The least on a fine grid of the same bounds (41 touchdowns, ≈ 4 ms apart), by the ODE: the search's is within
+  // 1 mm of it. 1 mm: a tenth of the 1 cm deadband that decides a retime; the search's last golden bracket (≈ 8 ms)
+  // is wider than the fine grid's step, so the grid may beat it by the curvature of e_T over a few ms. (Measured:
+  // the search's 0.05217 m, the grid's 0.05219 m.)
+  const double lo = std::max(r->liftoff + o.min_single_support, t + o.min_retimed_time_left);
+  const double hi = r->previous_touchdown - o.min_retime;
+  double least = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 40; ++k) {
+    const double at = lo + (hi - lo) * k / 40.0;
+    Scenario s = adjusted;
+    s.sequences[r->sequence].footsteps[r->footstep].single_support =
+        thesis().walking.single_support - (r->previous_touchdown - at);
+    least = std::min(least, touchdown_error_by_ode(make_plan(s), m, at).norm());
+  }
+  BOOST_TEST_MESSAGE("least on the fine grid " << least << " m");
+  BOOST_TEST(r->predicted_error <= least + 1e-3);
+  // retime() takes the timing over: the adjuster's footstep law then runs against the retimed plan (which the
+  // untimed adjuster refuses: its swing lands elsewhere), and adapt_timing refuses the old timing.
+  StepAdjuster untimed(thesis(), o);
+  BOOST_CHECK_THROW((void)untimed.adjust(after, m), std::invalid_argument);
+  adjuster.retime(*r);
+  BOOST_CHECK_NO_THROW((void)adjuster.adjust(after, m));
+  BOOST_CHECK_EXCEPTION((void)adjuster.adapt_timing(adjusted, m), std::invalid_argument, [](const std::invalid_argument& e) {
+    return std::string(e.what()).find("touchdowns at its times") != std::string::npos;
+  });
+  BOOST_CHECK_NO_THROW((void)adjuster.adapt_timing(retimed, m));
+  // A running footstep cannot be retimed.
+  StepTiming run = *r;
+  for (std::size_t j = 0; j < thesis().sequences.size(); ++j)
+    if (thesis().sequences[j].gait == Gait::run) run.sequence = j;
+  run.footstep = 0;
+  BOOST_CHECK_THROW(adjuster.retime(run), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(step_timing_leaves_an_error_alone_that_an_earlier_touchdown_would_not_reduce) {
+  // A small error the footstep absorbs unclamped: its adjusted scenario's DCM at t is the measured one, e_T(T) ≈ 0,
+  // and no touchdown can gain the deadband.
+  const Plan plan = make_plan(thesis());
+  const double t = mid_single_support(plan, 1);
+  StepAdjuster adjuster(thesis());
+  const MeasuredState m = pushed(plan, t, {0.02, 0.01});
+  const std::optional<StepAdjustment> a = adjuster.adjust(plan, m);
+  BOOST_TEST_REQUIRE(a.has_value());
+  BOOST_TEST_REQUIRE(!a->clamped);
+  BOOST_TEST(!adjuster.adapt_timing(a->scenario, m).has_value());
+  // Too late in the swing: no touchdown T' ≥ t + min_retimed_time_left is min_retime before T.
+  const PlanPhase* const phase = phase_at(plan, t);
+  const MeasuredState late = pushed(plan, phase->t1 - 0.15, {0.15, 0.0});
+  BOOST_TEST(!adjuster.adapt_timing(thesis(), late).has_value());
+  // Outside a walking single support: nothing.
+  BOOST_TEST(!adjuster.adapt_timing(thesis(), pushed(plan, phase->t1 + 0.01, {0.15, 0.0})).has_value());
+  // Behind the plan: a backward error of 0.15 m, the footstep held at max_shift behind: not retimed (the gate).
+  const MeasuredState back = pushed(plan, t, {-0.15, 0.0});
+  const std::optional<StepAdjustment> held = adjuster.adjust(plan, back);
+  BOOST_TEST_REQUIRE(held.has_value());
+  BOOST_TEST(held->clamped);
+  BOOST_TEST(!adjuster.adapt_timing(held->scenario, back).has_value());
+  // Sideways the gate is open: 0.15 m toward the swing side and 0.03 m back, the footstep held at max_reach, is
+  // retimed.
+  const Footstep& step = thesis().sequences[held->sequence].footsteps[held->footstep];
+  const double side = step.foot == Foot::left ? 1.0 : -1.0;
+  const MeasuredState aside = pushed(plan, t, {-0.03, side * 0.15});
+  const std::optional<StepAdjustment> wide = adjuster.adjust(plan, aside);
+  BOOST_TEST_REQUIRE(wide.has_value());
+  const std::optional<StepTiming> r = adjuster.adapt_timing(wide->scenario, aside);
+  BOOST_TEST(wide->clamped);
+  BOOST_TEST(r.has_value());
 }

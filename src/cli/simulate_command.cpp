@@ -32,6 +32,7 @@ struct Args {
   bool torque_limits = false;
   bool replan = true;  // !--no-replan: the closed loop of issue 18 (the thesis' open loop with --no-replan)
   bool step_adjust = true;  // !--no-step-adjust: in the closed loop, the step adjustment of issue 18
+  bool step_timing = true;  // !--no-step-timing: with step adjustment, the swing's touchdown may come earlier
   bool render = true;
   std::string stop;  // not given: the plan end + hold
   std::vector<std::string> links;  // ROLE=NAME, --link
@@ -179,7 +180,13 @@ int run(const Args& a) {
   SimulationOptions o;
   if (!a.step_adjust && !a.replan)
     throw BadInput{"--no-step-adjust: expected the closed loop (no --no-replan), got --no-step-adjust with --no-replan"};
-  if (a.replan && a.step_adjust) o.step_adjustment = StepAdjustmentOptions{};
+  if (!a.step_timing && !(a.replan && a.step_adjust))
+    throw BadInput{"--no-step-timing: expected the closed loop with step adjustment, got --no-step-timing with " +
+                   std::string(a.replan ? "--no-step-adjust" : "--no-replan")};
+  if (a.replan && a.step_adjust) {
+    o.step_adjustment = StepAdjustmentOptions{};
+    o.step_adjustment->adapt_timing = a.step_timing;
+  }
   for (const std::string& spec : a.pushes) o.pushes.push_back(parse_push(spec));
   o.mass_error = number_option("--mass-error", a.mass_error, std::nextafter(-1.0, 0.0), std::numeric_limits<double>::max(),
                                "a number > -1");
@@ -382,6 +389,9 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_flag("!--no-step-adjust", args->step_adjust,
                 "Closed loop without step adjustment. By default the landing footstep moves by the DCM error predicted "
                 "at its touchdown in walking single supports (issue 18; docs/replanning.md)");
+  sub->add_flag("!--no-step-timing", args->step_timing,
+                "Step adjustment without step timing. By default a swing whose footstep is held by a kinematic limit "
+                "lands earlier, when that leaves less DCM error at its touchdown (docs/replanning.md)");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

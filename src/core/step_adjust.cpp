@@ -6,11 +6,13 @@
 #include <tuple>
 #include <utility>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "walkrun/core/check.h"
+#include "walkrun/core/errors.h"
 #include "walkrun/core/format.h"
 #include "walkrun/core/planner.h"
 
@@ -34,27 +36,37 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("min_time_after_liftoff", o.min_time_after_liftoff, true);
   check_option("running_min_time_left", o.running_min_time_left, true);
   check_option("min_move", o.min_move, true);
+  check_option("min_single_support", o.min_single_support, false);
+  check_option("min_retimed_time_left", o.min_retimed_time_left, false);
+  check_option("min_retime", o.min_retime, false);
 }
 
 }  // namespace
 
-StepAdjuster::StepAdjuster(const Scenario& nominal, const StepAdjustmentOptions& o)
-    : nominal_(nominal), options_(o), nominal_plan_((check_options(o), make_plan(nominal))) {
+std::vector<StepAdjuster::Landing> StepAdjuster::landings_of(const Scenario& scenario, const Plan& plan) {
   // Every footstep of the scenario, in order, is the landing of one swing (walks and runs alike): the k-th
   // touchdown (plan_touchdowns) lands on the k-th footstep.
-  for (const Touchdown& d : plan_touchdowns(nominal_plan_)) {
+  std::vector<Landing> landings;
+  for (const Touchdown& d : plan_touchdowns(plan)) {
     const bool left = d.foot == Foot::left;
-    const FootTrack::Swing& sw = (left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[d.swing];
-    landings_.push_back({sw.t0, d.t, left, d.swing, 0, 0});
+    const FootTrack::Swing& sw = (left ? plan.left_foot() : plan.right_foot()).swings()[d.swing];
+    landings.push_back({sw.t0, d.t, left, d.swing, 0, 0});
   }
   std::size_t k = 0;
-  for (std::size_t j = 0; j < nominal.sequences.size(); ++j)
-    for (std::size_t i = 0; i < nominal.sequences[j].footsteps.size(); ++i, ++k) {
-      WALKRUN_CHECK(k < landings_.size(), "one swing per footstep");
-      landings_[k].sequence = j;
-      landings_[k].footstep = i;
+  for (std::size_t j = 0; j < scenario.sequences.size(); ++j)
+    for (std::size_t i = 0; i < scenario.sequences[j].footsteps.size(); ++i, ++k) {
+      WALKRUN_CHECK(k < landings.size(), "one swing per footstep");
+      landings[k].sequence = j;
+      landings[k].footstep = i;
     }
-  WALKRUN_CHECK(k == landings_.size(), "one footstep per swing");
+  WALKRUN_CHECK(k == landings.size(), "one footstep per swing");
+  return landings;
+}
+
+StepAdjuster::StepAdjuster(const Scenario& nominal, const StepAdjustmentOptions& o)
+    : nominal_(nominal), options_(o), nominal_plan_((check_options(o), make_plan(nominal))),
+      landings_(landings_of(nominal, nominal_plan_)) {
+  const std::size_t k = landings_.size();
   if (!o.footstep_max_shift.empty() && o.footstep_max_shift.size() != k)
     throw std::invalid_argument("StepAdjustmentOptions::footstep_max_shift: expected one length per footstep, " +
                                 std::to_string(k) + ", got " + std::to_string(o.footstep_max_shift.size()));
@@ -297,6 +309,141 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() =
       nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>() + a.shift;
   return a;
+}
+
+std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, const MeasuredState& state) const {
+  const StepAdjustmentOptions& o = options_;
+  check(nominal_plan_, state, "StepAdjuster::adapt_timing");
+  const double t = state.time;
+  const auto current = std::upper_bound(landings_.begin(), landings_.end(), t,
+                                        [](double time, const Landing& l) { return time < l.touchdown; });
+  if (current == landings_.end() || current->liftoff > t) return std::nullopt;
+  if (nominal_.sequences[current->sequence].gait != Gait::walk) return std::nullopt;
+  // The footstep law's lift-off window, for the same reason: the stance change's transient is no push.
+  if (t - current->liftoff < o.min_time_after_liftoff) return std::nullopt;
+  if (adjusted.sequences.size() != nominal_.sequences.size())
+    throw std::invalid_argument("StepAdjuster::adapt_timing: expected the scenario with " +
+                                std::to_string(nominal_.sequences.size()) + " sequences, got " +
+                                std::to_string(adjusted.sequences.size()));
+  const Plan base = make_plan(adjusted);
+  const std::vector<Landing> as_followed = landings_of(adjusted, base);
+  // 1e-9 s: the same sums of the same durations; a footstep's move changes no time.
+  if (as_followed.size() != landings_.size() ||
+      !std::equal(landings_.begin(), landings_.end(), as_followed.begin(),
+                  [](const Landing& a, const Landing& b) { return std::abs(a.touchdown - b.touchdown) < 1e-9; }))
+    throw std::invalid_argument("StepAdjuster::adapt_timing: expected a scenario with this StepAdjuster's " +
+                                std::to_string(landings_.size()) + " touchdowns at its times, got " +
+                                std::to_string(as_followed.size()) + " touchdowns or other times");
+  const PlanSample ref = base.evaluate(t);
+  if (ref.gait != Gait::walk || ref.phase != PhaseKind::single_support) return std::nullopt;
+
+  const double touchdown = current->touchdown;
+  const double lo = std::max(current->liftoff + o.min_single_support, t + o.min_retimed_time_left);
+  const double hi = touchdown - o.min_retime;
+  if (!(lo <= hi)) return std::nullopt;
+  const double b = base.constants().b;
+  const Eigen::Vector2d dcm = (state.com + b * state.com_velocity).head<2>();  // (3.1)
+  constexpr double kInPlace = 1e-3;  // m: a shorter step has no direction of travel (stepping in place)
+  // e_T(T') = (ξ(t) − ξ_ref(t; T')) exp((T' − t)/b): the error's growth ė = e/b (3.7) until the touchdown T'.
+  const auto predicted = [&](const Plan& p, double at) {
+    return ((dcm - p.evaluate(t).dcm.head<2>()) * std::exp((at - t) / b)).norm();
+  };
+  // Not for a robot behind its plan: an earlier touchdown moves every later event earlier, which leaves a robot
+  // pushed back even less time to catch up — the one-swing e_T does not see that. Measured on thesis.yaml, mid single
+  // support (docs/replanning.md): retimed backward pushes fell at 0.47 m g where the footstep law alone survives
+  // 0.53, the second retime coming in the next swing, where the DCM had swung sideways but the CoM still lagged
+  // 0.1 m. So neither the DCM's nor the CoM's error against the plan with the footsteps unmoved (the nominal one,
+  // retimed so far: a moved footstep's plan has its CoM elsewhere at t) may point against the step's direction of
+  // travel u (the
+  // nominal swing's, lift-off foothold to landing; not the CoM velocity, which the sway turns sideways in a single
+  // support) by more than sideways.
+  const FootTrack::Swing& nominal_swing =
+      (current->left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[current->swing];
+  const Eigen::Vector2d u = (nominal_swing.spec.to - nominal_swing.spec.from).head<2>();
+  const auto behind = [&](const Eigen::Vector2d& e) {
+    const Eigen::Vector2d along = u.normalized();
+    const double ahead = e.dot(along), sideways = std::abs(e.x() * along.y() - e.y() * along.x());
+    return ahead < 0.0 && -ahead > sideways;
+  };
+  const PlanSample planned = nominal_plan_.evaluate(t);  // the footsteps where the scenario has them
+  if (u.norm() > kInPlace &&
+      (behind(dcm - planned.dcm.head<2>()) || behind((state.com - planned.com).head<2>())))
+    return std::nullopt;
+  StepTiming r;
+  r.sequence = current->sequence;
+  r.footstep = current->footstep;
+  r.liftoff = current->liftoff;
+  r.previous_touchdown = touchdown;
+  r.predicted_error_before = predicted(base, touchdown);
+  r.plans = 1;
+  // The footstep's single_support sets its swing's duration: T' = T − (T_SS − T_SS'). Its plan's own touchdown is
+  // read back (a walk's first swing after a run is shorter than its T_SS: scenario.h), so T' is the plan's.
+  const Footstep& step = adjusted.sequences[r.sequence].footsteps[r.footstep];
+  const double single_support = step.single_support.value_or(adjusted.walking.single_support);
+  const auto retimed = [&](double at) -> std::pair<double, double> {  // (|e_T(T')|, T')
+    Scenario s = adjusted;
+    s.sequences[r.sequence].footsteps[r.footstep].single_support = single_support - (touchdown - at);
+    ++r.plans;
+    try {
+      const Plan p = make_plan(s);
+      const double landed = landings_of(s, p)[static_cast<std::size_t>(current - landings_.begin())].touchdown;
+      return {predicted(p, landed), landed};
+    } catch (const ScenarioError&) {  // a timing the scenario's rules refuse (a walk after a run): not a candidate
+    } catch (const PlanningError&) {
+    }
+    return {std::numeric_limits<double>::infinity(), at};
+  };
+  // A grid of 8 touchdowns on [lo, hi], then a golden-section search of 5 evaluations on the grid's least and its
+  // neighbours (1 + 8 + 5 = 14 plans, within adapt_timing's documented 15): e_T is smooth in T' (the plan's DCM is
+  // analytic in every duration), and a minimum between grid points is bracketed by the grid's neighbours.
+  constexpr int kGrid = 8, kGolden = 5;
+  const double h = (hi - lo) / (kGrid - 1);
+  std::pair<double, double> best{std::numeric_limits<double>::infinity(), hi};
+  double best_at = hi;
+  for (int i = 0; i < kGrid; ++i) {
+    const double at = lo + h * i;
+    const auto e = retimed(at);
+    if (e.first < best.first) best = e, best_at = at;
+  }
+  // Golden section on [a, c]: two interior points, then one new one per step (the kept one is reused).
+  double a = std::max(lo, best_at - h), c = std::min(hi, best_at + h);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = c - phi * (c - a), x2 = a + phi * (c - a);
+  std::pair<double, double> e1 = retimed(x1), e2 = retimed(x2);
+  for (int i = 0;; ++i) {
+    if (e1.first < best.first) best = e1;
+    if (e2.first < best.first) best = e2;
+    if (i == kGolden - 2) break;
+    if (e1.first < e2.first) {
+      c = x2, x2 = x1, e2 = e1;
+      x1 = c - phi * (c - a), e1 = retimed(x1);
+    } else {
+      a = x1, x1 = x2, e1 = e2;
+      x2 = a + phi * (c - a), e2 = retimed(x2);
+    }
+  }
+  if (!(best.first <= r.predicted_error_before - o.deadband)) return std::nullopt;
+  r.touchdown = best.second;
+  r.predicted_error = best.first;
+  r.single_support = single_support - (touchdown - r.touchdown);
+  return r;
+}
+
+void StepAdjuster::retime(const StepTiming& timing) {
+  if (!(timing.sequence < nominal_.sequences.size() &&
+        timing.footstep < nominal_.sequences[timing.sequence].footsteps.size() &&
+        nominal_.sequences[timing.sequence].gait == Gait::walk && std::isfinite(timing.single_support)))
+    throw std::invalid_argument("StepAdjuster::retime: expected a walking footstep of the scenario and a finite "
+                                "single support, got sequence " + std::to_string(timing.sequence) + ", footstep " +
+                                std::to_string(timing.footstep) + ", " + format_number(timing.single_support) + " s");
+  Scenario s = nominal_;
+  s.sequences[timing.sequence].footsteps[timing.footstep].single_support = timing.single_support;
+  Plan p = make_plan(s);
+  std::vector<Landing> l = landings_of(s, p);
+  nominal_ = std::move(s);
+  nominal_plan_ = std::move(p);
+  landings_ = std::move(l);
+  unit_plans_.assign(landings_.size(), std::nullopt);
 }
 
 std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, const Plan& plan, const MeasuredState& state,

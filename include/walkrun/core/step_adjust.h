@@ -24,8 +24,18 @@
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
 /// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre (in running from the
-/// current or last stance sole); no move shorter than `min_move`, none in the time windows of the options. Timing
-/// is not adjusted.
+/// current or last stance sole); no move shorter than `min_move`, none in the time windows of the options.
+///
+/// **Timing** (adapt_timing()). Where the foothold is held by a limit the error it cannot remove grows by
+/// exp((T − t)/b) until the touchdown T: the touchdown comes earlier instead. Of the swing's touchdowns T' in
+/// [max(t₀ + min_single_support, t + min_retimed_time_left), T] (t₀ its lift-off) the one whose predicted touchdown
+/// error, measured against the plan of the scenario retimed to T',
+///   e_T(T') = (ξ(t) − ξ_ref(t; T')) · exp((T' − t)/b),
+/// is least — the quantity the footstep law answers, with the same growth — replaces T when it is at least
+/// `deadband` below e_T(T). Only the swing in progress is retimed (its footstep's `single_support`); every later
+/// phase keeps its duration and comes earlier by T − T'. Walks only; running stances keep their timing. Not for a
+/// robot behind its plan (the DCM's or CoM's error against the step's direction of travel larger than sideways): the
+/// earlier touchdown moves every later event earlier and leaves it less time to catch up, which e_T does not see.
 ///
 /// **With replanning** (adjust(followed, unreplanned, state)): the footstep moves only when the replanned eCMP
 /// would leave the stance sole; the error is then measured against the plan without replans.
@@ -68,6 +78,31 @@ struct StepAdjustmentOptions {
   /// max_shift for every footstep. The simulation fills it from the stones under the footholds (the stone's margin
   /// around its sole), so that a tight stone limits its own footstep only.
   std::vector<double> footstep_max_shift{};
+  /// Step timing: whether a closed loop (the simulation's, SimulationOptions::step_adjustment) retimes swings by
+  /// adapt_timing(); the StepAdjuster's own methods ignore it.
+  bool adapt_timing = true;
+  /// Step timing (adapt_timing()): the shortest single support a retimed swing may have, lift-off to touchdown (s).
+  /// A design choice, not a derived bound: 58 % of thesis.yaml's 0.6 s T_SS (docs/replanning.md measures its effect).
+  double min_single_support = 0.35;
+  /// Step timing: a retimed touchdown lies at least this after the measurement (s), so that the swing foot can be
+  /// handed over to its new track (the simulation's foot blend) and still land on it; min_time_left + 0.05 s.
+  double min_retimed_time_left = 0.15;
+  /// Step timing: a retime by less than this is left out (s): the 1 ms tick's resolution of the swing is far finer,
+  /// but each retime costs a Replanner of the retimed scenario (≈ 0.7 ms, docs/performance.md).
+  double min_retime = 0.01;
+};
+
+/// One retimed swing (StepAdjuster::adapt_timing()).
+struct StepTiming {
+  std::size_t sequence = 0;           ///< the footstep the swing lands on: scenario.sequences[sequence]
+  std::size_t footstep = 0;           ///<   .footsteps[footstep]
+  double liftoff = 0.0;               ///< t₀, the swing's lift-off (s), unchanged
+  double previous_touchdown = 0.0;    ///< T before the retime (s)
+  double touchdown = 0.0;             ///< T' (s)
+  double single_support = 0.0;        ///< T' − t₀: the footstep's new `single_support` (s)
+  double predicted_error_before = 0.0;  ///< |e_T(T)| (m)
+  double predicted_error = 0.0;         ///< |e_T(T')| (m)
+  int plans = 0;                        ///< plans of retimed scenarios made to find T'
 };
 
 /// One adjusted footstep.
@@ -158,6 +193,27 @@ class StepAdjuster {
   [[nodiscard]] std::optional<StepAdjustment> follow_focus(const Replanner& replanner, const Plan& plan,
                                                            const MeasuredState& state);
 
+  /// The swing in progress retimed (the law above, **Timing**), or nothing.
+  /// @param adjusted the scenario as followed: the nominal one with the footsteps moved so far and the swings retimed
+  ///        so far (retime()); its timing must be this StepAdjuster's
+  /// @param state the measured CoM state
+  /// @return nothing when state.time is not in a walking single support with a swing or is less than
+  ///         `min_time_after_liftoff` after its lift-off (the footstep law's window), the DCM error points backward
+  ///         (the law above), the touchdown cannot come
+  ///         `min_retime` earlier within the bounds, or no touchdown gains `deadband`; otherwise the retime. It costs
+  ///         up to 15 plans of `adjusted` (make_plan; thesis.yaml: 78 µs each).
+  /// @throws std::invalid_argument if state is not finite or state.time is outside the plan, or `adjusted` has another
+  ///         number of footsteps or another timing than this StepAdjuster's
+  /// @throws ScenarioError, PlanningError as make_plan(adjusted)
+  [[nodiscard]] std::optional<StepTiming> adapt_timing(const Scenario& adjusted, const MeasuredState& state) const;
+
+  /// Takes a retime over: the nominal scenario's footstep gets the new `single_support`, and its plan, the swings and
+  /// the gain plans are re-made (the gains depend on the timing). Shifts stay measured from the nominal positions.
+  /// @throws std::invalid_argument if the footstep is not one of the scenario's walking footsteps
+  /// @throws ScenarioError, PlanningError as make_plan of the retimed nominal scenario; the StepAdjuster is then
+  ///         unchanged
+  void retime(const StepTiming& timing);
+
   /// The scenario shifts are measured from.
   [[nodiscard]] const Scenario& nominal() const { return nominal_; }
   /// The options.
@@ -183,6 +239,8 @@ class StepAdjuster {
   /// adjust(plan, state), with the move scaled by edge_fraction(*followed, plan, t) when `followed` is given.
   [[nodiscard]] std::optional<StepAdjustment> adjust_impl(const Plan& plan, const MeasuredState& state,
                                                           const Plan* followed);
+  /// The landings of `plan` (its swings by touchdown time) with the scenario's footsteps.
+  [[nodiscard]] static std::vector<Landing> landings_of(const Scenario& scenario, const Plan& plan);
   /// Checks the state and the plan's swings against the landings (adjust's and follow_focus's first step).
   void check(const Plan& plan, const MeasuredState& state, const char* who) const;
   /// The shift that puts the landing's footstep at `wanted` (world x/y), within the limits around the stance sole

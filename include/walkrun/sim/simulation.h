@@ -167,6 +167,14 @@ struct SimulationResult {
     bool clamped = false;            ///< a kinematic limit cut it (StepAdjustment::clamped)
   };
   std::vector<StepShift> step_shifts;  ///< in time order
+  /// One swing retimed by the closed loop's step timing (StepAdjuster::adapt_timing).
+  struct StepRetime {
+    double t = 0.0;                          ///< plan time of the retime (s)
+    std::size_t sequence = 0, footstep = 0;  ///< the footstep the swing lands on (Scenario::sequences indices)
+    double previous_touchdown = 0.0;         ///< its touchdown before (plan time, s)
+    double touchdown = 0.0;                  ///< after (plan time, s); every later event moves by the difference
+  };
+  std::vector<StepRetime> step_timings;  ///< in time order
   int early_touchdowns = 0;  ///< feet that landed before their planned touchdown (SimulationOptions::early_touchdown)
   /// How the reference was made: "open_loop" (simulate(model, plan, …)), "replan" (with a Replanner, footsteps as
   /// planned) or "replan_step_adjust" (with SimulationOptions::step_adjustment).
