@@ -1177,6 +1177,16 @@ ERROR_ROW(cli, step_adjust) {
               "error: --no-step-adjust: expected the closed loop (no --no-replan), got --no-step-adjust with --no-replan");
 }
 
+ERROR_ROW(cli, step_timing) {
+  const std::string s = row.write("walk.yaml", kValid);
+  row.rejects("simulate " + s + " --no-render --no-replan --no-step-timing --out out", 2,
+              "error: --no-step-timing: expected the closed loop with step adjustment, got --no-step-timing with "
+              "--no-replan");
+  row.rejects("simulate " + s + " --no-render --no-step-adjust --no-step-timing --out out", 2,
+              "error: --no-step-timing: expected the closed loop with step adjustment, got --no-step-timing with "
+              "--no-step-adjust");
+}
+
 ERROR_ROW(cli, mass_error) {
   const std::string s = row.write("walk.yaml", kValid);
   row.rejects("simulate " + s + " --no-render --mass-error -1 --out out", 2,

@@ -246,7 +246,10 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
   const std::string walk = std::string(WALKRUN_TEST_DATA_DIR) + "/robustness-walk.yaml";
   const Scenario walk_scenario = load_scenario(walk);
   const Plan plan = make_plan(walk_scenario);
-  const double weight = plan.constants().mass * plan.constants().gravity, tolerance = 0.2 * weight;
+  // Bisection on [0, 1.6 m g]: with step timing the adjusted loop survives the default 1 m g forward on this walk
+  // (measured), and a cell that survives its maximum has no F* + tolerance to re-simulate. 3 probes per cell still.
+  const double weight = plan.constants().mass * plan.constants().gravity, tolerance = 0.2 * weight,
+               max_force = 1.6 * weight;
   std::string launcher;
 #ifdef WALKRUN_MPIEXEC
   launcher = std::string(WALKRUN_MPIEXEC) + " -n 2 --oversubscribe --allow-run-as-root ";
@@ -256,7 +259,8 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
   BOOST_TEST_MESSAGE("no MPI in this build: the scan runs in one process");
 #endif
   const std::string cmd = launcher + WALKRUN_CLI + " robustness " + walk + " --directions 2 --phases walk_single_support" +
-                          " --tolerance " + std::to_string(tolerance) + " --out " + (dir / "out").string() +
+                          " --tolerance " + std::to_string(tolerance) + " --max-force " + std::to_string(max_force) +
+                          " --out " + (dir / "out").string() +
                           " > " + (dir / "stdout.txt").string() + " 2>&1";
   fs::create_directories(dir);
   const int raw = std::system(cmd.c_str());
@@ -270,7 +274,7 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
   BOOST_TEST(j.at("push").at("directions").get<int>() == 2);
   // 1e-6 relative: the command line carries the tolerance as std::to_string's %f, six decimals of ≈ 155 N.
   BOOST_TEST(j.at("push").at("tolerance_n").get<double>() == tolerance, boost::test_tools::tolerance(1e-6));
-  BOOST_TEST(j.at("push").at("max_force_n").get<double>() == weight);
+  BOOST_TEST(j.at("push").at("max_force_n").get<double>() == max_force, boost::test_tools::tolerance(1e-6));
   BOOST_TEST(j.at("phases").size() == 1u);
   BOOST_TEST(j.at("phases")[0].at("phase").get<std::string>() == "walk_single_support");
   BOOST_TEST(j.at("provenance").at("scenario").get<std::string>().rfind("fnv1a64:", 0) == 0);

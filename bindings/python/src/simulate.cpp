@@ -17,9 +17,9 @@ namespace walkrun::python {
 
 namespace {
 
-/// The closed loop's switches of walkrun.simulate (as the CLI's --no-replan and --no-step-adjust).
+/// The closed loop's switches of walkrun.simulate (as the CLI's --no-replan, --no-step-adjust, --no-step-timing).
 struct Loop {
-  bool replan = true, step_adjust = true, step_adjust_given = false;
+  bool replan = true, step_adjust = true, step_adjust_given = false, step_timing = true;
 };
 
 /// SimulationOptions from the keyword options of walkrun.simulate; an unknown name is a TypeError.
@@ -31,7 +31,8 @@ SimulationOptions options_of(const py::dict& options, Loop& loop) {
     else if (k == "step_adjust") {
       loop.step_adjust = value.cast<bool>();
       loop.step_adjust_given = true;
-    } else if (k == "pushes") {
+    } else if (k == "step_timing") loop.step_timing = value.cast<bool>();
+    else if (k == "pushes") {
       // (T, FX, FY, FZ, DURATION) each, as --push T,FX,FY,FZ,DURATION; simulate() checks the values.
       for (const py::handle& item : value) {
         const auto v = item.cast<std::vector<double>>();
@@ -64,13 +65,19 @@ SimulationOptions options_of(const py::dict& options, Loop& loop) {
       if (value.cast<bool>()) o.controller.torque_limit_scale = 1.0;
     } else
       throw py::type_error("simulate() got an unexpected option '" + k +
-                           "' (options: replan, step_adjust, pushes, mass_error, floor_errors, delay, stop_time, "
+                           "' (options: replan, step_adjust, step_timing, pushes, mass_error, floor_errors, delay, stop_time, "
                            "settle, hold, control_period, integrator_accuracy, contact_fade, frame_period, "
                            "max_wall_seconds, torque_limits)");
   }
   if (loop.step_adjust_given && loop.step_adjust && !loop.replan)
     throw py::value_error("step_adjust: expected the closed loop (replan=True), got step_adjust=True with replan=False");
-  if (loop.replan && loop.step_adjust) o.step_adjustment = StepAdjustmentOptions{};
+  if (!loop.step_timing && !(loop.replan && loop.step_adjust))
+    throw py::value_error("step_timing: expected the closed loop with step adjustment, got step_timing=False with " +
+                          std::string(loop.replan ? "step_adjust=False" : "replan=False"));
+  if (loop.replan && loop.step_adjust) {
+    o.step_adjustment = StepAdjustmentOptions{};
+    o.step_adjustment->adapt_timing = loop.step_timing;
+  }
   return o;
 }
 

@@ -209,7 +209,8 @@ def simulate(scenario, robot=None, **options):
         scenario: a walkrun.Scenario, a scenario file path, a dict, or a walkrun.Plan.
         robot: a URDF file (default: the shipped Toro-like sim/models/toro.urdf).
         **options: replan (bool, default True; False: --no-replan), step_adjust (bool, default True in the closed
-            loop; False: --no-step-adjust), pushes (a list of (t, fx, fy, fz, duration): --push, N and s, world
+            loop; False: --no-step-adjust), step_timing (bool, default True with step adjustment; False:
+            --no-step-timing), pushes (a list of (t, fx, fy, fz, duration): --push, N and s, world
             frame, on the torso's mass centre), mass_error (F: --mass-error), floor_errors (a list of (K, dz):
             --floor-error, m), delay (s: --delay), stop_time (plan time to stop at, s), settle (s, default 0.5),
             hold (s, 0.5), control_period
