@@ -214,6 +214,26 @@ void step_adjust_thesis(benchmark::State& state) {
 }
 BENCHMARK(step_adjust_thesis)->DenseRange(0, 1)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
+/// One step-timing check of the closed loop on the thesis scenario (StepAdjuster::adapt_timing: the grid and golden
+/// search over the swing's touchdown, 14 plans), at the state of tests/step_adjust_test.cpp's retime: mid single
+/// support of the first walk's second footstep, a 0.15 m DCM error forward, the footstep moved to its max_shift.
+/// The closed loop runs it at most every 10 ms (kRetimePeriod), while the eCMP leaves the sole.
+void step_timing_thesis(benchmark::State& state) {
+  const walkrun::Plan nominal = walkrun::make_plan(thesis_scenario());
+  const walkrun::PlanPhase& ss = nominal.phases()[4];
+  const double t = 0.5 * (ss.t0 + ss.t1);
+  const walkrun::PlanSample s = nominal.evaluate(t);
+  const walkrun::MeasuredState m{t, s.com, s.com_velocity + Eigen::Vector3d(0.15 / nominal.constants().b, 0.0, 0.0)};
+  walkrun::StepAdjuster adjuster(thesis_scenario());
+  const std::optional<walkrun::StepAdjustment> a = adjuster.adjust(nominal, m);
+  if (!a || !adjuster.adapt_timing(a->scenario, m)) {
+    state.SkipWithError("no retime at the benchmark's state");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(adjuster.adapt_timing(a->scenario, m));
+}
+BENCHMARK(step_timing_thesis)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
 /// One sample of the thesis plan (walking, running and transition phases alike).
 void sample_thesis_plan(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());

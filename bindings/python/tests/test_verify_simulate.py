@@ -118,6 +118,10 @@ def test_closed_loop_options_are_checked():
         walkrun.simulate(walkrun.plan(scenario), stop_time=0.1)
     with pytest.raises(ValueError, match="step_adjust: expected the closed loop"):
         walkrun.simulate(scenario, stop_time=0.1, replan=False, step_adjust=True)
+    with pytest.raises(ValueError, match="step_timing: expected the closed loop with step adjustment, got "
+                                         "step_timing=False with step_adjust=False"):
+        walkrun.simulate(scenario, stop_time=0.1, step_adjust=False, step_timing=False)
+    assert not walkrun.simulate(scenario, stop_time=0.1, step_timing=False).fell
     with pytest.raises(ValueError, match=r"pushes: expected \(t, fx, fy, fz, duration\)"):
         walkrun.simulate(scenario, stop_time=0.1, pushes=[(0.1, 100.0, 0.0)])
     with pytest.raises(ValueError, match="floor error: expected a footstep"):
