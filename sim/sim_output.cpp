@@ -207,8 +207,12 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["step_adjustments"] = shifts;
   nlohmann::json timings = nlohmann::json::array();
   for (const SimulationResult::StepRetime& k : r.step_timings)
-    timings.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
-                       {"previous_touchdown", k.previous_touchdown}, {"touchdown", k.touchdown}});
+  {
+    nlohmann::json e = {{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
+                        {"previous_touchdown", k.previous_touchdown}, {"touchdown", k.touchdown}};
+    if (k.stance > 0.0) e["stance_s"] = {k.previous_stance, k.stance};
+    timings.push_back(std::move(e));
+  }
   j["step_timings"] = timings;
   nlohmann::json floor_errors = nlohmann::json::array();
   for (const FloorError& e : r.floor_errors) floor_errors.push_back({{"footstep", e.footstep}, {"dz_m", e.dz}});

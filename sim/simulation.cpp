@@ -614,31 +614,52 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       // A retimed swing (StepAdjuster::adapt_timing): the scenario's footstep gets its new single support, the
       // simulation's Replanner is rebuilt on it (another timing: other matrices, so no move_footsteps) and replans
       // from the measured state, and the contact schedule, touchdowns and plan end follow the retimed plan.
+      // `take` lets the adjuster take the timing over; false (and nothing changed but the failure count) when the
+      // retimed scenario does not plan or replan: the caller then restores its footstep.
+      const auto rebuild_timed = [&](const auto& take) {
+        try {
+          auto rebuilt = std::make_unique<Replanner>(*adjusted_scenario);
+          Plan next = rebuilt->replan(measured);
+          take();
+          adjusted_replanner = std::move(rebuilt);
+          active = adjusted_replanner.get();
+          replanned = std::move(next);
+        } catch (const std::exception&) {  // ScenarioError/PlanningError
+          ++result.replan_failures;
+          return false;
+        }
+        timing = &adjusted_replanner->nominal();
+        schedule = {schedule_of(timing->left_foot()), schedule_of(timing->right_foot())};
+        duration = timing->duration();
+        list_touchdowns(tp);
+        result.replans.push_back(tp);
+        return true;
+      };
       const auto retime_swing = [&](const StepTiming& r) {
         Footstep& step = adjusted_scenario->sequences[r.sequence].footsteps[r.footstep];
         const std::optional<double> kept = step.single_support;
         step.single_support = r.single_support;
         const std::size_t foot = step.foot == Foot::left ? 0 : 1;
         const PlanSample before = reference_at(s.time);
-        try {
-          auto rebuilt = std::make_unique<Replanner>(*adjusted_scenario);
-          Plan next = rebuilt->replan(measured);
-          adjuster->retime(r);
-          adjusted_replanner = std::move(rebuilt);
-          active = adjusted_replanner.get();
-          replanned = std::move(next);
-        } catch (const std::exception&) {  // ScenarioError/PlanningError: the retimed scenario does not plan
+        if (!rebuild_timed([&] { adjuster->retime(r); })) {
           step.single_support = kept;
-          ++result.replan_failures;
           return;
         }
-        timing = &adjusted_replanner->nominal();
-        schedule = {schedule_of(timing->left_foot()), schedule_of(timing->right_foot())};
-        duration = timing->duration();
-        list_touchdowns(tp);
         take_over_swing(foot, before, r.touchdown);
-        result.replans.push_back(tp);
         result.step_timings.push_back({tp, r.sequence, r.footstep, r.previous_touchdown, r.touchdown});
+      };
+      // A retimed running stance (StepAdjuster::adapt_stance_timing): as a retimed swing, the swing toward it
+      // unchanged (its touchdown stays; the stance's end and every later event move).
+      const auto retime_stance = [&](const StanceTiming& r) {
+        Footstep& step = adjusted_scenario->sequences[r.sequence].footsteps[r.footstep];
+        const std::optional<double> kept = step.stance;
+        step.stance = r.stance;
+        if (!rebuild_timed([&] { adjuster->retime(r); })) {
+          step.stance = kept;
+          return;
+        }
+        result.step_timings.push_back(
+            {tp, r.sequence, r.footstep, r.touchdown, r.touchdown, r.previous_stance, r.stance});
       };
       // Walking step adjustment first, where the replanned eCMP would leave the sole (StepAdjuster::adjust(followed,
       // unreplanned, state)).
@@ -688,6 +709,28 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
             a.reset();  // as above
           }
           if (a) move_footstep(*a);
+          // Stance timing, where a limit held the footstep short of the focus, at most every kRetimePeriod.
+          if (a && a->clamped && o.step_adjustment->adapt_timing && o.step_adjustment->adapt_stance_timing &&
+              tp >= next_timing_check) {
+            next_timing_check = tp + kRetimePeriod;
+            std::optional<StanceTiming> r;
+            try {
+              r = adjuster->adapt_stance_timing(*adjusted_scenario, measured);
+            } catch (const std::exception&) {
+              r.reset();  // as above
+            }
+            if (r) {
+              retime_stance(*r);
+              // The footstep follows the retimed stance's focus (as after any running replan).
+              std::optional<StepAdjustment> b;
+              try {
+                b = adjuster->follow_focus(*active, *replanned, measured);
+              } catch (const std::invalid_argument&) {
+                b.reset();
+              }
+              if (b) move_footstep(*b);
+            }
+          }
         }
       }
     }

@@ -571,6 +571,49 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
   BOOST_TEST(timed.plan_duration < make_plan(sc).duration());
 }
 
+BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_with_a_longer_stance) {
+  // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed backward in the flight after run 1's first
+  // middle stance (the robustness scan's run_flight instant, 3.907 s), 580 N ≈ 0.75 m g for 0.1 s: the next
+  // footstep follows the focus back until max_shift holds it; with the stance times kept the robot falls (at 4.64 s,
+  // measured); with stance timing the stance on that footstep (run 1's third) lasts 0.2 s instead of 0.12 and the
+  // robot runs on. Until 6 s, through the run-to-walk transition.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o;
+  o.stop_time = 6.0;
+  o.frame_period = 0.0;
+  o.pushes = {Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}};
+  o.step_adjustment = StepAdjustmentOptions{};
+  o.step_adjustment->adapt_stance_timing = false;
+  Replanner replanner(sc);
+  const SimulationResult kept = simulate(model, replanner, o);
+  o.step_adjustment->adapt_stance_timing = true;
+  const SimulationResult timed = simulate(model, replanner, o);
+  BOOST_TEST(kept.fell);
+  BOOST_TEST(!timed.fell, timed.fall_reason);
+  const auto stance_retime = std::find_if(timed.step_timings.begin(), timed.step_timings.end(),
+                                          [](const SimulationResult::StepRetime& r) { return r.stance > 0.0; });
+  BOOST_TEST_REQUIRE((stance_retime != timed.step_timings.end()));
+  BOOST_TEST(stance_retime->sequence == 1u);
+  BOOST_TEST(stance_retime->stance > stance_retime->previous_stance);
+  // The other route: the stance foot's measured normal force carries weight for about the new T_s. Its longest run
+  // of ticks above 50 N that begins within 20 ms of the stance's touchdown lasts within 30 ms of T_s (the fade of
+  // contact_fade at both ends, the compliant floor's landing stray), well beyond the old one.
+  const Foot foot = sc.sequences[stance_retime->sequence].footsteps[stance_retime->footstep].foot;
+  double start = -1.0, carried = 0.0;
+  for (const SimulationTick& k : timed.ticks) {
+    const bool loaded = (foot == Foot::left ? k.left_force : k.right_force).z() > 50.0;
+    if (loaded && start < 0.0 && std::abs(k.t - stance_retime->touchdown) < 0.02) start = k.t;
+    if (start >= 0.0 && !loaded) {
+      carried = k.t - start;
+      break;
+    }
+  }
+  BOOST_TEST_MESSAGE("stance " << stance_retime->previous_stance << " -> " << stance_retime->stance
+                               << " s; the foot carried from " << start << " s for " << carried << " s");
+  BOOST_TEST(std::abs(carried - stance_retime->stance) < 0.03);
+}
+
 BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {
   // Issue 18 in running. thesis.yaml, pushed toward the right (inward of the left stance foot) in the first run's
   // first middle stance (t = 3.757 s, the robustness scan's run_stance instant), 311 N ≈ 0.4 m g for 0.1 s: open

@@ -601,3 +601,94 @@ BOOST_AUTO_TEST_CASE(step_timing_leaves_an_error_alone_that_an_earlier_touchdown
   BOOST_TEST(wide->clamped);
   BOOST_TEST(r.has_value());
 }
+
+BOOST_AUTO_TEST_CASE(a_stance_whose_footstep_is_held_is_retimed_so_that_the_leg_force_meets_the_foot_again) {
+  // adapt_stance_timing's claim: with the footstep held by a limit, the retimed stance's replanned focus lies nearer
+  // the foothold the limits allow. The other route reads the leg force off the CoM trajectory (F = m(ẍ + g),
+  // mean_intersection_offset), not the targets: where its line meets the focus plane, on average, against the foot.
+  // thesis.yaml, mid stance 1 of run 1, a DCM error of 0.15 m backward: the next footstep (run 1's third, sequence
+  // 1 footstep 2) is held at max_shift behind its place.
+  const Plan plan = make_plan(thesis());
+  const std::size_t q = nth_stance(plan, 1), next = nth_stance(plan, 2);
+  const PlanPhase& stance = plan.phases()[q];
+  const double t = stance.t0 + 0.5 * stance.duration();
+  const MeasuredState m = pushed(plan, t, {-0.15, 0.0});
+  Replanner kept(thesis());
+  const Plan kept_plan = kept.replan(m);
+  StepAdjuster adjuster(thesis());
+  const std::optional<StepAdjustment> a = adjuster.follow_focus(kept, kept_plan, m);
+  BOOST_TEST_REQUIRE(a.has_value());
+  BOOST_TEST_REQUIRE(a->clamped);
+  const std::optional<StanceTiming> r = adjuster.adapt_stance_timing(a->scenario, m);
+  BOOST_TEST_REQUIRE(r.has_value());
+  BOOST_TEST(r->sequence == a->sequence);
+  BOOST_TEST(r->footstep == a->footstep);
+  BOOST_TEST(r->touchdown == plan.phases()[next].t0);
+  BOOST_TEST(r->previous_stance == thesis().running->stance);
+  BOOST_TEST(r->stance >= StepAdjustmentOptions{}.min_stance);
+  BOOST_TEST(r->stance <= StepAdjustmentOptions{}.max_stance);
+  BOOST_TEST(r->focus_offset <= r->focus_offset_before - StepAdjustmentOptions{}.deadband);
+  BOOST_TEST(r->replanners <= 7);
+  BOOST_TEST_MESSAGE("T_s " << r->previous_stance << " -> " << r->stance << " s; focus off the foot "
+                            << r->focus_offset_before << " -> " << r->focus_offset << " m");
+  // The retimed plan: every phase before the stance as planned (the forward recursion of 5.1), the stance lasts the
+  // new T_s, every later phase keeps its duration (1e-9 s: the same durations summed from another start).
+  Scenario retimed = a->scenario;
+  retimed.sequences[r->sequence].footsteps[r->footstep].stance = r->stance;
+  const Plan before = make_plan(a->scenario), after = make_plan(retimed);
+  BOOST_TEST_REQUIRE(after.phases().size() == before.phases().size());
+  for (std::size_t i = 0; i < after.phases().size(); ++i) {
+    const PlanPhase &p = after.phases()[i], &o = before.phases()[i];
+    if (i < next) {
+      BOOST_TEST(p.t0 == o.t0);
+      BOOST_TEST(p.t1 == o.t1);
+    } else if (i == next) {
+      BOOST_TEST(p.t0 == o.t0);
+      BOOST_TEST(std::abs(p.duration() - r->stance) < 1e-12);
+    } else {
+      BOOST_TEST(std::abs(p.duration() - o.duration()) < 1e-9);
+    }
+  }
+  // The vertical plan before the stance too, bit for bit (at 200 times up to its touchdown).
+  for (int k = 0; k < 200; ++k) {
+    const double at = plan.phases()[next].t0 * k / 200.0;
+    BOOST_TEST(after.evaluate(at).com.z() == before.evaluate(at).com.z(), "at t = " << at);
+  }
+  // The leg force against the foot. T_s kept, the foot at its limit: the force line misses the foot by the focus
+  // offset before. Retimed, the foot moved under the new focus within the same limits (follow_focus on the retimed
+  // scenario): it misses by the offset after. Each within 2 mm: the mean intersection is the focus plus the stance's
+  // boundary-value residual (0.2 mm nominally, d0; ≈ 0.2 mm more after a push, measured in the case above) and the
+  // cut-off part, as in the cut case above (1 mm there), here for a stance 0.08 s longer than the planned one.
+  const Eigen::Vector2d d0 = mean_intersection_offset(plan, next, *plan.phases()[next].focus);
+  Replanner at_limit(a->scenario);
+  const Plan limit_plan = at_limit.replan(m);
+  const Eigen::Vector3d held_foot = a->scenario.sequences[a->sequence].footsteps[a->footstep].position;
+  const Eigen::Vector2d d_kept = mean_intersection_offset(limit_plan, next, held_foot);
+  Replanner timed(retimed);
+  const Plan timed_plan = timed.replan(m);
+  StepAdjuster retimed_adjuster(thesis());
+  retimed_adjuster.retime(*r);
+  const std::optional<StepAdjustment> b = retimed_adjuster.follow_focus(timed, timed_plan, m);
+  const Eigen::Vector3d timed_foot = b ? b->scenario.sequences[b->sequence].footsteps[b->footstep].position : held_foot;
+  Scenario moved = retimed;
+  moved.sequences[r->sequence].footsteps[r->footstep].position = timed_foot;
+  Replanner timed_moved(moved);
+  const Eigen::Vector2d d_timed = mean_intersection_offset(timed_moved.replan(m), next, timed_foot);
+  BOOST_TEST_MESSAGE("mean intersection from the foot: nominal " << d0.norm() << ", T_s kept " << d_kept.norm()
+                                                                << ", retimed " << d_timed.norm() << " m");
+  BOOST_TEST(std::abs((d_kept - d0).norm() - r->focus_offset_before) < 2e-3);
+  BOOST_TEST(std::abs((d_timed - d0).norm() - r->focus_offset) < 2e-3);
+  BOOST_TEST(d_timed.norm() < 0.5 * d_kept.norm());
+  // Nothing to retime: the plan's own state, a walking phase; bad retimes throw.
+  const PlanSample own = plan.evaluate(t);
+  BOOST_TEST(!adjuster.adapt_stance_timing(thesis(), MeasuredState{t, own.com, own.com_velocity}).has_value());
+  BOOST_TEST(!adjuster.adapt_stance_timing(thesis(), pushed(plan, mid_single_support(plan, 1), {-0.15, 0.0})).has_value());
+  StanceTiming walk = *r;
+  walk.sequence = 0;
+  BOOST_CHECK_THROW(adjuster.retime(walk), std::invalid_argument);
+  StepAdjustmentOptions bad;
+  bad.max_stance = bad.min_stance;
+  BOOST_CHECK_EXCEPTION(StepAdjuster(thesis(), bad), std::invalid_argument, [](const std::invalid_argument& e) {
+    return std::string(e.what()).find("max_stance: expected more than min_stance") != std::string::npos;
+  });
+}

@@ -39,6 +39,11 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("min_single_support", o.min_single_support, false);
   check_option("min_retimed_time_left", o.min_retimed_time_left, false);
   check_option("min_retime", o.min_retime, false);
+  check_option("min_stance", o.min_stance, false);
+  check_option("max_stance", o.max_stance, false);
+  if (!(o.min_stance < o.max_stance))
+    throw std::invalid_argument("StepAdjustmentOptions::max_stance: expected more than min_stance = " +
+                                format_number(o.min_stance) + " s, got " + format_number(o.max_stance) + " s");
 }
 
 }  // namespace
@@ -262,24 +267,9 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
                                 std::to_string(ph.size()) + " and " +
                                 std::to_string(replanner.nominal().phases().size()));
   const double t = state.time;
-  const auto it = std::upper_bound(ph.begin(), ph.end(), t, [](double time, const PlanPhase& p) { return time < p.t0; });
-  const auto q = static_cast<std::size_t>(it - ph.begin()) - 1;
-  if (ph[q].gait != Gait::run || (ph[q].kind != PhaseKind::stance && ph[q].kind != PhaseKind::flight))
-    return std::nullopt;
-  // The next stance, and whether it is a middle one (another stance of the run follows it); its place among the
-  // run's stances and the run's among the runs, which index GlobalSystem::focus_targets.
-  const std::size_t run_sequence = ph[q].sequence;
-  std::size_t next = q + 1;
-  while (next < ph.size() && ph[next].kind != PhaseKind::stance) ++next;
-  if (next >= ph.size() || ph[next].sequence != run_sequence) return std::nullopt;
-  bool middle = false;
-  for (std::size_t p = next + 1; p < ph.size() && ph[p].sequence == run_sequence; ++p)
-    middle = middle || ph[p].kind == PhaseKind::stance;
-  if (!middle) return std::nullopt;  // the run-to-walk stance: its focus is the next walk's VRP waypoint
-  std::size_t stance = 0;
-  for (std::size_t p = 0; p < next; ++p) stance += ph[p].kind == PhaseKind::stance && ph[p].sequence == run_sequence;
-  std::size_t run = 0;  // the runs before: scenario sequences of running gait with a smaller index
-  for (std::size_t j = 0; j < run_sequence; ++j) run += nominal_.sequences[j].gait == Gait::run;
+  const std::optional<NextStance> ns = next_middle_stance(plan, t);
+  if (!ns) return std::nullopt;
+  const std::size_t q = ns->phase, next = ns->next, run = ns->run, stance = ns->stance;
   const GlobalSystem& sys = replanner.stages().system;
   WALKRUN_CHECK(run < sys.focus_targets.size() && stance < sys.focus_targets[run].size(), "a stance of a run");
   const Eigen::Index focus = sys.focus_targets[run][stance];
@@ -311,6 +301,124 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   return a;
 }
 
+std::optional<StepAdjuster::NextStance> StepAdjuster::next_middle_stance(const Plan& plan, double t) const {
+  const std::vector<PlanPhase>& ph = plan.phases();
+  const auto it = std::upper_bound(ph.begin(), ph.end(), t, [](double time, const PlanPhase& p) { return time < p.t0; });
+  if (it == ph.begin()) return std::nullopt;
+  const auto q = static_cast<std::size_t>(it - ph.begin()) - 1;
+  if (ph[q].gait != Gait::run || (ph[q].kind != PhaseKind::stance && ph[q].kind != PhaseKind::flight))
+    return std::nullopt;
+  // The next stance, and whether it is a middle one (another stance of the run follows it); its place among the
+  // run's stances and the run's among the runs, which index GlobalSystem::focus_targets.
+  const std::size_t run_sequence = ph[q].sequence;
+  std::size_t next = q + 1;
+  while (next < ph.size() && ph[next].kind != PhaseKind::stance) ++next;
+  if (next >= ph.size() || ph[next].sequence != run_sequence) return std::nullopt;
+  bool middle = false;
+  for (std::size_t p = next + 1; p < ph.size() && ph[p].sequence == run_sequence; ++p)
+    middle = middle || ph[p].kind == PhaseKind::stance;
+  if (!middle) return std::nullopt;  // the run-to-walk stance: its focus is the next walk's VRP waypoint
+  std::size_t stance = 0;
+  for (std::size_t p = 0; p < next; ++p) stance += ph[p].kind == PhaseKind::stance && ph[p].sequence == run_sequence;
+  std::size_t run = 0;  // the runs before: scenario sequences of running gait with a smaller index
+  for (std::size_t j = 0; j < run_sequence; ++j) run += nominal_.sequences[j].gait == Gait::run;
+  return NextStance{q, next, run, stance};
+}
+
+Plan StepAdjuster::timed_like_this(const Scenario& adjusted, const char* who) const {
+  if (adjusted.sequences.size() != nominal_.sequences.size())
+    throw std::invalid_argument(std::string(who) + ": expected the scenario with " +
+                                std::to_string(nominal_.sequences.size()) + " sequences, got " +
+                                std::to_string(adjusted.sequences.size()));
+  Plan base = make_plan(adjusted);
+  const std::vector<Landing> as_followed = landings_of(adjusted, base);
+  // 1e-9 s: the same sums of the same durations; a footstep's move changes no time.
+  if (as_followed.size() != landings_.size() ||
+      !std::equal(landings_.begin(), landings_.end(), as_followed.begin(),
+                  [](const Landing& a, const Landing& b) { return std::abs(a.touchdown - b.touchdown) < 1e-9; }))
+    throw std::invalid_argument(std::string(who) + ": expected a scenario with this StepAdjuster's " +
+                                std::to_string(landings_.size()) + " touchdowns at its times, got " +
+                                std::to_string(as_followed.size()) + " touchdowns or other times");
+  return base;
+}
+
+std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& adjusted,
+                                                              const MeasuredState& state) const {
+  const StepAdjustmentOptions& o = options_;
+  check(nominal_plan_, state, "StepAdjuster::adapt_stance_timing");
+  const double t = state.time;
+  const std::optional<NextStance> ns = next_middle_stance(nominal_plan_, t);
+  if (!ns) return std::nullopt;
+  const double touchdown = nominal_plan_.phases()[ns->next].t0;
+  if (touchdown - t < o.running_min_time_left) return std::nullopt;
+  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
+    return std::abs(l.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
+  });
+  WALKRUN_CHECK(landing != landings_.end(), "a landing at every stance");
+  (void)timed_like_this(adjusted, "StepAdjuster::adapt_stance_timing");
+  WALKRUN_CHECK(adjusted.running.has_value(), "a scenario with a run has running parameters");
+  StanceTiming r;
+  r.sequence = landing->sequence;
+  r.footstep = landing->footstep;
+  r.touchdown = touchdown;
+  const Footstep& step = adjusted.sequences[r.sequence].footsteps[r.footstep];
+  r.previous_stance = step.stance.value_or(adjusted.running->stance);
+  // A longer stance lets the leg force act longer before the takeoff (4.29), so the measured state needs its focus
+  // less far off. The replanned focus f of the stance (replan.h: the freedom of a replan in the stance or flight before it) against
+  // the foothold follow_focus can give it, horizontally: a middle stance focuses focus_depth below its sole centre
+  // (timeline.h), so the foot follows f within the limits around the current (in a flight the last) stance's sole,
+  // and what remains, |f − limited(f)|, is how far the leg force must pivot off the foot. The focus is the replan's
+  // free target: it does not depend on where the foothold is, only on the timing.
+  const PlanPhase& on = nominal_plan_.phases()[ns->phase].kind == PhaseKind::stance ? nominal_plan_.phases()[ns->phase]
+                                                                                       : nominal_plan_.phases()[ns->phase - 1];
+  const Eigen::Vector2d nominal_xy = nominal_.sequences[r.sequence].footsteps[r.footstep].position.head<2>();
+  const auto offset = [&](double stance) {
+    Scenario s = adjusted;
+    s.sequences[r.sequence].footsteps[r.footstep].stance = stance;
+    ++r.replanners;
+    try {
+      Replanner replanner(s);
+      (void)replanner.replan(state);
+      const Eigen::Index focus = replanner.stages().system.focus_targets[ns->run][ns->stance];
+      const Eigen::Vector2d f = replanner.solution().targets.row(focus).transpose();
+      const Eigen::Vector2d shift = limited_shift(*landing, f, on.support.front().head<2>(), on.support_yaw.front()).first;
+      return (f - (nominal_xy + shift)).norm();
+    } catch (const ScenarioError&) {  // a stance time the scenario's rules refuse: not a candidate
+    } catch (const PlanningError&) {
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  r.focus_offset_before = offset(r.previous_stance);
+  if (!(r.focus_offset_before > o.deadband)) return std::nullopt;
+  constexpr int kGrid = 6;
+  r.focus_offset = r.focus_offset_before;
+  r.stance = r.previous_stance;
+  for (int i = 0; i < kGrid; ++i) {
+    const double stance = o.min_stance + (o.max_stance - o.min_stance) * i / (kGrid - 1);
+    if (std::abs(stance - r.previous_stance) < 1e-9) continue;  // T_s itself: already the baseline
+    if (const double e = offset(stance); e < r.focus_offset) r.focus_offset = e, r.stance = stance;
+  }
+  if (!(r.focus_offset <= r.focus_offset_before - o.deadband)) return std::nullopt;
+  return r;
+}
+
+void StepAdjuster::retime(const StanceTiming& timing) {
+  if (!(timing.sequence < nominal_.sequences.size() &&
+        timing.footstep < nominal_.sequences[timing.sequence].footsteps.size() &&
+        nominal_.sequences[timing.sequence].gait == Gait::run && std::isfinite(timing.stance) && timing.stance > 0.0))
+    throw std::invalid_argument("StepAdjuster::retime: expected a running footstep of the scenario and a positive "
+                                "stance time, got sequence " + std::to_string(timing.sequence) + ", footstep " +
+                                std::to_string(timing.footstep) + ", " + format_number(timing.stance) + " s");
+  Scenario s = nominal_;
+  s.sequences[timing.sequence].footsteps[timing.footstep].stance = timing.stance;
+  Plan p = make_plan(s);
+  std::vector<Landing> l = landings_of(s, p);
+  nominal_ = std::move(s);
+  nominal_plan_ = std::move(p);
+  landings_ = std::move(l);
+  unit_plans_.assign(landings_.size(), std::nullopt);
+}
+
 std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, const MeasuredState& state) const {
   const StepAdjustmentOptions& o = options_;
   check(nominal_plan_, state, "StepAdjuster::adapt_timing");
@@ -321,19 +429,7 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   if (nominal_.sequences[current->sequence].gait != Gait::walk) return std::nullopt;
   // The footstep law's lift-off window, for the same reason: the stance change's transient is no push.
   if (t - current->liftoff < o.min_time_after_liftoff) return std::nullopt;
-  if (adjusted.sequences.size() != nominal_.sequences.size())
-    throw std::invalid_argument("StepAdjuster::adapt_timing: expected the scenario with " +
-                                std::to_string(nominal_.sequences.size()) + " sequences, got " +
-                                std::to_string(adjusted.sequences.size()));
-  const Plan base = make_plan(adjusted);
-  const std::vector<Landing> as_followed = landings_of(adjusted, base);
-  // 1e-9 s: the same sums of the same durations; a footstep's move changes no time.
-  if (as_followed.size() != landings_.size() ||
-      !std::equal(landings_.begin(), landings_.end(), as_followed.begin(),
-                  [](const Landing& a, const Landing& b) { return std::abs(a.touchdown - b.touchdown) < 1e-9; }))
-    throw std::invalid_argument("StepAdjuster::adapt_timing: expected a scenario with this StepAdjuster's " +
-                                std::to_string(landings_.size()) + " touchdowns at its times, got " +
-                                std::to_string(as_followed.size()) + " touchdowns or other times");
+  const Plan base = timed_like_this(adjusted, "StepAdjuster::adapt_timing");
   const PlanSample ref = base.evaluate(t);
   if (ref.gait != Gait::walk || ref.phase != PhaseKind::single_support) return std::nullopt;
 

@@ -234,6 +234,31 @@ void step_timing_thesis(benchmark::State& state) {
 }
 BENCHMARK(step_timing_thesis)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
 
+/// One stance-timing check of the closed loop on the thesis scenario (StepAdjuster::adapt_stance_timing: 7
+/// Replanners of retimed scenarios, each replanned), at tests/step_adjust_test.cpp's state: mid stance 1 of run 1, a
+/// 0.15 m DCM error backward, the next footstep held at max_shift by follow_focus.
+void stance_timing_thesis(benchmark::State& state) {
+  const walkrun::Scenario& sc = thesis_scenario();
+  walkrun::Replanner replanner(sc);
+  const walkrun::Plan& nominal = replanner.nominal();
+  int n = 1;
+  std::size_t q = 0;
+  while (q < nominal.phases().size() && (nominal.phases()[q].kind != walkrun::PhaseKind::stance || n-- > 0)) ++q;
+  const walkrun::PlanPhase& stance = nominal.phases()[q];
+  const double t = 0.5 * (stance.t0 + stance.t1);
+  const walkrun::PlanSample s = nominal.evaluate(t);
+  const walkrun::MeasuredState m{t, s.com, s.com_velocity + Eigen::Vector3d(-0.15 / nominal.constants().b, 0.0, 0.0)};
+  walkrun::StepAdjuster adjuster(sc);
+  const walkrun::Plan kept = replanner.replan(m);
+  const std::optional<walkrun::StepAdjustment> a = adjuster.follow_focus(replanner, kept, m);
+  if (!a || !a->clamped || !adjuster.adapt_stance_timing(a->scenario, m)) {
+    state.SkipWithError("no stance retime at the benchmark's state");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(adjuster.adapt_stance_timing(a->scenario, m));
+}
+BENCHMARK(stance_timing_thesis)->Repetitions(10)->ReportAggregatesOnly(true)->Unit(benchmark::kMicrosecond);
+
 /// One sample of the thesis plan (walking, running and transition phases alike).
 void sample_thesis_plan(benchmark::State& state) {
   const walkrun::Plan plan = walkrun::make_plan(thesis_scenario());

@@ -19,7 +19,8 @@
 /// every later stance's consequence included. A middle stance's focus lies `focus_depth` below its sole centre
 /// (timeline.h), so the foothold that keeps that geometry is the replanned focus itself, horizontally: the next
 /// footstep moves there (the same limits, measured from the current or last stance foot). Left as planned: the
-/// footstep of the run-to-walk stance, whose focus is the next walk's first VRP waypoint, and the stance timing.
+/// footstep of the run-to-walk stance, whose focus is the next walk's first VRP waypoint. Where a limit holds the
+/// footstep short of the focus, the next middle stance's duration adapts (adapt_stance_timing()).
 ///
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
@@ -81,6 +82,9 @@ struct StepAdjustmentOptions {
   /// Step timing: whether a closed loop (the simulation's, SimulationOptions::step_adjustment) retimes swings by
   /// adapt_timing(); the StepAdjuster's own methods ignore it.
   bool adapt_timing = true;
+  /// Stance timing: whether that closed loop also retimes running stances by adapt_stance_timing() (with
+  /// adapt_timing on).
+  bool adapt_stance_timing = true;
   /// Step timing (adapt_timing()): the shortest single support a retimed swing may have, lift-off to touchdown (s).
   /// A design choice, not a derived bound: 58 % of thesis.yaml's 0.6 s T_SS (docs/replanning.md measures its effect).
   double min_single_support = 0.35;
@@ -90,6 +94,24 @@ struct StepAdjustmentOptions {
   /// Step timing: a retime by less than this is left out (s): the 1 ms tick's resolution of the swing is far finer,
   /// but each retime costs a Replanner of the retimed scenario (≈ 0.7 ms, docs/performance.md).
   double min_retime = 0.01;
+  /// Stance timing (adapt_stance_timing()): the range of a retimed running stance's T_s (s). Around thesis.yaml's
+  /// 0.12 s; the torque study (docs/simulation.md) ran 0.12–0.25 s, and a shorter stance than 0.1 s needs a larger
+  /// peak force than the 3.8 m g it measured at 0.12 s.
+  double min_stance = 0.10;
+  double max_stance = 0.20;  ///< (s)
+};
+
+/// One retimed running stance (StepAdjuster::adapt_stance_timing()).
+struct StanceTiming {
+  std::size_t sequence = 0;       ///< the footstep the stance stands on: scenario.sequences[sequence]
+  std::size_t footstep = 0;       ///<   .footsteps[footstep]
+  double touchdown = 0.0;         ///< the stance's touchdown (s), unchanged
+  double previous_stance = 0.0;   ///< T_s before (s)
+  double stance = 0.0;            ///< T_s after (s): the footstep's new `stance`; later events move by the difference
+  /// Horizontal distance of the replanned focus from the nearest foothold the limits allow, T_s kept (m).
+  double focus_offset_before = 0.0;
+  double focus_offset = 0.0;  ///< the same with the new T_s (m)
+  int replanners = 0;                ///< Replanners of retimed scenarios built to find it
 };
 
 /// One retimed swing (StepAdjuster::adapt_timing()).
@@ -207,6 +229,28 @@ class StepAdjuster {
   /// @throws ScenarioError, PlanningError as make_plan(adjusted)
   [[nodiscard]] std::optional<StepTiming> adapt_timing(const Scenario& adjusted, const MeasuredState& state) const;
 
+  /// Running: the next middle stance retimed so that the focus a replan from `state` gives it comes nearest the
+  /// foothold the limits allow under it, or nothing. Where a limit holds the footstep (follow_focus clamped), the
+  /// next leg force must pivot about a point off its sole; the stance's duration is the other handle on its takeoff
+  /// (4.29). For each T_s' of 6 on [min_stance, max_stance] the scenario is retimed, a Replanner built on it and
+  /// replanned from `state`: its focus f (a free target, whatever the foothold) against the foothold follow_focus
+  /// would give it, |f − limited(f)|. The least is taken if it is at least `deadband` below that of T_s kept. The
+  /// vertical plan's forward recursion (5.1) leaves every phase before that stance as it was.
+  /// @param adjusted the scenario as followed (footsteps moved and swings or stances retimed so far; its timing this
+  ///        StepAdjuster's)
+  /// @param state the measured CoM state, in a running stance or flight followed by a middle stance at least
+  ///        `running_min_time_left` away; otherwise nothing
+  /// @return the retime; it costs 7 Replanners of `adjusted` (thesis.yaml: ≈ 0.7 ms each, docs/performance.md)
+  /// @throws std::invalid_argument as adapt_timing()
+  [[nodiscard]] std::optional<StanceTiming> adapt_stance_timing(const Scenario& adjusted,
+                                                                const MeasuredState& state) const;
+
+  /// Takes a stance retime over, as retime(const StepTiming&) for a swing.
+  /// @throws std::invalid_argument if the footstep is not one of the scenario's running footsteps
+  /// @throws ScenarioError, PlanningError as make_plan of the retimed nominal scenario; the StepAdjuster is then
+  ///         unchanged
+  void retime(const StanceTiming& timing);
+
   /// Takes a retime over: the nominal scenario's footstep gets the new `single_support`, and its plan, the swings and
   /// the gain plans are re-made (the gains depend on the timing). Shifts stay measured from the nominal positions.
   /// @throws std::invalid_argument if the footstep is not one of the scenario's walking footsteps
@@ -239,6 +283,16 @@ class StepAdjuster {
   /// adjust(plan, state), with the move scaled by edge_fraction(*followed, plan, t) when `followed` is given.
   [[nodiscard]] std::optional<StepAdjustment> adjust_impl(const Plan& plan, const MeasuredState& state,
                                                           const Plan* followed);
+  /// The next stance of a run after the running stance or flight at `t`, when it is a middle one (another stance of
+  /// the run follows): the phase at t, that stance's phase, and its place among the runs and their stances (the
+  /// indices of GlobalSystem::focus_targets).
+  struct NextStance {
+    std::size_t phase = 0, next = 0, run = 0, stance = 0;
+  };
+  [[nodiscard]] std::optional<NextStance> next_middle_stance(const Plan& plan, double t) const;
+  /// The plan of `adjusted`, checked to have this StepAdjuster's touchdowns (adapt_timing's and
+  /// adapt_stance_timing's first step).
+  [[nodiscard]] Plan timed_like_this(const Scenario& adjusted, const char* who) const;
   /// The landings of `plan` (its swings by touchdown time) with the scenario's footsteps.
   [[nodiscard]] static std::vector<Landing> landings_of(const Scenario& scenario, const Plan& plan);
   /// Checks the state and the plan's swings against the landings (adjust's and follow_focus's first step).

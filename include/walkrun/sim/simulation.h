@@ -167,12 +167,16 @@ struct SimulationResult {
     bool clamped = false;            ///< a kinematic limit cut it (StepAdjustment::clamped)
   };
   std::vector<StepShift> step_shifts;  ///< in time order
-  /// One swing retimed by the closed loop's step timing (StepAdjuster::adapt_timing).
+  /// One swing or running stance retimed by the closed loop's step timing (StepAdjuster::adapt_timing,
+  /// adapt_stance_timing).
   struct StepRetime {
     double t = 0.0;                          ///< plan time of the retime (s)
     std::size_t sequence = 0, footstep = 0;  ///< the footstep the swing lands on (Scenario::sequences indices)
     double previous_touchdown = 0.0;         ///< its touchdown before (plan time, s)
     double touchdown = 0.0;                  ///< after (plan time, s); every later event moves by the difference
+    /// A running stance's T_s before and after (s; its touchdown stays, its end and every later event move by the
+    /// difference); both 0 for a swing.
+    double previous_stance = 0.0, stance = 0.0;
   };
   std::vector<StepRetime> step_timings;  ///< in time order
   int early_touchdowns = 0;  ///< feet that landed before their planned touchdown (SimulationOptions::early_touchdown)
