@@ -496,17 +496,37 @@ namespace {
 
 /// thesis.yaml pushed, simulated to `stop` (plan time, s) open loop and in the default closed loop (replanning and
 /// step adjustment).
-std::pair<SimulationResult, SimulationResult> open_and_closed_loop(const Push& push, double stop) {
-  const Scenario sc = scenario("thesis.yaml");
-  const RobotModel model = load_robot_model(toro_urdf_path());
+SimulationOptions pushed_options(const Push& push, double stop) {
   SimulationOptions o;
   o.stop_time = stop;
   o.frame_period = 0.0;
   o.pushes = {push};
+  return o;
+}
+
+std::pair<SimulationResult, SimulationResult> open_and_closed_loop(const Push& push, double stop) {
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o = pushed_options(push, stop);
   SimulationResult open = simulate(model, make_plan(sc), o);
   o.step_adjustment = StepAdjustmentOptions{};
   Replanner replanner(sc);
   return {std::move(open), simulate(model, replanner, o)};
+}
+
+/// thesis.yaml pushed, simulated to `stop` (plan time, s) in the default closed loop with the step adjustment
+/// option `flag` off, then on.
+std::pair<SimulationResult, SimulationResult> without_and_with(const Push& push, double stop,
+                                                               bool StepAdjustmentOptions::*flag) {
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o = pushed_options(push, stop);
+  o.step_adjustment = StepAdjustmentOptions{};
+  (*o.step_adjustment).*flag = false;
+  Replanner replanner(sc);
+  SimulationResult without = simulate(model, replanner, o);
+  (*o.step_adjustment).*flag = true;
+  return {std::move(without), simulate(model, replanner, o)};
 }
 
 }  // namespace
@@ -535,17 +555,8 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
   // timing kept the robot falls (at 3.49 s, measured); with the default step timing the landing footstep, held at
   // max_shift, is landed earlier, and it walks and runs on. Until 5 s: 1.5 s after the fall without timing.
   const Scenario sc = scenario("thesis.yaml");
-  const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o;
-  o.stop_time = 5.0;
-  o.frame_period = 0.0;
-  o.pushes = {Push{1.82, 0.1, Eigen::Vector3d(699.0, 0.0, 0.0)}};
-  o.step_adjustment = StepAdjustmentOptions{};
-  o.step_adjustment->adapt_timing = false;
-  Replanner replanner(sc);
-  const SimulationResult kept = simulate(model, replanner, o);
-  o.step_adjustment->adapt_timing = true;
-  const SimulationResult timed = simulate(model, replanner, o);
+  const auto [kept, timed] =
+      without_and_with(Push{1.82, 0.1, Eigen::Vector3d(699.0, 0.0, 0.0)}, 5.0, &StepAdjustmentOptions::adapt_timing);
   BOOST_TEST(kept.fell);
   BOOST_TEST(kept.step_timings.empty());
   BOOST_TEST(!timed.fell, timed.fall_reason);
@@ -578,17 +589,8 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_wi
   // measured); with stance timing the stance on that footstep (run 1's third) lasts 0.2 s instead of 0.12 and the
   // robot runs on. Until 6 s, through the run-to-walk transition.
   const Scenario sc = scenario("thesis.yaml");
-  const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o;
-  o.stop_time = 6.0;
-  o.frame_period = 0.0;
-  o.pushes = {Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}};
-  o.step_adjustment = StepAdjustmentOptions{};
-  o.step_adjustment->adapt_stance_timing = false;
-  Replanner replanner(sc);
-  const SimulationResult kept = simulate(model, replanner, o);
-  o.step_adjustment->adapt_stance_timing = true;
-  const SimulationResult timed = simulate(model, replanner, o);
+  const auto [kept, timed] = without_and_with(Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}, 6.0,
+                                              &StepAdjustmentOptions::adapt_stance_timing);
   BOOST_TEST(kept.fell);
   BOOST_TEST(!timed.fell, timed.fall_reason);
   const auto stance_retime = std::find_if(timed.step_timings.begin(), timed.step_timings.end(),

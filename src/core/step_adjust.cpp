@@ -403,20 +403,9 @@ std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& ad
 }
 
 void StepAdjuster::retime(const StanceTiming& timing) {
-  if (!(timing.sequence < nominal_.sequences.size() &&
-        timing.footstep < nominal_.sequences[timing.sequence].footsteps.size() &&
-        nominal_.sequences[timing.sequence].gait == Gait::run && std::isfinite(timing.stance) && timing.stance > 0.0))
-    throw std::invalid_argument("StepAdjuster::retime: expected a running footstep of the scenario and a positive "
-                                "stance time, got sequence " + std::to_string(timing.sequence) + ", footstep " +
-                                std::to_string(timing.footstep) + ", " + format_number(timing.stance) + " s");
-  Scenario s = nominal_;
+  Scenario s = retimable(timing.sequence, timing.footstep, Gait::run, timing.stance);
   s.sequences[timing.sequence].footsteps[timing.footstep].stance = timing.stance;
-  Plan p = make_plan(s);
-  std::vector<Landing> l = landings_of(s, p);
-  nominal_ = std::move(s);
-  nominal_plan_ = std::move(p);
-  landings_ = std::move(l);
-  unit_plans_.assign(landings_.size(), std::nullopt);
+  adopt_timing(std::move(s));
 }
 
 std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, const MeasuredState& state) const {
@@ -526,20 +515,29 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
 }
 
 void StepAdjuster::retime(const StepTiming& timing) {
-  if (!(timing.sequence < nominal_.sequences.size() &&
-        timing.footstep < nominal_.sequences[timing.sequence].footsteps.size() &&
-        nominal_.sequences[timing.sequence].gait == Gait::walk && std::isfinite(timing.single_support)))
-    throw std::invalid_argument("StepAdjuster::retime: expected a walking footstep of the scenario and a finite "
-                                "single support, got sequence " + std::to_string(timing.sequence) + ", footstep " +
-                                std::to_string(timing.footstep) + ", " + format_number(timing.single_support) + " s");
-  Scenario s = nominal_;
+  Scenario s = retimable(timing.sequence, timing.footstep, Gait::walk, timing.single_support);
   s.sequences[timing.sequence].footsteps[timing.footstep].single_support = timing.single_support;
-  Plan p = make_plan(s);
-  std::vector<Landing> l = landings_of(s, p);
-  nominal_ = std::move(s);
+  adopt_timing(std::move(s));
+}
+
+Scenario StepAdjuster::retimable(std::size_t sequence, std::size_t footstep, Gait gait, double duration) const {
+  if (!(sequence < nominal_.sequences.size() && footstep < nominal_.sequences[sequence].footsteps.size() &&
+        nominal_.sequences[sequence].gait == gait && std::isfinite(duration) && duration > 0.0))
+    throw std::invalid_argument(std::string("StepAdjuster::retime: expected a ") +
+                                (gait == Gait::walk ? "walking" : "running") +
+                                " footstep of the scenario and a positive duration, got sequence " +
+                                std::to_string(sequence) + ", footstep " + std::to_string(footstep) + ", " +
+                                format_number(duration) + " s");
+  return nominal_;
+}
+
+void StepAdjuster::adopt_timing(Scenario retimed) {
+  Plan p = make_plan(retimed);  // may throw: nothing changed yet
+  std::vector<Landing> l = landings_of(retimed, p);
+  nominal_ = std::move(retimed);
   nominal_plan_ = std::move(p);
   landings_ = std::move(l);
-  unit_plans_.assign(landings_.size(), std::nullopt);
+  unit_plans_.assign(landings_.size(), std::nullopt);  // the gains depend on the timing
 }
 
 std::optional<StepAdjustment> adjust_next_footstep(const Scenario& nominal, const Plan& plan, const MeasuredState& state,

@@ -253,7 +253,8 @@ class StepAdjuster {
 
   /// Takes a retime over: the nominal scenario's footstep gets the new `single_support`, and its plan, the swings and
   /// the gain plans are re-made (the gains depend on the timing). Shifts stay measured from the nominal positions.
-  /// @throws std::invalid_argument if the footstep is not one of the scenario's walking footsteps
+  /// @throws std::invalid_argument if the footstep is not one of the scenario's walking footsteps or the single
+  ///         support not positive
   /// @throws ScenarioError, PlanningError as make_plan of the retimed nominal scenario; the StepAdjuster is then
   ///         unchanged
   void retime(const StepTiming& timing);
@@ -293,6 +294,12 @@ class StepAdjuster {
   /// The plan of `adjusted`, checked to have this StepAdjuster's touchdowns (adapt_timing's and
   /// adapt_stance_timing's first step).
   [[nodiscard]] Plan timed_like_this(const Scenario& adjusted, const char* who) const;
+  /// Both retime()s' first step: the nominal scenario, to be retimed at footstep `footstep` of sequence `sequence`.
+  /// @throws std::invalid_argument unless that is a footstep of a sequence of `gait` and `duration` (s) positive
+  [[nodiscard]] Scenario retimable(std::size_t sequence, std::size_t footstep, Gait gait, double duration) const;
+  /// Both retime()s' last step: the nominal scenario becomes `retimed` (its positions the nominal ones), with its
+  /// plan, landings and no gain plans; unchanged if make_plan(retimed) throws.
+  void adopt_timing(Scenario retimed);
   /// The landings of `plan` (its swings by touchdown time) with the scenario's footsteps.
   [[nodiscard]] static std::vector<Landing> landings_of(const Scenario& scenario, const Plan& plan);
   /// Checks the state and the plan's swings against the landings (adjust's and follow_focus's first step).
