@@ -394,6 +394,10 @@ void read_sim_json(const fs::path& p, SimRun& s) {
     if (!v->is_array()) j.fail("step_adjustments", "an array of footstep moves", v);
     s.footstep_moves = v->size();
   }
+  if (const auto* v = j.find("step_timings"); v != nullptr && !v->is_null()) {
+    if (!v->is_array()) j.fail("step_timings", "an array of retimed swings and stances", v);
+    for (const nlohmann::json& e : *v) (e.is_object() && e.contains("stance_s") ? s.retimed_stances : s.retimed_swings)++;
+  }
   if (const auto* v = j.find("pushes"); v != nullptr && !v->is_null()) {
     if (!v->is_array()) j.fail("pushes", "an array of {t, duration_s, force_n}", v);
     for (std::size_t i = 0; i < v->size(); ++i) {

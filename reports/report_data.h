@@ -87,6 +87,8 @@ struct SimRun {
   std::optional<std::string> control;  ///< sim.json control: "open_loop", "replan" or "replan_step_adjust"
   std::optional<long long> replans;     ///< sim.json replans.count
   std::size_t footstep_moves = 0;       ///< entries of sim.json step_adjustments
+  std::size_t retimed_swings = 0;       ///< entries of sim.json step_timings without `stance_s`
+  std::size_t retimed_stances = 0;      ///< entries of sim.json step_timings with `stance_s`
   std::optional<long long> early_touchdowns;
   struct PushMark {
     double t = 0.0, duration = 0.0;    ///< plan time and duration (s)

@@ -417,7 +417,13 @@ std::vector<Table> make_tables(const ReportData& d) {
                            : c == "replan" ? "closed loop: replanning, footsteps as planned (--no-step-adjust)"
                                            : "closed loop: replanning and step adjustment (the default)"});
     }
-    if (s.replans) row(run, {"replans", fmt::format("{}; {} footstep moves", *s.replans, s.footstep_moves)});
+    if (s.replans) {
+      std::string moves = fmt::format("{}; {} footstep moves", *s.replans, s.footstep_moves);
+      if (s.retimed_swings + s.retimed_stances > 0)  // step timing (docs/replanning.md), only where it acted
+        moves += fmt::format("; step timing: {} swing{} landed earlier, {} running stance{} retimed", s.retimed_swings,
+                             s.retimed_swings == 1 ? "" : "s", s.retimed_stances, s.retimed_stances == 1 ? "" : "s");
+      row(run, {"replans", moves});
+    }
     if (s.early_touchdowns) row(run, {"early touchdowns", std::to_string(*s.early_touchdowns)});
     if (!s.pushes.empty()) {
       std::string text;

@@ -224,8 +224,9 @@ struct Hold {
 /// swing, so that the 150 m/s² a switched track would demand of the swing foot becomes ≈ 6 Δ/T² = 18 m/s² for a
 /// 3 cm move.
 constexpr double kFootBlend = 0.1;
-/// The closed loop's step timing checks at most this often (s; plan time): a check costs up to 15 plans
-/// (StepAdjuster::adapt_timing, ≈ 1.2 ms on thesis.yaml), and a retime of less than min_retime (10 ms) is left out.
+/// The closed loop's step and stance timing checks come at most this often (s; plan time): a walking check costs
+/// 14 plans (StepAdjuster::adapt_timing, 1.12 ms median on thesis.yaml), a running one 7 Replanners
+/// (adapt_stance_timing, 4.48 ms; docs/performance.md), and a retime of less than min_retime (10 ms) is left out.
 constexpr double kRetimePeriod = 0.01;
 /// A sole this far above or below its reference at lift-off (m) starts its swing from where it is (see the lift-off
 /// blend in simulate): 5 mm, above the ≤ 0.6 mm a loaded sole sinks into the compliant floor (measured at every
@@ -672,7 +673,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         }
         if (a) move_footstep(*a);
         // Step timing, where the eCMP still leaves the sole (a limit held the footstep), at most every
-        // kRetimePeriod: each check costs up to 15 plans (StepAdjuster::adapt_timing).
+        // kRetimePeriod (each check costs 14 plans: StepAdjuster::adapt_timing).
         if (o.step_adjustment->adapt_timing && tp >= next_timing_check &&
             StepAdjuster::ecmp_leaves_sole(replanned ? *replanned : plan, measured.time)) {
           next_timing_check = tp + kRetimePeriod;

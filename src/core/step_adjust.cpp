@@ -364,11 +364,12 @@ std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& ad
   const Footstep& step = adjusted.sequences[r.sequence].footsteps[r.footstep];
   r.previous_stance = step.stance.value_or(adjusted.running->stance);
   // A longer stance lets the leg force act longer before the takeoff (4.29), so the measured state needs its focus
-  // less far off. The replanned focus f of the stance (replan.h: the freedom of a replan in the stance or flight before it) against
-  // the foothold follow_focus can give it, horizontally: a middle stance focuses focus_depth below its sole centre
-  // (timeline.h), so the foot follows f within the limits around the current (in a flight the last) stance's sole,
-  // and what remains, |f − limited(f)|, is how far the leg force must pivot off the foot. The focus is the replan's
-  // free target: it does not depend on where the foothold is, only on the timing.
+  // less far off. The replanned focus f of the stance (replan.h: the freedom of a replan in the stance or flight
+  // before it) against the foothold follow_focus can give it, horizontally: a middle stance focuses focus_depth
+  // below its sole centre (timeline.h), so the foot follows f within the limits around the current (in a flight the
+  // last) stance's sole, and what remains, |f − limited(f)|, is how far the leg force must pivot off the foot. The
+  // focus is the replan's free target (checked: free_targets): it does not depend on where the foothold is, only on
+  // the timing. A candidate whose focus is not free, or that does not plan, is none (∞).
   const PlanPhase& on = nominal_plan_.phases()[ns->phase].kind == PhaseKind::stance ? nominal_plan_.phases()[ns->phase]
                                                                                        : nominal_plan_.phases()[ns->phase - 1];
   const Eigen::Vector2d nominal_xy = nominal_.sequences[r.sequence].footsteps[r.footstep].position.head<2>();
@@ -380,6 +381,7 @@ std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& ad
       Replanner replanner(s);
       (void)replanner.replan(state);
       const Eigen::Index focus = replanner.stages().system.focus_targets[ns->run][ns->stance];
+      if (replanner.free_targets(ns->phase)[0] != focus) return std::numeric_limits<double>::infinity();
       const Eigen::Vector2d f = replanner.solution().targets.row(focus).transpose();
       const Eigen::Vector2d shift = limited_shift(*landing, f, on.support.front().head<2>(), on.support_yaw.front()).first;
       return (f - (nominal_xy + shift)).norm();
@@ -398,7 +400,8 @@ std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& ad
     if (std::abs(stance - r.previous_stance) < 1e-9) continue;  // T_s itself: already the baseline
     if (const double e = offset(stance); e < r.focus_offset) r.focus_offset = e, r.stance = stance;
   }
-  if (!(r.focus_offset <= r.focus_offset_before - o.deadband)) return std::nullopt;
+  // Not finite: no candidate planned with its focus free (the baseline's ∞ minus the deadband would accept it).
+  if (!std::isfinite(r.focus_offset) || !(r.focus_offset <= r.focus_offset_before - o.deadband)) return std::nullopt;
   return r;
 }
 
@@ -439,9 +442,8 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   // 0.53, the second retime coming in the next swing, where the DCM had swung sideways but the CoM still lagged
   // 0.1 m. So neither the DCM's nor the CoM's error against the plan with the footsteps unmoved (the nominal one,
   // retimed so far: a moved footstep's plan has its CoM elsewhere at t) may point against the step's direction of
-  // travel u (the
-  // nominal swing's, lift-off foothold to landing; not the CoM velocity, which the sway turns sideways in a single
-  // support) by more than sideways.
+  // travel u (the nominal swing's, lift-off foothold to landing; not the CoM velocity, which the sway turns sideways
+  // in a single support) by more than sideways.
   const FootTrack::Swing& nominal_swing =
       (current->left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[current->swing];
   const Eigen::Vector2d u = (nominal_swing.spec.to - nominal_swing.spec.from).head<2>();

@@ -121,7 +121,9 @@ struct StepTiming {
   double liftoff = 0.0;               ///< t₀, the swing's lift-off (s), unchanged
   double previous_touchdown = 0.0;    ///< T before the retime (s)
   double touchdown = 0.0;             ///< T' (s)
-  double single_support = 0.0;        ///< T' − t₀: the footstep's new `single_support` (s)
+  /// The footstep's new `single_support` (s): its old one less T − T' (T' − t₀ but where the swing is shorter than
+  /// its T_SS, the first of a walk after a run).
+  double single_support = 0.0;
   double predicted_error_before = 0.0;  ///< |e_T(T)| (m)
   double predicted_error = 0.0;         ///< |e_T(T')| (m)
   int plans = 0;                        ///< plans of retimed scenarios made to find T'
@@ -223,7 +225,7 @@ class StepAdjuster {
   ///         `min_time_after_liftoff` after its lift-off (the footstep law's window), the DCM error points backward
   ///         (the law above), the touchdown cannot come
   ///         `min_retime` earlier within the bounds, or no touchdown gains `deadband`; otherwise the retime. It costs
-  ///         up to 15 plans of `adjusted` (make_plan; thesis.yaml: 78 µs each).
+  ///         14 plans of `adjusted` at most (make_plan; thesis.yaml: 78 µs each, 1.12 ms a check).
   /// @throws std::invalid_argument if state is not finite or state.time is outside the plan, or `adjusted` has another
   ///         number of footsteps or another timing than this StepAdjuster's
   /// @throws ScenarioError, PlanningError as make_plan(adjusted)
