@@ -128,6 +128,7 @@ struct SimbodyWorld::Impl {
   SimTK::Force::DiscreteForces discrete{forces, matter};
   simbody::BuiltRobot robot;
   SimTK::MobilizedBodyIndex left, right, torso;
+  std::vector<SimTK::MobilizedBodyIndex> hands, shoulders;  // WorldSetup::hands, ::shoulders
   std::vector<SimTK::MobilizedBodyIndex> links;  // RobotModel order
   std::vector<int> joint_q, joint_u;
   SimTK::State state;
@@ -153,7 +154,7 @@ struct SimbodyWorld::Impl {
 
   // The RobotModel is read here only, never copied: its implicit copy constructor, instantiated in this C++17 TU,
   // would differ from the C++20 TUs' (tests/odr_check.sh).
-  Impl(const RobotModel& m, const WorldSetup& s) : setup(s) {
+  Impl(const RobotModel& m, const WorldSetup& s, const ArmLinks& arms) : setup(s) {
     const ContactParameters& c = setup.contact;
     const SimTK::ContactMaterial material(c.stiffness, c.dissipation, c.static_friction, c.dynamic_friction,
                                           c.viscous_friction);
@@ -184,6 +185,15 @@ struct SimbodyWorld::Impl {
       // would emit an inline copy under -std=c++17 whose code differs from the C++20 TUs' (tests/odr_check.sh).
       throw std::invalid_argument(std::string("simulate: expected a torso link named ").append(s.torso).append(", got none"));
     torso = t->second;
+    if (arms.hands.size() != arms.shoulders.size())
+      throw std::invalid_argument("simulate: expected as many shoulders as hands");
+    for (const auto& [names, bodies] : {std::pair{&arms.hands, &hands}, std::pair{&arms.shoulders, &shoulders}})
+      for (const std::string& n : *names) {
+        const auto b = robot.bodies.find(n);
+        if (b == robot.bodies.end())
+          throw std::invalid_argument(std::string("simulate: expected an arm link named ").append(n).append(", got none"));
+        bodies->push_back(b->second);
+      }
     for (const RobotLink& l : m.links) links.push_back(robot.bodies.at(l.name));
     system.addEventHandler(new ControlHandler(*this, s.control_period));  // the system owns it
     stone_contact.stones = &setup.stones;
@@ -327,6 +337,8 @@ struct SimbodyWorld::Impl {
     r.left_foot = frame(left, setup.sole_center, route);
     r.right_foot = frame(right, setup.sole_center, route);
     r.torso = frame(torso, Eigen::Vector3d::Zero(), route);
+    for (SimTK::MobilizedBodyIndex b : hands) r.hands.push_back(frame(b, Eigen::Vector3d::Zero(), route));
+    for (SimTK::MobilizedBodyIndex b : shoulders) r.shoulders.push_back(frame(b, Eigen::Vector3d::Zero(), route));
     r.com = e3(matter.calcSystemMassCenterLocationInGround(state));
     r.com_velocity = e3(matter.calcSystemMassCenterVelocityInGround(state));
     r.angular_momentum = e3(matter.calcSystemCentralMomentum(state)[0]);
@@ -409,8 +421,8 @@ struct SimbodyWorld::Impl {
   }
 };
 
-SimbodyWorld::SimbodyWorld(const RobotModel& model, const WorldSetup& setup)
-    : impl_(std::make_unique<Impl>(model, setup)) {}
+SimbodyWorld::SimbodyWorld(const RobotModel& model, const WorldSetup& setup, const ArmLinks& arms)
+    : impl_(std::make_unique<Impl>(model, setup, arms)) {}
 SimbodyWorld::~SimbodyWorld() = default;
 
 void SimbodyWorld::set_configuration(const Eigen::Isometry3d& base, const Eigen::VectorXd& joints) {

@@ -50,9 +50,17 @@ enum class DynamicsRoute { composite_rigid_body, simbody_operators };
 /// returns false to stop the run.
 using ControlCallback = std::function<bool(const RobotState&, const WorldMeasurements&, Eigen::VectorXd& torques)>;
 
+/// Hand links and the shoulder links they hang from, pairwise (RobotLinkNames): read into RobotState::hands and
+/// ::shoulders at their origins. Passed by reference and never copied in the Simbody TU: a std::vector<std::string>
+/// copy instantiated under -std=c++17 differs from the C++20 TUs' (tests/odr_check.sh).
+struct ArmLinks {
+  std::vector<std::string> hands, shoulders;
+};
+
 class SimbodyWorld {
  public:
-  SimbodyWorld(const RobotModel& model, const WorldSetup& setup);
+  /// @throws std::invalid_argument if a link of `setup` or `arms` is not in the model, or `arms` pairs unequal lists
+  SimbodyWorld(const RobotModel& model, const WorldSetup& setup, const ArmLinks& arms = {});
   ~SimbodyWorld();
   SimbodyWorld(const SimbodyWorld&) = delete;
   SimbodyWorld& operator=(const SimbodyWorld&) = delete;

@@ -446,7 +446,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   result.delay = o.delay;
   // The simulated robot; the controller and the checks above keep `model`, the nominal one.
   const RobotModel simulated = with_scaled_masses(model, 1.0 + o.mass_error);
-  detail::SimbodyWorld world(simulated, setup);
+  detail::SimbodyWorld world(simulated, setup, detail::ArmLinks{o.links.hands, o.links.shoulders});
 
   const PlanSample start = plan.evaluate(0.0);
   Eigen::Isometry3d base;

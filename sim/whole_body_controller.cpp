@@ -117,12 +117,24 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
       throw std::invalid_argument("WholeBodyController: arm swing: expected an actuated joint named " +
                                   options_.arm_swing_joints[k] + ", got none");
   }
+  if (!(options_.hand_height_band > 0.0) || !std::isfinite(options_.hand_height_limit) ||
+      !(options_.weight_hand_height >= 0.0) || !(options_.hand_height_kp >= 0.0) || !(options_.hand_height_kd >= 0.0) ||
+      !std::isfinite(options_.weight_hand_height + options_.hand_height_band + options_.hand_height_kp +
+                     options_.hand_height_kd))
+    throw std::invalid_argument("WholeBodyController: hand height: expected a finite limit, a positive band and "
+                                "non-negative finite weight and gains, got limit " +
+                                std::to_string(options_.hand_height_limit) + " m, band " +
+                                std::to_string(options_.hand_height_band) + " m, weight " +
+                                std::to_string(options_.weight_hand_height) + ", gains " +
+                                std::to_string(options_.hand_height_kp) + " and " +
+                                std::to_string(options_.hand_height_kd));
+  arms_ = links.hands.size();
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);
   Workspace& w = *ws_;
   w.B = Eigen::MatrixXd::Zero(w.nv, w.nu);
   w.B.block(6, 0, nj, nj).setIdentity();  // Sᵀ: torques act on the joints only
-  const int rows = 6 + 6 + 6 + 3 + nj;    // centroidal, two feet, torso, posture
+  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_);  // centroidal, two feet, torso, posture, hands
   w.D.resize(rows, w.nu);
   w.d.resize(rows);
   w.w.resize(rows);
@@ -233,6 +245,26 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
                        w.acc_free.tail(nj);
   w.w.segment(r, nj) = posture_weight_;
   r += nj;
+
+  // Hands below the shoulders: h = z_hand − z_shoulder, ḣ = J_h ν with J_h = e_zᵀ(J_hand − J_shoulder)_v, and
+  // ḧ = J_h ν̇ + (J̇ν)_hand,z − (J̇ν)_shoulder,z; the task ḧ = k_p (h_on − h) − k_d ḣ, weighted w σ² (the options).
+  if (s.hands.size() != arms_ || s.shoulders.size() != arms_)
+    throw std::invalid_argument("WholeBodyController: expected " + std::to_string(arms_) +
+                                " hand and shoulder frames in the state, got " + std::to_string(s.hands.size()) +
+                                " and " + std::to_string(s.shoulders.size()));
+  for (std::size_t k = 0; k < arms_; ++k) {
+    const FrameState &hand = s.hands[k], &shoulder = s.shoulders[k];
+    const double h = hand.pose.translation().z() - shoulder.pose.translation().z();
+    const double h_dot = hand.velocity(5) - shoulder.velocity(5);
+    const double h_on = o.hand_height_limit - o.hand_height_band;
+    const double sigma = std::clamp((h - h_on) / o.hand_height_band, 0.0, 1.0);
+    w.D.row(r).noalias() = (hand.jacobian.row(5) - shoulder.jacobian.row(5)) * w.Q;
+    w.d(r) = o.hand_height_kp * (h_on - h) - o.hand_height_kd * h_dot -
+             (hand.bias_acceleration(5) - shoulder.bias_acceleration(5)) -
+             (hand.jacobian.row(5) - shoulder.jacobian.row(5)).dot(w.acc_free);
+    w.w(r) = o.weight_hand_height * sigma * sigma;
+    ++r;
+  }
 
   // (7.21): H = Σ Dᵢᵀ Wᵢ Dᵢ + regularisation, g = −Σ Dᵢᵀ Wᵢ dᵢ.
   // With D̃ = W^{1/2} D, d̃ = W^{1/2} d: H = D̃ᵀD̃ and g = −D̃ᵀd̃. The solver reads only H's lower triangle, so the

@@ -616,6 +616,35 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_wi
   BOOST_TEST(std::abs(carried - stance_retime->stance) < 0.03);
 }
 
+BOOST_AUTO_TEST_CASE(a_strong_running_push_is_recovered_with_the_hands_below_the_shoulders) {
+  // Issue 17, item 2, under a push: the angular-momentum task must not buy the recovery with flailing arms.
+  // thesis.yaml pushed backward in the flight after run 1's first middle stance (3.907 s, 580 N ≈ 0.75 m g for
+  // 0.1 s, the stance-timing test's push): without the hand-height task (weight 0) the robot recovers with a hand
+  // thrown 0.47 m above its shoulder (measured); with it (the default) it recovers with both hands below the
+  // shoulders. The height is the simulation's own record (SimulationTick::hand_above_shoulder, the links' poses
+  // as Simbody places them), not the controller's task error. Until 6 s, through the run-to-walk transition.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o = pushed_options(Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}, 6.0);
+  o.step_adjustment = StepAdjustmentOptions{};
+  const auto highest_hand = [](const SimulationResult& r) {
+    double h = -std::numeric_limits<double>::infinity();
+    for (const SimulationTick& k : r.ticks) h = std::max(h, k.hand_above_shoulder);
+    return h;
+  };
+  o.controller.weight_hand_height = 0.0;
+  Replanner replanner(sc);
+  const SimulationResult flailing = simulate(model, replanner, o);
+  o.controller.weight_hand_height = WholeBodyControllerOptions{}.weight_hand_height;
+  const SimulationResult held = simulate(model, replanner, o);
+  BOOST_TEST_MESSAGE("highest hand above its shoulder: " << highest_hand(flailing) << " m without the task, "
+                                                         << highest_hand(held) << " m with it");
+  BOOST_TEST(!flailing.fell, flailing.fall_reason);
+  BOOST_TEST(highest_hand(flailing) > 0.2);  // the defect this task removes: 0.47 m measured
+  BOOST_TEST(!held.fell, held.fall_reason);
+  BOOST_TEST(highest_hand(held) < 0.0);
+}
+
 BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {
   // Issue 18 in running. thesis.yaml, pushed toward the right (inward of the left stance foot) in the first run's
   // first middle stance (t = 3.757 s, the robustness scan's run_stance instant), 311 N ≈ 0.4 m g for 0.1 s: open

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace walkrun {
 
@@ -32,6 +33,10 @@ struct RobotState {
   Eigen::VectorXd joint_velocities;  ///< q̇_j (n_j) (rad/s)
   FrameState left_foot, right_foot;  ///< at the sole centres
   FrameState torso;
+  /// The hands and the shoulders they hang from, pairwise (RobotLinkNames::hands[i] from ::shoulders[i]), at their
+  /// link origins: the whole-body controller keeps each hand below its shoulder (WholeBodyControllerOptions::
+  /// hand_height_limit). Empty when the robot names none.
+  std::vector<FrameState> hands, shoulders;
   Eigen::Vector3d com = Eigen::Vector3d::Zero();               ///< x (m)
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();      ///< ẋ (m/s)
   Eigen::Vector3d angular_momentum = Eigen::Vector3d::Zero();  ///< L about the CoM (N m s), (7.11)

@@ -102,6 +102,20 @@ struct WholeBodyControllerOptions {
   double arm_swing_limit = 0.5;
   /// The joints that swing: left arm's, then right arm's (positive = the hand backward, toro.urdf's +y axis).
   std::array<std::string, 2> arm_swing_joints = {"left_shoulder_pitch", "right_shoulder_pitch"};
+  /// Hands below the shoulders (issue 17, item 2: the angular-momentum task must not buy its accuracy with flailing
+  /// arms). Per hand, h = z_hand − z_shoulder (RobotState::hands, ::shoulders: link origins, world z, m) gets a
+  /// one-sided task ḧ = k_p (h_on − h) − k_d ḣ, h_on = hand_height_limit − hand_height_band, weighted
+  /// weight_hand_height · σ², σ = (h − h_on)/band clamped to [0, 1]: off while the hand hangs below h_on, full
+  /// weight from the limit up. Unpushed, the shipped scenarios keep the hands ≥ 0.43 m below the shoulders
+  /// (sim.json `max_hand_above_shoulder_m`), where it is off; the strongest push recoveries raised them 0.44 m above.
+  /// (m) where the task reaches full weight. Measured on thesis.yaml's two strongest survived running pushes
+  /// (`--push 3.757,-450,0,0,0.1`, `--push 3.907,-580,0,0,0.1`; without the task the hands rose 0.44 and 0.47 m):
+  /// at −0.1 m and weight 100 they still rose 0.18 / 0.27 m (1000: 0.04 / 0.06), at −0.2 m and 1000 they stay
+  /// 0.10 / 0.07 m below the shoulders, both recovered. 10⁴ fell in both (the legs' torques diverge).
+  double hand_height_limit = -0.20;
+  double hand_height_band = 0.10;    ///< (m, > 0) the ramp of the weight below the limit
+  double weight_hand_height = 1000.0;
+  double hand_height_kp = 100.0, hand_height_kd = 20.0;  ///< (1/s², 1/s): critically damped, 10 rad/s
   BoxQpOptions qp;
 };
 
@@ -148,7 +162,8 @@ class WholeBodyController {
   /// @param constants m, g, b of the plan that is tracked
   /// @param posture q_j reference (n_j) (rad)
   /// @param options gains and weights
-  /// @throws std::invalid_argument if posture has the wrong size or a gain is not positive
+  /// @throws std::invalid_argument if posture has the wrong size or a gain is not positive (the hand-height weight
+  ///         and gains: not negative; its band: positive)
   WholeBodyController(const RobotModel& model, const RobotLinkNames& links, std::array<Eigen::Vector3d, 4> corners,
                       PlanConstants constants,
                       Eigen::VectorXd posture, WholeBodyControllerOptions options = {});
@@ -157,6 +172,7 @@ class WholeBodyController {
   WholeBodyController& operator=(const WholeBodyController&) = delete;
 
   /// Computes u for one tick.
+  /// @throws std::invalid_argument if the state has not one hand and one shoulder frame per RobotLinkNames::hands
   [[nodiscard]] ControllerCommand compute(const RobotState& state, const ControllerReference& reference);
   /// The QP of the last compute() call.
   [[nodiscard]] RecordedQp last_qp() const;
@@ -170,6 +186,7 @@ class WholeBodyController {
   Eigen::VectorXd posture_, posture_weight_, effort_;
   std::vector<bool> upper_body_;  ///< per actuated joint: off the root-to-foot chains
   std::array<int, 2> arm_swing_ = {-1, -1};  ///< arm_swing_joints' indices among the actuated joints (−1: none)
+  std::size_t arms_ = 0;  ///< hand–shoulder pairs (RobotLinkNames::hands): rows of the hand-height task
   double mass_ = 0.0;
   std::unique_ptr<Workspace> ws_;
 };
