@@ -553,6 +553,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           step_options.footstep_max_shift.push_back(std::max(0.0, room - kLandingTolerance));
         }
     }
+    if (!setup.stones.empty()) step_options.carry_shift = false;  // each foothold stays on its own stone
     adjuster.emplace(*adjusted_scenario, step_options);
   }
   // What the controller reads: the measured state delay_ticks ticks late, the dynamics as the nominal model's. A
@@ -687,7 +688,30 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         }
       }
       bool due = false;
-      while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) ++next_touchdown, due = true;
+      while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) {
+        // A moved walking footstep has landed: the later footsteps move with it (StepAdjuster::carry), before the
+        // touchdown's replan below.
+        if (adjuster && adjusted_replanner) {
+          std::optional<CarriedShift> c;
+          try {
+            c = adjuster->carry(*adjusted_scenario, touchdowns[next_touchdown]);
+          } catch (const std::exception&) {  // the carried scenario does not plan: the path stays
+            c.reset();
+          }
+          if (c) {
+            Scenario carried = *adjusted_scenario;
+            carry_into_later_footsteps(carried, *c);
+            try {
+              adjusted_replanner->move_footsteps(carried);
+              adjusted_scenario = std::move(carried);
+              result.carried_shifts.push_back({tp, c->sequence, c->footstep, c->shift, false});
+            } catch (const std::exception&) {
+              ++result.replan_failures;
+            }
+          }
+        }
+        ++next_touchdown, due = true;
+      }
       if (!due) {  // the DCM error against the current reference, ξ = x + b ẋ (3.1)
         const PlanSample r = reference_at(s.time);
         due = (sensed->com + pc.b * sensed->com_velocity - r.dcm).head<2>().norm() > o.replan_dcm_threshold;

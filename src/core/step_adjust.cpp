@@ -516,6 +516,39 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   return r;
 }
 
+void carry_into_later_footsteps(Scenario& scenario, const CarriedShift& c) {
+  for (std::size_t j = c.sequence; j < scenario.sequences.size(); ++j)
+    for (std::size_t i = j == c.sequence ? c.footstep + 1 : 0; i < scenario.sequences[j].footsteps.size(); ++i)
+      scenario.sequences[j].footsteps[i].position.head<2>() += c.shift;
+}
+
+std::optional<CarriedShift> StepAdjuster::carry(const Scenario& adjusted, double touchdown) {
+  if (!options_.carry_shift) return std::nullopt;
+  bool same_shape = adjusted.sequences.size() == nominal_.sequences.size();
+  for (std::size_t j = 0; same_shape && j < nominal_.sequences.size(); ++j)
+    same_shape = adjusted.sequences[j].footsteps.size() == nominal_.sequences[j].footsteps.size();
+  if (!same_shape)
+    throw std::invalid_argument("StepAdjuster::carry: expected the scenario's " + std::to_string(landings_.size()) +
+                                " footsteps in " + std::to_string(nominal_.sequences.size()) +
+                                " sequences, got another shape");
+  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
+    return std::abs(l.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
+  });
+  if (landing == landings_.end() || nominal_.sequences[landing->sequence].gait != Gait::walk) return std::nullopt;
+  CarriedShift c{landing->sequence, landing->footstep, landing->touchdown, Eigen::Vector2d::Zero()};
+  Footstep& step = nominal_.sequences[c.sequence].footsteps[c.footstep];
+  c.shift = adjusted.sequences[c.sequence].footsteps[c.footstep].position.head<2>() - step.position.head<2>();
+  if (c.shift.norm() == 0.0) return std::nullopt;
+  Scenario carried = nominal_;
+  carried.sequences[c.sequence].footsteps[c.footstep].position.head<2>() += c.shift;
+  carry_into_later_footsteps(carried, c);
+  Plan p = make_plan(carried);  // may throw: nothing changed yet; positions only, so the landings stay
+  nominal_ = std::move(carried);
+  nominal_plan_ = std::move(p);
+  unit_plans_.assign(landings_.size(), std::nullopt);  // the gains are differences against nominal_plan_
+  return c;
+}
+
 void StepAdjuster::retime(const StepTiming& timing) {
   Scenario s = retimable(timing.sequence, timing.footstep, Gait::walk, timing.single_support);
   s.sequences[timing.sequence].footsteps[timing.footstep].single_support = timing.single_support;

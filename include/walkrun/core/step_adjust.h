@@ -94,6 +94,9 @@ struct StepAdjustmentOptions {
   /// Step timing: a retime by less than this is left out (s): the 1 ms tick's resolution of the swing is far finer,
   /// but each retime costs a Replanner of the retimed scenario (≈ 0.7 ms, docs/performance.md).
   double min_retime = 0.01;
+  /// Carry a landed walking footstep's shift into every later footstep (carry()): the rest of the path translates
+  /// with the robot instead of waiting where it was. Off on stones, where every foothold stays on its own.
+  bool carry_shift = true;
   /// Stance timing (adapt_stance_timing()): the range of a retimed running stance's T_s (s). Around thesis.yaml's
   /// 0.12 s; the torque study (docs/simulation.md) ran 0.12–0.25 s, and a shorter stance than 0.1 s needs a larger
   /// peak force than the 3.8 m g it measured at 0.12 s.
@@ -128,6 +131,17 @@ struct StepTiming {
   double predicted_error = 0.0;         ///< |e_T(T')| (m)
   int plans = 0;                        ///< plans of retimed scenarios made to find T'
 };
+
+/// A landed footstep's shift carried into the later footsteps (StepAdjuster::carry()).
+struct CarriedShift {
+  std::size_t sequence = 0;  ///< the landed footstep: scenario.sequences[sequence]
+  std::size_t footstep = 0;  ///<   .footsteps[footstep]
+  double touchdown = 0.0;    ///< its touchdown (s)
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< its move from the nominal foothold (m, world x/y)
+};
+
+/// Moves every footstep after `c`'s (in the scenario's order, across sequences) by c.shift, horizontally.
+void carry_into_later_footsteps(Scenario& scenario, const CarriedShift& c);
 
 /// One adjusted footstep.
 struct StepAdjustment {
@@ -260,6 +274,22 @@ class StepAdjuster {
   /// @throws ScenarioError, PlanningError as make_plan of the retimed nominal scenario; the StepAdjuster is then
   ///         unchanged
   void retime(const StepTiming& timing);
+
+  /// Carries the shift of the walking footstep that lands at `touchdown` (options().carry_shift): its nominal
+  /// foothold becomes where `adjusted` has it, and every later footstep's nominal foothold moves by the same shift
+  /// (carry_into_later_footsteps), so that later shifts, their limits and the step timing's behind-plan test are
+  /// measured from the path as it now lies. The caller moves `adjusted`'s later footsteps by the returned shift.
+  /// Walking landings only: at a walking touchdown no later footstep's swing has lifted off (the double support
+  /// follows), so no swing in progress changes its target.
+  /// @param adjusted the scenario as followed (footsteps moved and swings retimed so far); its timing this
+  ///        StepAdjuster's
+  /// @param touchdown (s) a touchdown of this StepAdjuster's landings (1e-9 s)
+  /// @return nothing when the option is off, no landing is at `touchdown`, it is not a walking footstep's, or its
+  ///         footstep did not move; otherwise what was carried
+  /// @throws std::invalid_argument if `adjusted` has another number of sequences or footsteps than the nominal one
+  /// @throws ScenarioError, PlanningError as make_plan of the carried nominal scenario; the StepAdjuster is then
+  ///         unchanged
+  std::optional<CarriedShift> carry(const Scenario& adjusted, double touchdown);
 
   /// The scenario shifts are measured from.
   [[nodiscard]] const Scenario& nominal() const { return nominal_; }

@@ -163,10 +163,15 @@ struct SimulationResult {
   struct StepShift {
     double t = 0.0;                  ///< plan time of the adjustment (s)
     std::size_t sequence = 0, footstep = 0;  ///< which footstep (Scenario::sequences indices)
-    Eigen::Vector2d shift = Eigen::Vector2d::Zero();  ///< from its nominal position (m, world x/y)
+    /// From its nominal position as carried so far (m, world x/y; StepAdjuster::carry moves the later footsteps'
+    /// nominal positions by a landed footstep's shift).
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     bool clamped = false;            ///< a kinematic limit cut it (StepAdjustment::clamped)
   };
   std::vector<StepShift> step_shifts;  ///< in time order
+  /// The landed walking footsteps whose shift the later footsteps took over (StepAdjuster::carry): t its touchdown's
+  /// tick, shift the landed footstep's, `clamped` false.
+  std::vector<StepShift> carried_shifts;
   /// One swing or running stance retimed by the closed loop's step timing (StepAdjuster::adapt_timing,
   /// adapt_stance_timing).
   struct StepRetime {
