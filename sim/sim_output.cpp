@@ -200,11 +200,18 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   j["replans"] = {{"count", r.replans.size()}, {"failures", r.replan_failures}};
   j["early_touchdowns"] = r.early_touchdowns;
   j["control"] = r.control;
-  nlohmann::json shifts = nlohmann::json::array();
-  for (const SimulationResult::StepShift& k : r.step_shifts)
-    shifts.push_back({{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
-                      {"shift_m", {k.shift.x(), k.shift.y()}}, {"clamped", k.clamped}});
-  j["step_adjustments"] = shifts;
+  const auto shift_list = [](const std::vector<SimulationResult::StepShift>& list, bool with_clamped) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const SimulationResult::StepShift& k : list) {
+      nlohmann::json e = {{"t", k.t}, {"sequence", k.sequence}, {"footstep", k.footstep},
+                          {"shift_m", {k.shift.x(), k.shift.y()}}};
+      if (with_clamped) e["clamped"] = k.clamped;
+      a.push_back(std::move(e));
+    }
+    return a;
+  };
+  j["step_adjustments"] = shift_list(r.step_shifts, true);
+  j["carried_shifts"] = shift_list(r.carried_shifts, false);
   nlohmann::json timings = nlohmann::json::array();
   for (const SimulationResult::StepRetime& k : r.step_timings)
   {

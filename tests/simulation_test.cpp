@@ -517,11 +517,12 @@ std::pair<SimulationResult, SimulationResult> open_and_closed_loop(const Push& p
 /// thesis.yaml pushed, simulated to `stop` (plan time, s) in the default closed loop with the step adjustment
 /// option `flag` off, then on.
 std::pair<SimulationResult, SimulationResult> without_and_with(const Push& push, double stop,
-                                                               bool StepAdjustmentOptions::*flag) {
+                                                               bool StepAdjustmentOptions::*flag,
+                                                               const StepAdjustmentOptions& base = {}) {
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o = pushed_options(push, stop);
-  o.step_adjustment = StepAdjustmentOptions{};
+  o.step_adjustment = base;
   (*o.step_adjustment).*flag = false;
   Replanner replanner(sc);
   SimulationResult without = simulate(model, replanner, o);
@@ -582,15 +583,42 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
   BOOST_TEST(timed.plan_duration < make_plan(sc).duration());
 }
 
+BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_the_shift_carried) {
+  // StepAdjuster::carry. thesis.yaml pushed backward in mid single support (the robustness scan's instant, 1.82 s),
+  // 500.0 N for 0.1 s: with the later footsteps where the scenario has them the robot, short of each by the
+  // limit, falls; with each landed footstep's shift carried into the later ones it walks and runs on. Until 6 s.
+  const auto [held, carried] = without_and_with(Push{1.82, 0.1, Eigen::Vector3d(-540.0, 0.0, 0.0)}, 6.0,
+                                                &StepAdjustmentOptions::carry_shift);
+  BOOST_TEST_MESSAGE("held: fell " << held.fell << " at " << held.fell_at << "; carried: fell " << carried.fell
+                                   << ", " << carried.carried_shifts.size() << " shifts carried");
+  BOOST_TEST(held.fell);
+  BOOST_TEST(held.carried_shifts.empty());
+  BOOST_TEST(!carried.fell, carried.fall_reason);
+  BOOST_TEST_REQUIRE(!carried.carried_shifts.empty());
+  // Each carried shift is its footstep's last adjustment before the touchdown (the shifts are measured from the
+  // nominal footstep as carried so far, and nothing carried into a footstep before it lands in a walk here but the
+  // earlier landings', so the first one's is its own), and backward.
+  const SimulationResult::StepShift& first = carried.carried_shifts.front();
+  const SimulationResult::StepShift* last = nullptr;
+  for (const SimulationResult::StepShift& k : carried.step_shifts)
+    if (k.sequence == first.sequence && k.footstep == first.footstep && k.t <= first.t) last = &k;
+  BOOST_TEST_REQUIRE(last != nullptr);
+  BOOST_TEST((last->shift.array() == first.shift.array()).all());
+  BOOST_TEST(first.shift.x() < -0.1);
+}
+
 BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_with_a_longer_stance) {
   // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed backward in the flight after run 1's first
   // middle stance (the robustness scan's run_flight instant, 3.907 s), 580 N ≈ 0.75 m g for 0.1 s: the next
-  // footstep follows the focus back until max_shift holds it; with the stance times kept the robot falls (at 4.64 s,
-  // measured); with stance timing the stance on that footstep (run 1's third) lasts 0.2 s instead of 0.12 and the
-  // robot runs on. Until 6 s, through the run-to-walk transition.
+  // footstep follows the focus back until max_shift holds it (max_shift_backward = max_shift here: the default 0.4 m
+  // backward lets it reach the focus, and the footstep alone survives); with the stance times kept the robot falls
+  // (at 4.64 s, measured); with stance timing the stance on that footstep (run 1's third) lasts 0.2 s instead of
+  // 0.12 and the robot runs on. Until 6 s, through the run-to-walk transition.
   const Scenario sc = scenario("thesis.yaml");
+  StepAdjustmentOptions held_back;
+  held_back.max_shift_backward = held_back.max_shift;
   const auto [kept, timed] = without_and_with(Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}, 6.0,
-                                              &StepAdjustmentOptions::adapt_stance_timing);
+                                              &StepAdjustmentOptions::adapt_stance_timing, held_back);
   BOOST_TEST(kept.fell);
   BOOST_TEST(!timed.fell, timed.fall_reason);
   const auto stance_retime = std::find_if(timed.step_timings.begin(), timed.step_timings.end(),
@@ -618,14 +646,14 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_wi
 
 BOOST_AUTO_TEST_CASE(a_strong_running_push_is_recovered_with_the_hands_below_the_shoulders) {
   // Issue 17, item 2, under a push: the angular-momentum task must not buy the recovery with flailing arms.
-  // thesis.yaml pushed backward in the flight after run 1's first middle stance (3.907 s, 580 N ≈ 0.75 m g for
-  // 0.1 s, the stance-timing test's push): without the hand-height task (weight 0) the robot recovers with a hand
-  // thrown 0.47 m above its shoulder (measured); with it (the default) it recovers with both hands below the
-  // shoulders. The height is the simulation's own record (SimulationTick::hand_above_shoulder, the links' poses
-  // as Simbody places them), not the controller's task error. Until 6 s, through the run-to-walk transition.
+  // thesis.yaml pushed backward in mid single support (the robustness scan's walk_single_support instant, 1.82 s),
+  // 560 N ≈ 0.72 m g for 0.1 s: without the hand-height task (weight 0) the robot recovers with a hand 0.10 m above
+  // its shoulder (measured); with it (the default) it recovers with both hands 0.20 m below. The height is the
+  // simulation's own record (SimulationTick::hand_above_shoulder, the links' poses as Simbody places them), not the
+  // controller's task error. Until 6 s, through the first run and into the next walk.
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o = pushed_options(Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}, 6.0);
+  SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(-560.0, 0.0, 0.0)}, 6.0);
   o.step_adjustment = StepAdjustmentOptions{};
   const auto highest_hand = [](const SimulationResult& r) {
     double h = -std::numeric_limits<double>::infinity();
@@ -640,9 +668,9 @@ BOOST_AUTO_TEST_CASE(a_strong_running_push_is_recovered_with_the_hands_below_the
   BOOST_TEST_MESSAGE("highest hand above its shoulder: " << highest_hand(flailing) << " m without the task, "
                                                          << highest_hand(held) << " m with it");
   BOOST_TEST(!flailing.fell, flailing.fall_reason);
-  BOOST_TEST(highest_hand(flailing) > 0.2);  // the defect this task removes: 0.47 m measured
+  BOOST_TEST(highest_hand(flailing) > 0.05);  // the defect this task removes: 0.10 m measured
   BOOST_TEST(!held.fell, held.fall_reason);
-  BOOST_TEST(highest_hand(held) < 0.0);
+  BOOST_TEST(highest_hand(held) < -0.1);  // 0.20 m below measured; the task's full weight is from 0.2 m below
 }
 
 BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {
@@ -657,7 +685,8 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_th
   // The run's second footstep (sequence 1, footstep 1) moved right during the push, by more than 0.1 m.
   double largest_right = 0.0;
   for (const SimulationResult::StepShift& k : closed.step_shifts) {
-    BOOST_TEST(k.shift.norm() <= StepAdjustmentOptions{}.max_shift + 1e-12);
+    // The cap is max_shift, up to max_shift_backward for a move against the direction of travel.
+    BOOST_TEST(k.shift.norm() <= std::max(StepAdjustmentOptions{}.max_shift, StepAdjustmentOptions{}.max_shift_backward) + 1e-12);
     if (k.sequence == 1 && k.footstep == 1) largest_right = std::max(largest_right, -k.shift.y());
   }
   BOOST_TEST(largest_right > 0.1);

@@ -260,7 +260,14 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   const std::optional<StepAdjustment> far = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.5, 0.0}), o);
   BOOST_TEST_REQUIRE(far.has_value());
   BOOST_TEST(far->clamped);
-  BOOST_TEST(far->shift.norm() <= o.max_shift + 1e-12);
+  BOOST_TEST(std::abs(far->shift.norm() - o.max_shift) < 1e-12);  // 1e-12 m: the scaling's rounding
+  // A huge backward error: cut to max_shift_backward, the step shortened (thesis.yaml walks along +x; the move is
+  // straight back, so the blend gives max_shift_backward itself, to the rounding of cos θ = −1 off e/g's tiny y).
+  const std::optional<StepAdjustment> back = adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, 0.0}), o);
+  BOOST_TEST_REQUIRE(back.has_value());
+  BOOST_TEST(back->clamped);
+  BOOST_TEST(back->shift.x() < 0.0);
+  BOOST_TEST(std::abs(back->shift.norm() - o.max_shift_backward) < 1e-6);
   // An error toward the stance side: the foothold stops min_width from the stance sole's centre line.
   const PlanSample s = plan.evaluate(t);
   const Footstep& step = thesis().sequences[far->sequence].footsteps[far->footstep];
@@ -273,6 +280,15 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   const Eigen::Vector2d foothold = step.position.head<2>() + cross->shift;
   const Eigen::Vector2d d = Eigen::Rotation2Dd(-stance.yaw) * (foothold - stance.position.head<2>());
   BOOST_TEST(std::abs(side * d.y() - o.min_width) < 1e-12);
+  // Half-way round, back and away from the stance foot (135° to the travel, +x here): the cap blends,
+  // max_shift + (max_shift_backward − max_shift) cos 45° = 0.356 m; the foothold stays within min_width and max_reach.
+  const std::optional<StepAdjustment> oblique =
+      adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, side * 0.5}), o);
+  BOOST_TEST_REQUIRE(oblique.has_value());
+  BOOST_TEST(oblique->clamped);
+  BOOST_TEST(std::abs(oblique->shift.norm() - (o.max_shift + (o.max_shift_backward - o.max_shift) * std::sqrt(0.5))) <
+             1e-9);  // 1e-9 m: cos θ from e/g's components, equal to rounding
+  BOOST_TEST(std::abs(oblique->shift.x() + side * oblique->shift.y()) < 1e-9);  // along (−1, side)
   // No adjustment within min_time_after_liftoff of the lift-off or min_time_left of the touchdown; just outside both
   // windows the same error is adjusted for.
   const PlanPhase* const phase = phase_at(plan, t);
@@ -324,6 +340,61 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   });
 }
 
+BOOST_AUTO_TEST_CASE(a_landed_shift_is_carried_into_the_later_footsteps) {
+  // StepAdjuster::carry. thesis.yaml with its second footstep (sequence 0, footstep 1) landed 0.2 m back and 3 cm
+  // out: the adjuster's nominal scenario then has that footstep there and every later one moved by the same shift,
+  // the earlier ones as they were. The other route: a StepAdjuster built afresh on that scenario, translated here by
+  // hand, gives the next single support's adjustment bit for bit (its nominal plan and gain plans are that
+  // scenario's; a carry that kept the old gain plans would not).
+  const Plan plan = make_plan(thesis());
+  const Eigen::Vector2d shift(-0.2, 0.03);
+  Scenario landed = thesis();
+  landed.sequences[0].footsteps[1].position.head<2>() += shift;
+  const std::vector<Touchdown> touchdowns = plan_touchdowns(plan);
+  StepAdjuster adjuster(thesis());
+  // A gain plan made before the carry, for the footstep the comparison adjusts below.
+  const double t = mid_single_support(plan, 2);
+  BOOST_TEST_REQUIRE(adjuster.adjust(plan, pushed(plan, t, {0.05, 0.0})).has_value());
+  BOOST_TEST(!adjuster.carry(thesis(), touchdowns[1].t).has_value());  // the footstep did not move
+  const std::optional<CarriedShift> c = adjuster.carry(landed, touchdowns[1].t);
+  BOOST_TEST_REQUIRE(c.has_value());
+  BOOST_TEST(c->sequence == 0u);
+  BOOST_TEST(c->footstep == 1u);
+  BOOST_TEST(c->touchdown == touchdowns[1].t);
+  BOOST_TEST((c->shift.array() == shift.array()).all());
+  Scenario by_hand = thesis();
+  std::size_t k = 0;
+  for (Sequence& q : by_hand.sequences)
+    for (Footstep& f : q.footsteps)
+      if (k++ >= 1) f.position.head<2>() += shift;
+  k = 0;
+  for (std::size_t j = 0; j < by_hand.sequences.size(); ++j)
+    for (std::size_t i = 0; i < by_hand.sequences[j].footsteps.size(); ++i, ++k)
+      BOOST_TEST((adjuster.nominal().sequences[j].footsteps[i].position.array() ==
+                  by_hand.sequences[j].footsteps[i].position.array()).all(), "footstep " << k);
+  const Plan carried_plan = make_plan(by_hand);
+  const MeasuredState m = pushed(carried_plan, t, {0.05, 0.0});
+  StepAdjuster fresh(by_hand);
+  const std::optional<StepAdjustment> a = adjuster.adjust(carried_plan, m), b = fresh.adjust(carried_plan, m);
+  BOOST_TEST_REQUIRE(a.has_value());
+  BOOST_TEST_REQUIRE(b.has_value());
+  BOOST_TEST(a->gain == b->gain);
+  BOOST_TEST((a->shift.array() == b->shift.array()).all());
+  // Nothing to carry: a running landing, the option off, a touchdown that is none; another shape throws.
+  Scenario run_moved = landed;
+  run_moved.sequences[1].footsteps[1].position.x() -= 0.1;
+  const std::size_t run_index = thesis().sequences[0].footsteps.size() + 1;
+  BOOST_TEST(!adjuster.carry(run_moved, touchdowns[run_index].t).has_value());
+  StepAdjustmentOptions off;
+  off.carry_shift = false;
+  StepAdjuster kept(thesis(), off);
+  BOOST_TEST(!kept.carry(landed, touchdowns[1].t).has_value());
+  BOOST_TEST(!StepAdjuster(thesis()).carry(landed, touchdowns[1].t + 0.05).has_value());
+  Scenario fewer = landed;
+  fewer.sequences.back().footsteps.pop_back();
+  BOOST_CHECK_THROW((void)StepAdjuster(thesis()).carry(fewer, touchdowns[1].t), std::invalid_argument);
+}
+
 BOOST_AUTO_TEST_CASE(bad_options_and_states_throw_naming_them) {
   const Plan plan = make_plan(thesis());
   const MeasuredState m = pushed(plan, mid_single_support(plan, 0), {0.02, 0.0});
@@ -369,13 +440,11 @@ BOOST_AUTO_TEST_CASE(a_reused_step_adjuster_equals_the_one_shot_and_plans_each_g
       BOOST_TEST((a->shift.array() == b->shift.array()).all());
     }
   }
-  // The last single support of each walk before a run lands on the run's first footstep, a running touchdown, and
-  // is not adjusted: one per run.
-  const auto runs = static_cast<std::size_t>(std::count_if(thesis().sequences.begin(), thesis().sequences.end(),
-                                                           [](const Sequence& s) { return s.gait == Gait::run; }));
-  BOOST_TEST(runs == 2u);
-  BOOST_TEST(adjusted == 3 * static_cast<int>(single_supports - runs));
-  BOOST_TEST(adjuster.gain_plans() == single_supports - runs);  // one per walking footstep adjusted
+  // Every walking single support adjusts, the last of each walk before a run too: it lands on the run's first
+  // footstep, placed like a walking one (StepAdjuster::adjust).
+  BOOST_TEST(single_supports == 9u);
+  BOOST_TEST(adjusted == 3 * static_cast<int>(single_supports));
+  BOOST_TEST(adjuster.gain_plans() == single_supports);  // one per footstep adjusted
 }
 
 namespace {
@@ -607,7 +676,8 @@ BOOST_AUTO_TEST_CASE(a_stance_whose_footstep_is_held_is_retimed_so_that_the_leg_
   // the foothold the limits allow. The other route reads the leg force off the CoM trajectory (F = m(ẍ + g),
   // mean_intersection_offset), not the targets: where its line meets the focus plane, on average, against the foot.
   // thesis.yaml, mid stance 1 of run 1, a DCM error of 0.15 m backward: the next footstep (run 1's third, sequence
-  // 1 footstep 2) is held at max_shift behind its place.
+  // 1 footstep 2) is held at max_shift behind its place (max_shift_backward = max_shift: the default 0.4 m backward
+  // would let it reach the focus, and there would be nothing to retime).
   const Plan plan = make_plan(thesis());
   const std::size_t q = nth_stance(plan, 1), next = nth_stance(plan, 2);
   const PlanPhase& stance = plan.phases()[q];
@@ -615,7 +685,9 @@ BOOST_AUTO_TEST_CASE(a_stance_whose_footstep_is_held_is_retimed_so_that_the_leg_
   const MeasuredState m = pushed(plan, t, {-0.15, 0.0});
   Replanner kept(thesis());
   const Plan kept_plan = kept.replan(m);
-  StepAdjuster adjuster(thesis());
+  StepAdjustmentOptions held_back;
+  held_back.max_shift_backward = held_back.max_shift;
+  StepAdjuster adjuster(thesis(), held_back);
   const std::optional<StepAdjustment> a = adjuster.follow_focus(kept, kept_plan, m);
   BOOST_TEST_REQUIRE(a.has_value());
   BOOST_TEST_REQUIRE(a->clamped);
@@ -666,7 +738,7 @@ BOOST_AUTO_TEST_CASE(a_stance_whose_footstep_is_held_is_retimed_so_that_the_leg_
   const Eigen::Vector2d d_kept = mean_intersection_offset(limit_plan, next, held_foot);
   Replanner timed(retimed);
   const Plan timed_plan = timed.replan(m);
-  StepAdjuster retimed_adjuster(thesis());
+  StepAdjuster retimed_adjuster(thesis(), held_back);
   retimed_adjuster.retime(*r);
   const std::optional<StepAdjustment> b = retimed_adjuster.follow_focus(timed, timed_plan, m);
   const Eigen::Vector3d timed_foot = b ? b->scenario.sequences[b->sequence].footsteps[b->footstep].position : held_foot;

@@ -30,6 +30,7 @@ void check_option(const char* name, double value, bool zero_allowed) {
 void check_options(const StepAdjustmentOptions& o) {
   check_option("deadband", o.deadband, true);
   check_option("max_shift", o.max_shift, false);
+  check_option("max_shift_backward", o.max_shift_backward, false);
   check_option("max_reach", o.max_reach, false);
   check_option("min_width", o.min_width, false);
   check_option("min_time_left", o.min_time_left, true);
@@ -109,7 +110,15 @@ std::pair<Eigen::Vector2d, bool> StepAdjuster::limited_shift(const Landing& land
   // The landing's index is its footstep's in the scenario's order (the k-th touchdown lands on the k-th footstep).
   const auto index = static_cast<std::size_t>(&landing - landings_.data());
   WALKRUN_CHECK(index < landings_.size(), "a landing of this StepAdjuster");
-  const double cap = o.footstep_max_shift.empty() ? o.max_shift : std::min(o.max_shift, o.footstep_max_shift[index]);
+  // The cap blends max_shift into max_shift_backward as the move turns against the direction of travel u (the
+  // nominal swing's; none when it steps in place, 1 mm as adapt_timing's kInPlace): max(0, −cos θ) = max(0, −û·ŵ).
+  const FootTrack::Swing& travel =
+      (landing.left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[landing.swing];
+  const Eigen::Vector2d u = (travel.spec.to - travel.spec.from).head<2>();
+  const double back =
+      u.norm() > 1e-3 && wanted.norm() > 0.0 ? std::max(0.0, -u.normalized().dot(wanted.normalized())) : 0.0;
+  const double directional = o.max_shift + (o.max_shift_backward - o.max_shift) * back;
+  const double cap = o.footstep_max_shift.empty() ? directional : std::min(directional, o.footstep_max_shift[index]);
   if (shift.norm() > cap) shift *= cap / shift.norm();
   // In the stance sole's frame (yaw ψ_s): sideways at least min_width toward the swinging foot's side, at most
   // max_reach away.
@@ -150,7 +159,10 @@ std::optional<StepAdjustment> StepAdjuster::adjust_impl(const Plan& plan, const 
   a.sequence = current->sequence;
   a.footstep = current->footstep;
   if (a.touchdown - t < o.min_time_left || t - current->liftoff < o.min_time_after_liftoff) return std::nullopt;
-  if (nominal_.sequences[a.sequence].gait != Gait::walk) return std::nullopt;
+  // Any landing of a walking single support's swing, the first footstep of a run included: that walk-to-run swing
+  // is placed like any walking one (no flight before it, so follow_focus never moves it). Measured on thesis.yaml
+  // (docs/replanning.md, "Carrying the shift"): a robot pushed back lands its walk's last footstep held by the limit
+  // and its DCM then runs off backward in the single support before the run, with nothing left to move.
 
   // e_T = e(t) exp((T − t)/b): the DCM error's growth (ė = e/b) while the VRP follows its plan (3.7).
   const double b = plan.constants().b;

@@ -22,7 +22,8 @@
 /// footstep of the run-to-walk stance, whose focus is the next walk's first VRP waypoint. Where a limit holds the
 /// footstep short of the focus, the next middle stance's duration adapts (adapt_stance_timing()).
 ///
-/// **Limits.** The total shift from the nominal footstep is at most `max_shift`; the new foothold keeps at least
+/// **Limits.** The total shift from the nominal footstep is at most `max_shift` (`max_shift_backward` against the
+/// direction of travel, blended between); the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
 /// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre (in running from the
 /// current or last stance sole); no move shorter than `min_move`, none in the time windows of the options.
@@ -57,6 +58,12 @@ namespace walkrun {
 struct StepAdjustmentOptions {
   double deadband = 0.01;       ///< predicted touchdown DCM errors |e_T| at most this move nothing (m)
   double max_shift = 0.25;      ///< the largest horizontal move of a footstep from its nominal position (m)
+  /// The largest move straight back against the direction of travel (m; the nominal swing's, lift-off foothold to
+  /// landing), blended with max_shift by the move's direction: cap = max_shift + (max_shift_backward − max_shift)
+  /// · max(0, −cos θ), θ the angle between the move and the direction of travel. A shorter step asks no more reach
+  /// of the legs; a longer one does, and 0.40 in every direction cost the forward push (thesis.yaml, mid single
+  /// support: 1.13 → 0.92 m g; backward 0.54 → 0.72). Measured in docs/replanning.md, "Carrying the shift".
+  double max_shift_backward = 0.40;
   double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
   double min_time_left = 0.10;  ///< no adjustment later than this before the touchdown (s): the swing must follow
