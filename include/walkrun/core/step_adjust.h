@@ -39,6 +39,10 @@
 /// robot behind its plan (the DCM's or CoM's error against the step's direction of travel larger than sideways): the
 /// earlier touchdown moves every later event earlier and leaves it less time to catch up, which e_T does not see.
 ///
+/// **Carrying** (carry()). At a walking touchdown the landed footstep's shift carries into every later footstep: the
+/// path moves with the robot, and later shifts are measured from it. The walk-to-run swing's landing is placed by
+/// the law like a walking one.
+///
 /// **With replanning** (adjust(followed, unreplanned, state)): the footstep moves only when the replanned eCMP
 /// would leave the stance sole; the error is then measured against the plan without replans.
 #include <Eigen/Core>
