@@ -128,7 +128,7 @@ struct SimbodyWorld::Impl {
   SimTK::Force::DiscreteForces discrete{forces, matter};
   simbody::BuiltRobot robot;
   SimTK::MobilizedBodyIndex left, right, torso;
-  std::vector<SimTK::MobilizedBodyIndex> hands, shoulders;  // WorldSetup::hands, ::shoulders
+  std::vector<SimTK::MobilizedBodyIndex> hands, shoulders;  // ArmLinks::hands, ::shoulders
   std::vector<SimTK::MobilizedBodyIndex> links;  // RobotModel order
   std::vector<int> joint_q, joint_u;
   SimTK::State state;

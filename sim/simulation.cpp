@@ -690,22 +690,25 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       bool due = false;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) {
         // A moved walking footstep has landed: the later footsteps move with it (StepAdjuster::carry), before the
-        // touchdown's replan below.
+        // touchdown's replan below — the simulation's Replanner first, then the adjuster; if the adjuster cannot
+        // take it (its carried scenario does not plan), the Replanner goes back to the footsteps as they were.
         if (adjuster && adjusted_replanner) {
-          std::optional<CarriedShift> c;
-          try {
-            c = adjuster->carry(*adjusted_scenario, touchdowns[next_touchdown]);
-          } catch (const std::exception&) {  // the carried scenario does not plan: the path stays
-            c.reset();
-          }
-          if (c) {
+          // The followed scenario is the adjuster's nominal one with footsteps moved and swings retimed: the same
+          // shape, so carried_shift does not throw.
+          if (const std::optional<CarriedShift> c = adjuster->carried_shift(*adjusted_scenario, touchdowns[next_touchdown])) {
             Scenario carried = *adjusted_scenario;
             carry_into_later_footsteps(carried, *c);
             try {
               adjusted_replanner->move_footsteps(carried);
+              try {
+                adjuster->carry(*c);
+              } catch (const std::exception&) {
+                adjusted_replanner->move_footsteps(*adjusted_scenario);  // as before: it planned them
+                throw;
+              }
               adjusted_scenario = std::move(carried);
               result.carried_shifts.push_back({tp, c->sequence, c->footstep, c->shift, false});
-            } catch (const std::exception&) {
+            } catch (const std::exception&) {  // ScenarioError/PlanningError: the path stays where it was
               ++result.replan_failures;
             }
           }

@@ -355,9 +355,10 @@ BOOST_AUTO_TEST_CASE(a_landed_shift_is_carried_into_the_later_footsteps) {
   // A gain plan made before the carry, for the footstep the comparison adjusts below.
   const double t = mid_single_support(plan, 2);
   BOOST_TEST_REQUIRE(adjuster.adjust(plan, pushed(plan, t, {0.05, 0.0})).has_value());
-  BOOST_TEST(!adjuster.carry(thesis(), touchdowns[1].t).has_value());  // the footstep did not move
-  const std::optional<CarriedShift> c = adjuster.carry(landed, touchdowns[1].t);
+  BOOST_TEST(!adjuster.carried_shift(thesis(), touchdowns[1].t).has_value());  // the footstep did not move
+  const std::optional<CarriedShift> c = adjuster.carried_shift(landed, touchdowns[1].t);
   BOOST_TEST_REQUIRE(c.has_value());
+  adjuster.carry(*c);
   BOOST_TEST(c->sequence == 0u);
   BOOST_TEST(c->footstep == 1u);
   BOOST_TEST(c->touchdown == touchdowns[1].t);
@@ -384,15 +385,18 @@ BOOST_AUTO_TEST_CASE(a_landed_shift_is_carried_into_the_later_footsteps) {
   Scenario run_moved = landed;
   run_moved.sequences[1].footsteps[1].position.x() -= 0.1;
   const std::size_t run_index = thesis().sequences[0].footsteps.size() + 1;
-  BOOST_TEST(!adjuster.carry(run_moved, touchdowns[run_index].t).has_value());
+  BOOST_TEST(!adjuster.carried_shift(run_moved, touchdowns[run_index].t).has_value());
   StepAdjustmentOptions off;
   off.carry_shift = false;
   StepAdjuster kept(thesis(), off);
-  BOOST_TEST(!kept.carry(landed, touchdowns[1].t).has_value());
-  BOOST_TEST(!StepAdjuster(thesis()).carry(landed, touchdowns[1].t + 0.05).has_value());
+  BOOST_TEST(!kept.carried_shift(landed, touchdowns[1].t).has_value());
+  BOOST_TEST(!StepAdjuster(thesis()).carried_shift(landed, touchdowns[1].t + 0.05).has_value());
   Scenario fewer = landed;
   fewer.sequences.back().footsteps.pop_back();
-  BOOST_CHECK_THROW((void)StepAdjuster(thesis()).carry(fewer, touchdowns[1].t), std::invalid_argument);
+  BOOST_CHECK_THROW((void)StepAdjuster(thesis()).carried_shift(fewer, touchdowns[1].t), std::invalid_argument);
+  CarriedShift nowhere = *c;
+  nowhere.footstep = 99;
+  BOOST_CHECK_THROW(StepAdjuster(thesis()).carry(nowhere), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_CASE(bad_options_and_states_throw_naming_them) {

@@ -534,23 +534,31 @@ void carry_into_later_footsteps(Scenario& scenario, const CarriedShift& c) {
       scenario.sequences[j].footsteps[i].position.head<2>() += c.shift;
 }
 
-std::optional<CarriedShift> StepAdjuster::carry(const Scenario& adjusted, double touchdown) {
+std::optional<CarriedShift> StepAdjuster::carried_shift(const Scenario& adjusted, double touchdown) const {
   if (!options_.carry_shift) return std::nullopt;
   bool same_shape = adjusted.sequences.size() == nominal_.sequences.size();
   for (std::size_t j = 0; same_shape && j < nominal_.sequences.size(); ++j)
     same_shape = adjusted.sequences[j].footsteps.size() == nominal_.sequences[j].footsteps.size();
   if (!same_shape)
-    throw std::invalid_argument("StepAdjuster::carry: expected the scenario's " + std::to_string(landings_.size()) +
-                                " footsteps in " + std::to_string(nominal_.sequences.size()) +
-                                " sequences, got another shape");
+    throw std::invalid_argument("StepAdjuster::carried_shift: expected the scenario's " +
+                                std::to_string(landings_.size()) + " footsteps in " +
+                                std::to_string(nominal_.sequences.size()) + " sequences, got another shape");
   const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
     return std::abs(l.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
   });
   if (landing == landings_.end() || nominal_.sequences[landing->sequence].gait != Gait::walk) return std::nullopt;
   CarriedShift c{landing->sequence, landing->footstep, landing->touchdown, Eigen::Vector2d::Zero()};
-  Footstep& step = nominal_.sequences[c.sequence].footsteps[c.footstep];
-  c.shift = adjusted.sequences[c.sequence].footsteps[c.footstep].position.head<2>() - step.position.head<2>();
-  if (c.shift.norm() == 0.0) return std::nullopt;
+  c.shift = adjusted.sequences[c.sequence].footsteps[c.footstep].position.head<2>() -
+            nominal_.sequences[c.sequence].footsteps[c.footstep].position.head<2>();
+  if (c.shift.norm() == 0.0) return std::nullopt;  // exactly: an unmoved footstep is a copy of the nominal one
+  return c;
+}
+
+void StepAdjuster::carry(const CarriedShift& c) {
+  if (!(c.sequence < nominal_.sequences.size() && c.footstep < nominal_.sequences[c.sequence].footsteps.size() &&
+        c.shift.allFinite()))
+    throw std::invalid_argument("StepAdjuster::carry: expected a footstep of the scenario and a finite shift, got "
+                                "sequence " + std::to_string(c.sequence) + ", footstep " + std::to_string(c.footstep));
   Scenario carried = nominal_;
   carried.sequences[c.sequence].footsteps[c.footstep].position.head<2>() += c.shift;
   carry_into_later_footsteps(carried, c);
@@ -558,7 +566,6 @@ std::optional<CarriedShift> StepAdjuster::carry(const Scenario& adjusted, double
   nominal_ = std::move(carried);
   nominal_plan_ = std::move(p);
   unit_plans_.assign(landings_.size(), std::nullopt);  // the gains are differences against nominal_plan_
-  return c;
 }
 
 void StepAdjuster::retime(const StepTiming& timing) {

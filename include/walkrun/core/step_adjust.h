@@ -286,21 +286,25 @@ class StepAdjuster {
   ///         unchanged
   void retime(const StepTiming& timing);
 
-  /// Carries the shift of the walking footstep that lands at `touchdown` (options().carry_shift): its nominal
-  /// foothold becomes where `adjusted` has it, and every later footstep's nominal foothold moves by the same shift
-  /// (carry_into_later_footsteps), so that later shifts, their limits and the step timing's behind-plan test are
-  /// measured from the path as it now lies. The caller moves `adjusted`'s later footsteps by the returned shift.
-  /// Walking landings only: at a walking touchdown no later footstep's swing has lifted off (the double support
-  /// follows), so no swing in progress changes its target.
-  /// @param adjusted the scenario as followed (footsteps moved and swings retimed so far); its timing this
-  ///        StepAdjuster's
+  /// The shift to carry at `touchdown` (options().carry_shift): that of the walking footstep landing there, from its
+  /// nominal foothold to where `adjusted` has it. carry() takes it over. Walking landings only: at a walking
+  /// touchdown no later footstep's swing has lifted off (the double support follows), so no swing in progress
+  /// changes its target.
+  /// @param adjusted the scenario as followed (footsteps moved and swings retimed so far)
   /// @param touchdown (s) a touchdown of this StepAdjuster's landings (1e-9 s)
   /// @return nothing when the option is off, no landing is at `touchdown`, it is not a walking footstep's, or its
-  ///         footstep did not move; otherwise what was carried
+  ///         footstep did not move; otherwise the shift
   /// @throws std::invalid_argument if `adjusted` has another number of sequences or footsteps than the nominal one
+  [[nodiscard]] std::optional<CarriedShift> carried_shift(const Scenario& adjusted, double touchdown) const;
+
+  /// Takes a carried shift over: the footstep's nominal foothold moves by c.shift, and every later footstep's
+  /// (carry_into_later_footsteps), so that later shifts, their limits and the step timing's behind-plan test are
+  /// measured from the path as it now lies; the nominal plan and the gain plans are made again. The caller moves
+  /// its own scenario's later footsteps by the same shift.
+  /// @throws std::invalid_argument if c is not a footstep of the scenario
   /// @throws ScenarioError, PlanningError as make_plan of the carried nominal scenario; the StepAdjuster is then
   ///         unchanged
-  std::optional<CarriedShift> carry(const Scenario& adjusted, double touchdown);
+  void carry(const CarriedShift& c);
 
   /// The scenario shifts are measured from.
   [[nodiscard]] const Scenario& nominal() const { return nominal_; }

@@ -106,12 +106,14 @@ struct WholeBodyControllerOptions {
   /// arms). Per hand, h = z_hand − z_shoulder (RobotState::hands, ::shoulders: link origins, world z, m) gets a
   /// one-sided task ḧ = k_p (h_on − h) − k_d ḣ, h_on = hand_height_limit − hand_height_band, weighted
   /// weight_hand_height · σ², σ = (h − h_on)/band clamped to [0, 1]: off while the hand hangs below h_on, full
-  /// weight from the limit up. Unpushed, the shipped scenarios keep the hands ≥ 0.43 m below the shoulders
-  /// (sim.json `max_hand_above_shoulder_m`), where it is off; the strongest push recoveries raised them 0.44 m above.
-  /// (m) where the task reaches full weight. Measured on thesis.yaml's two strongest survived running pushes
-  /// (`--push 3.757,-450,0,0,0.1`, `--push 3.907,-580,0,0,0.1`; without the task the hands rose 0.44 and 0.47 m):
-  /// at −0.1 m and weight 100 they still rose 0.18 / 0.27 m (1000: 0.04 / 0.06), at −0.2 m and 1000 they stay
-  /// 0.10 / 0.07 m below the shoulders, both recovered. 10⁴ fell in both (the legs' torques diverge).
+  /// weight from the limit up. Unpushed, the shipped scenarios keep the hands ≥ 0.30 m below the shoulders
+  /// (stepping-stones.yaml; thesis.yaml 0.43 m; sim.json `max_hand_above_shoulder_m`), where it is off.
+  /// hand_height_limit (m): where the task reaches full weight. Measured on thesis.yaml's two strongest survived
+  /// running pushes before the carried shift (`--push 3.757,-450,0,0,0.1`, `--push 3.907,-580,0,0,0.1`; without the
+  /// task the hands rose 0.44 and 0.47 m above the shoulders): with a band of 0.15 m, at −0.1 m and weight 100 they
+  /// still rose 0.18 / 0.27 m (1000: 0.04 / 0.06), at −0.2 m and 1000 they stayed 0.10 / 0.07 m below, and 10⁴ fell
+  /// in both (the legs' torques diverge); at −0.2 m with the 0.1 m band (the default, which leaves
+  /// stepping-stones.yaml's unpushed walk alone) 0.05 / 0.02 m below. docs/simulation.md, "Hands below the shoulders".
   double hand_height_limit = -0.20;
   double hand_height_band = 0.10;    ///< (m, > 0) the ramp of the weight below the limit
   double weight_hand_height = 1000.0;
