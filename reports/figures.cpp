@@ -91,7 +91,13 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
     const ReportData* dp = &d;
     const SimRun* sp = &*d.sim;
     auto c = std::make_shared<const SimCurves>(sim_curves(*d.sim, o.max_points));
-    const std::string when = d.phases.empty() ? "" : " The background shades the plan's phases by kind.";
+    const std::string when =
+        d.phases.empty() ? ""
+        : d.sim->phase_retimes.empty()
+            ? " The background shades the plan's phases by kind."
+            : fmt::format(" The background shades the plan's phases by kind, moved where the run's step timing retimed "
+                          "them ({} retime{}, sim.json step_timings).",
+                          d.sim->phase_retimes.size(), d.sim->phase_retimes.size() == 1 ? "" : "s");
     figs.push_back({"sim-dcm", "Simulation", "Reference and simulated DCM with the desired VRP (cf. Fig. 8.2)",
                     "x, y and z of the planned DCM ξ_ref and of the simulated robot's DCM ξ, with the VRP the DCM "
                     "controller asked for (sim.csv, decimated for drawing, minima and maxima kept)." + when,

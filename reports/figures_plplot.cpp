@@ -142,9 +142,11 @@ void legend(plstream& p, const std::vector<LegendItem>& items, PLINT position, i
            sp.data());
 }
 
-void shade_phases(plstream& p, const ReportData& d, double ylo, double yhi) {
-  for (const PhaseInfo& ph : d.phases) rect(p, ph.t0, ph.t1, ylo, yhi, phase_colour(ph.kind));
+void shade_phases(plstream& p, const std::vector<PhaseInfo>& phases, double ylo, double yhi) {
+  for (const PhaseInfo& ph : phases) rect(p, ph.t0, ph.t1, ylo, yhi, phase_colour(ph.kind));
 }
+
+void shade_phases(plstream& p, const ReportData& d, double ylo, double yhi) { shade_phases(p, d.phases, ylo, yhi); }
 
 std::vector<LegendItem> phase_legend(const ReportData& d) {
   std::vector<LegendItem> items;

@@ -85,6 +85,8 @@ constexpr PLINT kBelow = PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM;
 
 /// Shades the plan's phases by kind over [ylo, yhi] (in the current window).
 void shade_phases(plstream& p, const ReportData& d, double ylo, double yhi);
+/// … the given phases (a simulated run's, phases_as_run()).
+void shade_phases(plstream& p, const std::vector<PhaseInfo>& phases, double ylo, double yhi);
 
 std::vector<LegendItem> phase_legend(const ReportData& d);
 

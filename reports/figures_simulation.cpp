@@ -188,7 +188,7 @@ void sim_legend_extras(const ReportData& d, const SimRun& s, std::vector<LegendI
 
 void time_window(plstream& p, const ReportData& d, const SimRun& s, const SimCurves& c, const Range& r) {
   p.wind(c.t0, c.t1, r.lo, r.hi);
-  shade_phases(p, d, r.lo, r.hi);
+  shade_phases(p, phases_as_run(d.phases, s), r.lo, r.hi);  // a retimed run's phases where it kept them
   // Each push as an orange band over its interval (at least 0.02 s wide, to be seen on a 10 s axis).
   for (const SimRun::PushMark& m : s.pushes) {
     const double w = std::max(m.duration, 0.02);

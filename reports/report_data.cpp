@@ -396,7 +396,25 @@ void read_sim_json(const fs::path& p, SimRun& s) {
   }
   if (const auto* v = j.find("step_timings"); v != nullptr && !v->is_null()) {
     if (!v->is_array()) j.fail("step_timings", "an array of retimed swings and stances", v);
-    for (const nlohmann::json& e : *v) (e.is_object() && e.contains("stance_s") ? s.retimed_stances : s.retimed_swings)++;
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const nlohmann::json& e = (*v)[i];
+      const auto num = [&](const char* k) { return e.is_object() && e.contains(k) && e[k].is_number(); };
+      const bool stance = e.is_object() && e.contains("stance_s");
+      const bool ok = num("touchdown") && num("previous_touchdown") &&
+                      (!stance || (e["stance_s"].is_array() && e["stance_s"].size() == 2 && e["stance_s"][0].is_number() &&
+                                   e["stance_s"][1].is_number()));
+      if (!ok)
+        j.fail("step_timings[" + std::to_string(i) + "]",
+               "an object {touchdown, previous_touchdown[, stance_s: [before, after]]} of numbers", &e);
+      (stance ? s.retimed_stances : s.retimed_swings)++;
+      const double touchdown = e["touchdown"].get<double>();
+      if (stance) {
+        const double before = e["stance_s"][0].get<double>(), after = e["stance_s"][1].get<double>();
+        s.phase_retimes.push_back({touchdown + before, after - before});
+      } else {
+        s.phase_retimes.push_back({e["previous_touchdown"].get<double>(), touchdown - e["previous_touchdown"].get<double>()});
+      }
+    }
   }
   if (const auto* v = j.find("pushes"); v != nullptr && !v->is_null()) {
     if (!v->is_array()) j.fail("pushes", "an array of {t, duration_s, force_n}", v);
@@ -759,6 +777,16 @@ ReportData load_report_data(const fs::path& dir, const std::optional<fs::path>& 
                                           "scale, simulate, robustness or torque-study with --out " +
                            dir.string() + ")");
   return d;
+}
+
+std::vector<PhaseInfo> phases_as_run(const std::vector<PhaseInfo>& planned, const SimRun& run) {
+  std::vector<PhaseInfo> phases = planned;
+  for (const SimRun::PhaseRetime& r : run.phase_retimes)
+    for (PhaseInfo& p : phases) {
+      if (p.t0 >= r.at - 1e-9) p.t0 += r.delta;
+      if (p.t1 >= r.at - 1e-9) p.t1 += r.delta;
+    }
+  return phases;
 }
 
 }  // namespace walkrun::report

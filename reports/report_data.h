@@ -89,6 +89,13 @@ struct SimRun {
   std::size_t footstep_moves = 0;       ///< entries of sim.json step_adjustments
   std::size_t retimed_swings = 0;       ///< entries of sim.json step_timings without `stance_s`
   std::size_t retimed_stances = 0;      ///< entries of sim.json step_timings with `stance_s`
+  /// One retime of sim.json step_timings as a move of the plan's phase boundaries: every boundary at or after
+  /// `at` (the retimed phase's end before the retime, plan time s) moves by `delta` (s). A swing: at its previous
+  /// touchdown, by touchdown − previous_touchdown; a stance: at touchdown + old T_s, by new T_s − old T_s.
+  struct PhaseRetime {
+    double at = 0.0, delta = 0.0;
+  };
+  std::vector<PhaseRetime> phase_retimes;  ///< in the order of step_timings (each on the timeline the last left)
   std::optional<long long> early_touchdowns;
   struct PushMark {
     double t = 0.0, duration = 0.0;    ///< plan time and duration (s)
@@ -181,6 +188,10 @@ struct ReportData {
   std::optional<TorqueStudy> torque_study;  ///< iff DIR/torque-study.json exists
   [[nodiscard]] bool has_plan() const { return !series.t.empty(); }
 };
+
+/// The plan's phases as the simulated run kept them: `planned` with every retime of `run` (SimRun::phase_retimes)
+/// applied in order. A boundary within 1e-9 s of a retime's `at` counts as at it (the same sums of durations).
+[[nodiscard]] std::vector<PhaseInfo> phases_as_run(const std::vector<PhaseInfo>& planned, const SimRun& run);
 
 /// Reads DIR/sim.csv and DIR/sim.json.
 /// @throws ReportInputError naming the file and the field or column: "…/sim.json: rms_mm.dcm: expected …, got …"

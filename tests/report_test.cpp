@@ -29,6 +29,8 @@
 #include "walkrun/verify/scaling.h"
 #include "walkrun/verify/verify.h"
 
+#include "../reports/report_data.h"  // private to walkrun::reports: phases_as_run, the simulation figures' shading
+
 namespace fs = std::filesystem;
 using namespace walkrun;
 
@@ -552,6 +554,42 @@ BOOST_AUTO_TEST_CASE(simulation_section_html_and_pdf) {
                         "snapshots/run_to_walk.png", "Leg joint torques"})
     BOOST_TEST(text.find(s) != std::string::npos, s);
   check_html_in_browser(r.html, r.figures.size(), 2);
+}
+
+BOOST_AUTO_TEST_CASE(a_retimed_runs_phases_are_shaded_where_the_run_kept_them) {
+  // phases_as_run (the simulation figures' shading) against the planner. thesis.yaml with its second footstep's swing
+  // landed 0.1 s earlier (step timing), then run 1's second stance lasting 0.2 s instead of 0.12 s (stance timing),
+  // planned by make_plan, against the nominal plan's phases moved by the two retimes as sim.json records them: the
+  // swing at its previous touchdown by touchdown − previous_touchdown, the stance at touchdown + old T_s by the
+  // difference, each on the timeline the one before left. Equal to 1e-9 s: the same durations summed another way.
+  using namespace walkrun;
+  const Scenario sc = load_scenario(std::filesystem::path(WALKRUN_SCENARIO_DIR) / "thesis.yaml");
+  const auto phases_of = [](const Plan& p) {
+    std::vector<report::PhaseInfo> v;
+    for (const PlanPhase& ph : p.phases()) v.push_back({ph.t0, ph.t1, ph.gait, ph.kind, {}, {}});
+    return v;
+  };
+  const Plan nominal = make_plan(sc);
+  Scenario retimed = sc;
+  retimed.sequences[0].footsteps[1].single_support = sc.walking.single_support - 0.1;
+  const Plan swing_retimed = make_plan(retimed);
+  const std::size_t stance_footstep = sc.sequences[0].footsteps.size() + 1;  // sequence 1, footstep 1
+  const double stance_touchdown = plan_touchdowns(swing_retimed)[stance_footstep].t;
+  retimed.sequences[1].footsteps[1].stance = 0.2;
+  const Plan both = make_plan(retimed);
+  report::SimRun run;
+  const double before = plan_touchdowns(nominal)[1].t, after = plan_touchdowns(swing_retimed)[1].t;
+  run.phase_retimes = {{before, after - before}, {stance_touchdown + sc.running->stance, 0.2 - sc.running->stance}};
+  const std::vector<report::PhaseInfo> got = report::phases_as_run(phases_of(nominal), run), want = phases_of(both);
+  BOOST_TEST_REQUIRE(got.size() == want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    BOOST_TEST(std::abs(got[i].t0 - want[i].t0) < 1e-9, "phase " << i);
+    BOOST_TEST(std::abs(got[i].t1 - want[i].t1) < 1e-9, "phase " << i);
+  }
+  BOOST_TEST(std::abs(got.back().t1 - nominal.duration() - (after - before) - (0.2 - sc.running->stance)) < 1e-9);
+  // Without retimes: the plan's own phases.
+  const std::vector<report::PhaseInfo> same = report::phases_as_run(phases_of(nominal), report::SimRun{});
+  for (std::size_t i = 0; i < same.size(); ++i) BOOST_TEST(same[i].t1 == nominal.phases()[i].t1);
 }
 
 BOOST_AUTO_TEST_CASE(a_fall_fails_the_report_header) {
