@@ -585,8 +585,9 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
 
 BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_the_shift_carried) {
   // StepAdjuster::carry. thesis.yaml pushed backward in mid single support (the robustness scan's instant, 1.82 s),
-  // 500.0 N for 0.1 s: with the later footsteps where the scenario has them the robot, short of each by the
-  // limit, falls; with each landed footstep's shift carried into the later ones it walks and runs on. Until 6 s.
+  // 540 N ≈ 0.70 m g for 0.1 s: with the later footsteps where the scenario has them the robot, each footstep held
+  // short of its place by the limit, falls (at 3.88 s, measured); with each landed footstep's shift carried into the
+  // later ones it walks and runs on (2 shifts carried, measured). Until 6 s, 2 s after the fall without.
   const auto [held, carried] = without_and_with(Push{1.82, 0.1, Eigen::Vector3d(-540.0, 0.0, 0.0)}, 6.0,
                                                 &StepAdjustmentOptions::carry_shift);
   BOOST_TEST_MESSAGE("held: fell " << held.fell << " at " << held.fell_at << "; carried: fell " << carried.fell
@@ -595,9 +596,8 @@ BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_t
   BOOST_TEST(held.carried_shifts.empty());
   BOOST_TEST(!carried.fell, carried.fall_reason);
   BOOST_TEST_REQUIRE(!carried.carried_shifts.empty());
-  // Each carried shift is its footstep's last adjustment before the touchdown (the shifts are measured from the
-  // nominal footstep as carried so far, and nothing carried into a footstep before it lands in a walk here but the
-  // earlier landings', so the first one's is its own), and backward.
+  // The first carried shift is its footstep's last adjustment before its touchdown (both measured from that
+  // footstep's nominal place, nothing carried into it yet), and it points back.
   const SimulationResult::StepShift& first = carried.carried_shifts.front();
   const SimulationResult::StepShift* last = nullptr;
   for (const SimulationResult::StepShift& k : carried.step_shifts)
@@ -644,7 +644,7 @@ BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_wi
   BOOST_TEST(std::abs(carried - stance_retime->stance) < 0.03);
 }
 
-BOOST_AUTO_TEST_CASE(a_strong_running_push_is_recovered_with_the_hands_below_the_shoulders) {
+BOOST_AUTO_TEST_CASE(a_strong_push_is_recovered_with_the_hands_below_the_shoulders) {
   // Issue 17, item 2, under a push: the angular-momentum task must not buy the recovery with flailing arms.
   // thesis.yaml pushed backward in mid single support (the robustness scan's walk_single_support instant, 1.82 s),
   // 560 N ≈ 0.72 m g for 0.1 s: without the hand-height task (weight 0) the robot recovers with a hand 0.10 m above

@@ -262,12 +262,12 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   BOOST_TEST(far->clamped);
   BOOST_TEST(std::abs(far->shift.norm() - o.max_shift) < 1e-12);  // 1e-12 m: the scaling's rounding
   // A huge backward error: cut to max_shift_backward, the step shortened (thesis.yaml walks along +x; the move is
-  // straight back, so the blend gives max_shift_backward itself, to the rounding of cos θ = −1 off e/g's tiny y).
+  // straight back, so the blend gives max_shift_backward itself; 1e-12 m: the scaling's rounding).
   const std::optional<StepAdjustment> back = adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, 0.0}), o);
   BOOST_TEST_REQUIRE(back.has_value());
   BOOST_TEST(back->clamped);
   BOOST_TEST(back->shift.x() < 0.0);
-  BOOST_TEST(std::abs(back->shift.norm() - o.max_shift_backward) < 1e-6);
+  BOOST_TEST(std::abs(back->shift.norm() - o.max_shift_backward) < 1e-12);
   // An error toward the stance side: the foothold stops min_width from the stance sole's centre line.
   const PlanSample s = plan.evaluate(t);
   const Footstep& step = thesis().sequences[far->sequence].footsteps[far->footstep];
