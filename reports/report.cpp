@@ -391,7 +391,9 @@ class PdfWriter {
     }
     std::size_t total = 0;
     for (auto w : width) total += w + 2;
-    const double char_w = std::min(0.0058, 0.92 / static_cast<double>(total));  // ≈ 2.5 mm text on 297 mm
+    // ≈ 2.5 mm text on 297 mm: 0.0064 of the width a character, measured on the rendered page (a 38-character
+    // label at 0.0058 ran into the next column; sim.json's run table, "pushes (orange bands on the time axes)").
+    const double char_w = std::min(0.0064, 0.92 / static_cast<double>(total));
     std::vector<double> xs(ncol);
     double x = 0.04;
     for (std::size_t c = 0; c < ncol; ++c) xs[c] = x, x += char_w * static_cast<double>(width[c] + 2);
@@ -400,22 +402,24 @@ class PdfWriter {
       const std::size_t room = c + 1 < ncol ? width[c] + 1 : std::max<std::size_t>(width[c], 8);
       return u8cut(s, std::min(room, max_chars));
     };
-    const double fmm = std::min(mm, mm * char_w / 0.0058);
+    const double fmm = std::min(mm, mm * char_w / 0.0064);
     auto head = [&](bool cont) {
       text(0.04, y_, t.title + (cont ? " (continued)" : ""), 3.6);
       y_ -= 0.03;
       if (!cont && !t.caption.empty()) {
-        // Wrapped at spaces to ≈ 165 characters a line (≈ 0.0054 of the page's width each at 2.4 mm), at most four
-        // lines: a caption that cites its source keeps the citation.
+        // Wrapped at spaces to ≈ 145 characters a line (≈ 0.006 of the page's width each at 2.4 mm, measured: at
+        // 165 the tracking-errors caption ran past the right edge), at most four lines: a caption that cites its
+        // source keeps the citation.
+        constexpr std::size_t kLine = 145;
         std::string rest = t.caption;
         for (int line = 0; line < 4 && !rest.empty(); ++line) {
           std::size_t cut = rest.size();
-          if (u8len(rest) > 165) {
-            const std::size_t bytes = u8offset(rest, 165);
+          if (u8len(rest) > kLine) {
+            const std::size_t bytes = u8offset(rest, kLine);
             cut = rest.rfind(' ', bytes);
             if (cut == std::string::npos || cut == 0) cut = bytes;
           }
-          text(0.04, y_, line == 3 ? u8cut(rest, 165) : rest.substr(0, cut), 2.4, 8);
+          text(0.04, y_, line == 3 ? u8cut(rest, kLine) : rest.substr(0, cut), 2.4, 8);
           rest = cut < rest.size() ? rest.substr(cut + 1) : std::string();
           y_ -= 0.024;
         }
