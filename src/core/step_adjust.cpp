@@ -288,10 +288,8 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   if (replanner.free_targets(q)[0] != focus) return std::nullopt;  // not what this replan moved (replan.h)
 
   // The footstep the next stance stands on: the landing at its touchdown.
-  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
-    return std::abs(l.touchdown - ph[next].t0) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
-  });
-  WALKRUN_CHECK(landing != landings_.end(), "a landing at every stance");
+  const Landing* const landing = landing_at(ph[next].t0);
+  WALKRUN_CHECK(landing != nullptr, "a landing at every stance");
   StepAdjustment a;
   a.sequence = landing->sequence;
   a.footstep = landing->footstep;
@@ -311,6 +309,13 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() =
       nominal_.sequences[a.sequence].footsteps[a.footstep].position.head<2>() + a.shift;
   return a;
+}
+
+const StepAdjuster::Landing* StepAdjuster::landing_at(double touchdown) const {
+  const auto l = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& x) {
+    return std::abs(x.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
+  });
+  return l == landings_.end() ? nullptr : &*l;
 }
 
 std::optional<StepAdjuster::NextStance> StepAdjuster::next_middle_stance(const Plan& plan, double t) const {
@@ -363,10 +368,8 @@ std::optional<StanceTiming> StepAdjuster::adapt_stance_timing(const Scenario& ad
   if (!ns) return std::nullopt;
   const double touchdown = nominal_plan_.phases()[ns->next].t0;
   if (touchdown - t < o.running_min_time_left) return std::nullopt;
-  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
-    return std::abs(l.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
-  });
-  WALKRUN_CHECK(landing != landings_.end(), "a landing at every stance");
+  const Landing* const landing = landing_at(touchdown);
+  WALKRUN_CHECK(landing != nullptr, "a landing at every stance");
   (void)timed_like_this(adjusted, "StepAdjuster::adapt_stance_timing");
   WALKRUN_CHECK(adjusted.running.has_value(), "a scenario with a run has running parameters");
   StanceTiming r;
@@ -543,10 +546,8 @@ std::optional<CarriedShift> StepAdjuster::carried_shift(const Scenario& adjusted
     throw std::invalid_argument("StepAdjuster::carried_shift: expected the scenario's " +
                                 std::to_string(landings_.size()) + " footsteps in " +
                                 std::to_string(nominal_.sequences.size()) + " sequences, got another shape");
-  const auto landing = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& l) {
-    return std::abs(l.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
-  });
-  if (landing == landings_.end() || nominal_.sequences[landing->sequence].gait != Gait::walk) return std::nullopt;
+  const Landing* const landing = landing_at(touchdown);
+  if (landing == nullptr || nominal_.sequences[landing->sequence].gait != Gait::walk) return std::nullopt;
   CarriedShift c{landing->sequence, landing->footstep, landing->touchdown, Eigen::Vector2d::Zero()};
   c.shift = adjusted.sequences[c.sequence].footsteps[c.footstep].position.head<2>() -
             nominal_.sequences[c.sequence].footsteps[c.footstep].position.head<2>();

@@ -328,6 +328,8 @@ class StepAdjuster {
   std::vector<Landing> landings_;               ///< by touchdown time
   std::vector<std::optional<Plan>> unit_plans_;  ///< per landing: the footstep moved 1 m along x, when made
 
+  /// The landing at `touchdown` (s, within 1e-9 s), or nullptr.
+  [[nodiscard]] const Landing* landing_at(double touchdown) const;
   /// adjust(plan, state), with the move scaled by edge_fraction(*followed, plan, t) when `followed` is given.
   [[nodiscard]] std::optional<StepAdjustment> adjust_impl(const Plan& plan, const MeasuredState& state,
                                                           const Plan* followed);
