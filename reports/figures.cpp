@@ -90,7 +90,9 @@ std::vector<Figure> make_figures(const ReportData& d, const ReportOptions& o) {
   if (d.sim && d.sim->size() >= 2) {  // the time series (a fall while settling leaves none)
     const ReportData* dp = &d;
     const SimRun* sp = &*d.sim;
-    auto c = std::make_shared<const SimCurves>(sim_curves(*d.sim, o.max_points));
+    SimCurves curves = sim_curves(*d.sim, o.max_points);
+    curves.phases = phases_as_run(d.phases, *d.sim);  // once for every time axis of every simulation figure
+    auto c = std::make_shared<const SimCurves>(std::move(curves));
     const std::string when =
         d.phases.empty() ? ""
         : d.sim->phase_retimes.empty()

@@ -60,6 +60,7 @@ struct SimCurves {
   };
   std::vector<Group> torque_groups;
   bool legs_named = true;
+  std::vector<PhaseInfo> phases;  ///< the plan's phases as the run kept them (phases_as_run), shaded behind the traces
 };
 
 SimCurves sim_curves(const SimRun& s, std::size_t n);

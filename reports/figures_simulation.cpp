@@ -186,9 +186,9 @@ void sim_legend_extras(const ReportData& d, const SimRun& s, std::vector<LegendI
   for (const auto& it : phase_legend(d)) items.push_back(it);
 }
 
-void time_window(plstream& p, const ReportData& d, const SimRun& s, const SimCurves& c, const Range& r) {
+void time_window(plstream& p, const SimRun& s, const SimCurves& c, const Range& r) {
   p.wind(c.t0, c.t1, r.lo, r.hi);
-  shade_phases(p, phases_as_run(d.phases, s), r.lo, r.hi);  // a retimed run's phases where it kept them
+  shade_phases(p, c.phases, r.lo, r.hi);  // a retimed run's phases where it kept them
   // Each push as an orange band over its interval (at least 0.02 s wide, to be seen on a 10 s axis).
   for (const SimRun::PushMark& m : s.pushes) {
     const double w = std::max(m.duration, 0.02);
@@ -214,7 +214,7 @@ void draw_sim_tracking(plstream& p, const Frame& f, const ReportData& d, const S
     r = r.padded(0.05);
     const double y1 = top - static_cast<double>(a) * (h + gap);
     vp(p, f, 0.08, 0.98, y1 - h, y1);
-    time_window(p, d, s, c, r);
+    time_window(p, s, c, r);
     trace(p, ref[a], kGrey, kSolid, 3.0);  // solid: PLplot draws dashes as one SVG path per dash
     trace(p, c.des_vrp[a], kVrp, kSolid, 1.0);
     trace(p, sim[a], colour, kSolid, 1.4);
@@ -242,7 +242,7 @@ void draw_sim_errors(plstream& p, const Frame& f, const ReportData& d, const Sim
     r = r.padded(0.05, 0.5);
     const double y1 = top - static_cast<double>(q) * (h + gap);
     vp(p, f, 0.08, 0.98, y1 - h, y1);
-    time_window(p, d, s, c, r);
+    time_window(p, s, c, r);
     for (std::size_t a = 0; a < 3; ++a) trace(p, (*qs[q])[a], colours[a], kSolid, 1.2);
     axes(p, q == 2 ? "t (s)" : "", labels[q]);
   }
@@ -262,7 +262,7 @@ void draw_sim_forces(plstream& p, const Frame& f, const ReportData& d, const Sim
   rh.add(0.0);
   rz = rz.padded(0.05, 1.0), rh = rh.padded(0.08, 1.0);
   vp(p, f, 0.09, 0.98, 0.56, 0.95);
-  time_window(p, d, s, c, rz);
+  time_window(p, s, c, rz);
   if (weight > 0) {
     p.col0(kGrey);
     p.lsty(kDashed);
@@ -275,7 +275,7 @@ void draw_sim_forces(plstream& p, const Frame& f, const ReportData& d, const Sim
   trace(p, c.rf[2], kRightFoot, kSolid, 1.6);
   axes(p, "", "vertical F_z (N)", "contact forces of the feet (simulation)");
   vp(p, f, 0.09, 0.98, 0.22, 0.50);
-  time_window(p, d, s, c, rh);
+  time_window(p, s, c, rh);
   trace(p, c.lf[0], kLeftFoot, kSolid, 1.2);
   trace(p, c.lf[1], kLeftLight, kSolid, 1.2);
   trace(p, c.rf[0], kRightFoot, kSolid, 1.2);
@@ -303,7 +303,7 @@ void draw_sim_torques(plstream& p, const Frame& f, const ReportData& d, const Si
     r = r.padded(0.05, 1.0);
     const double y1 = top - static_cast<double>(g) * (h + gap);
     vp(p, f, 0.08, 0.80, y1 - h, y1);
-    time_window(p, d, s, c, r);
+    time_window(p, s, c, r);
     std::vector<LegendItem> items;
     for (std::size_t j = 0; j < grp.tau.size(); ++j) {
       const int colour = kMethod0 + static_cast<int>(j % 8);

@@ -542,6 +542,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
     // which slid back onto the stone's top 8 cm above them (251 kN for a millisecond, the hip pitch at 2.1 kN m).
     // The stones are centred on the footholds (simulation_ground), 1 cm: the same test as its shared stones'.
     if (!setup.stones.empty()) {
+      step_options.carry_shift = false;  // each foothold stays on its own stone: no shift carries into the next
       step_options.footstep_max_shift.clear();
       for (const Sequence& q : adjusted_scenario->sequences)
         for (const Footstep& f : q.footsteps) {
@@ -553,7 +554,6 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           step_options.footstep_max_shift.push_back(std::max(0.0, room - kLandingTolerance));
         }
     }
-    if (!setup.stones.empty()) step_options.carry_shift = false;  // each foothold stays on its own stone
     adjuster.emplace(*adjusted_scenario, step_options);
   }
   // What the controller reads: the measured state delay_ticks ticks late, the dynamics as the nominal model's. A

@@ -68,9 +68,11 @@ struct WholeBodyController::Workspace {
   Eigen::MatrixXd Ds;
   Eigen::VectorXd d, w, sqrt_w, ds, acc_free, g, lower, upper;
   Eigen::VectorXd q_ref, qd_ref;  // the posture task's reference (with the arm swing)
+  Eigen::RowVectorXd hand_row;    // e_zᵀ(J_hand − J_shoulder)_v of the hand-height task (1 × n_ν)
   BoxQpSolver qp;
   Workspace(int joints)
-      : nj(joints), nv(6 + joints), nu(joints + 32), q_ref(joints), qd_ref(joints), qp(joints + 32) {}
+      : nj(joints), nv(6 + joints), nu(joints + 32), q_ref(joints), qd_ref(joints), hand_row(6 + joints),
+        qp(joints + 32) {}
 };
 
 WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLinkNames& links,
@@ -258,10 +260,10 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     const double h_dot = hand.velocity(5) - shoulder.velocity(5);
     const double h_on = o.hand_height_limit - o.hand_height_band;
     const double sigma = std::clamp((h - h_on) / o.hand_height_band, 0.0, 1.0);
-    w.D.row(r).noalias() = (hand.jacobian.row(5) - shoulder.jacobian.row(5)) * w.Q;
+    w.hand_row = hand.jacobian.row(5) - shoulder.jacobian.row(5);  // into the workspace's row: no allocation
+    w.D.row(r).noalias() = w.hand_row * w.Q;
     w.d(r) = o.hand_height_kp * (h_on - h) - o.hand_height_kd * h_dot -
-             (hand.bias_acceleration(5) - shoulder.bias_acceleration(5)) -
-             (hand.jacobian.row(5) - shoulder.jacobian.row(5)).dot(w.acc_free);
+             (hand.bias_acceleration(5) - shoulder.bias_acceleration(5)) - w.hand_row.dot(w.acc_free);
     w.w(r) = o.weight_hand_height * sigma * sigma;
     ++r;
   }

@@ -27,6 +27,9 @@ void check_option(const char* name, double value, bool zero_allowed) {
                                 format_number(value));
 }
 
+/// A swing shorter than this has no direction of travel (m): it steps in place (travel()).
+constexpr double kInPlace = 1e-3;
+
 void check_options(const StepAdjustmentOptions& o) {
   check_option("deadband", o.deadband, true);
   check_option("max_shift", o.max_shift, false);
@@ -110,13 +113,11 @@ std::pair<Eigen::Vector2d, bool> StepAdjuster::limited_shift(const Landing& land
   // The landing's index is its footstep's in the scenario's order (the k-th touchdown lands on the k-th footstep).
   const auto index = static_cast<std::size_t>(&landing - landings_.data());
   WALKRUN_CHECK(index < landings_.size(), "a landing of this StepAdjuster");
-  // The cap blends max_shift into max_shift_backward as the move turns against the direction of travel u (the
-  // nominal swing's; none when it steps in place, 1 mm as adapt_timing's kInPlace): max(0, −cos θ) = max(0, −û·ŵ).
-  const FootTrack::Swing& travel =
-      (landing.left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[landing.swing];
-  const Eigen::Vector2d u = (travel.spec.to - travel.spec.from).head<2>();
+  // The cap blends max_shift into max_shift_backward as the move turns against the direction of travel u (none
+  // when the swing steps in place): max(0, −cos θ) = max(0, −û·ŵ).
+  const Eigen::Vector2d u = travel(landing);
   const double back =
-      u.norm() > 1e-3 && wanted.norm() > 0.0 ? std::max(0.0, -u.normalized().dot(wanted.normalized())) : 0.0;
+      u.norm() > kInPlace && wanted.norm() > 0.0 ? std::max(0.0, -u.normalized().dot(wanted.normalized())) : 0.0;
   const double directional = o.max_shift + (o.max_shift_backward - o.max_shift) * back;
   const double cap = o.footstep_max_shift.empty() ? directional : std::min(directional, o.footstep_max_shift[index]);
   if (shift.norm() > cap) shift *= cap / shift.norm();
@@ -311,6 +312,12 @@ std::optional<StepAdjustment> StepAdjuster::follow_focus(const Replanner& replan
   return a;
 }
 
+Eigen::Vector2d StepAdjuster::travel(const Landing& landing) const {
+  const FootTrack::Swing& swing =
+      (landing.left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[landing.swing];
+  return (swing.spec.to - swing.spec.from).head<2>();
+}
+
 const StepAdjuster::Landing* StepAdjuster::landing_at(double touchdown) const {
   const auto l = std::find_if(landings_.begin(), landings_.end(), [&](const Landing& x) {
     return std::abs(x.touchdown - touchdown) < 1e-9;  // 1e-9 s: the same sum of durations, rounded apart
@@ -446,7 +453,6 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   if (!(lo <= hi)) return std::nullopt;
   const double b = base.constants().b;
   const Eigen::Vector2d dcm = (state.com + b * state.com_velocity).head<2>();  // (3.1)
-  constexpr double kInPlace = 1e-3;  // m: a shorter step has no direction of travel (stepping in place)
   // e_T(T') = (ξ(t) − ξ_ref(t; T')) exp((T' − t)/b): the error's growth ė = e/b (3.7) until the touchdown T'.
   const auto predicted = [&](const Plan& p, double at) {
     return ((dcm - p.evaluate(t).dcm.head<2>()) * std::exp((at - t) / b)).norm();
@@ -459,9 +465,7 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   // retimed so far: a moved footstep's plan has its CoM elsewhere at t) may point against the step's direction of
   // travel u (the nominal swing's, lift-off foothold to landing; not the CoM velocity, which the sway turns sideways
   // in a single support) by more than sideways.
-  const FootTrack::Swing& nominal_swing =
-      (current->left ? nominal_plan_.left_foot() : nominal_plan_.right_foot()).swings()[current->swing];
-  const Eigen::Vector2d u = (nominal_swing.spec.to - nominal_swing.spec.from).head<2>();
+  const Eigen::Vector2d u = travel(*current);
   const auto behind = [&](const Eigen::Vector2d& e) {
     const Eigen::Vector2d along = u.normalized();
     const double ahead = e.dot(along), sideways = std::abs(e.x() * along.y() - e.y() * along.x());

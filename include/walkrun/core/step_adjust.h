@@ -328,6 +328,9 @@ class StepAdjuster {
   std::vector<Landing> landings_;               ///< by touchdown time
   std::vector<std::optional<Plan>> unit_plans_;  ///< per landing: the footstep moved 1 m along x, when made
 
+  /// The direction of travel of a landing's swing: the nominal plan's lift-off foothold to landing, horizontally (m;
+  /// the step timing's behind-plan test and the backward shift cap).
+  [[nodiscard]] Eigen::Vector2d travel(const Landing& landing) const;
   /// The landing at `touchdown` (s, within 1e-9 s), or nullptr.
   [[nodiscard]] const Landing* landing_at(double touchdown) const;
   /// adjust(plan, state), with the move scaled by edge_fraction(*followed, plan, t) when `followed` is given.
