@@ -381,10 +381,22 @@ BOOST_AUTO_TEST_CASE(a_landed_shift_is_carried_into_the_later_footsteps) {
   BOOST_TEST_REQUIRE(b.has_value());
   BOOST_TEST(a->gain == b->gain);
   BOOST_TEST((a->shift.array() == b->shift.array()).all());
-  // Nothing to carry: a running landing, the option off, a touchdown that is none; another shape throws.
+  // The walk-to-run swing's landing, the run's first footstep, is placed by the walking law and carried like a
+  // walking one: its shift at its touchdown (sequence 1, footstep 0); to 1e-15 m, the rounding of adding the shift
+  // to x = 1.15 m and subtracting it again (one ulp of 1.15 is 2.2e-16).
+  const std::size_t walk_to_run = thesis().sequences[0].footsteps.size();
+  Scenario run_landed = thesis();
+  run_landed.sequences[1].footsteps[0].position.head<2>() += shift;
+  const std::optional<CarriedShift> w = StepAdjuster(thesis()).carried_shift(run_landed, touchdowns[walk_to_run].t);
+  BOOST_TEST_REQUIRE(w.has_value());
+  BOOST_TEST(w->sequence == 1u);
+  BOOST_TEST(w->footstep == 0u);
+  BOOST_TEST((w->shift - shift).norm() < 1e-15);
+  // Nothing to carry: a later running landing (its other foot in the air), the option off, a touchdown that is
+  // none; another shape throws.
   Scenario run_moved = landed;
   run_moved.sequences[1].footsteps[1].position.x() -= 0.1;
-  const std::size_t run_index = thesis().sequences[0].footsteps.size() + 1;
+  const std::size_t run_index = walk_to_run + 1;
   BOOST_TEST(!adjuster.carried_shift(run_moved, touchdowns[run_index].t).has_value());
   StepAdjustmentOptions off;
   off.carry_shift = false;

@@ -551,7 +551,12 @@ std::optional<CarriedShift> StepAdjuster::carried_shift(const Scenario& adjusted
                                 std::to_string(landings_.size()) + " footsteps in " +
                                 std::to_string(nominal_.sequences.size()) + " sequences, got another shape");
   const Landing* const landing = landing_at(touchdown);
-  if (landing == nullptr || nominal_.sequences[landing->sequence].gait != Gait::walk) return std::nullopt;
+  // A walking footstep, or a run's first one after a walk (the walk-to-run swing, placed by the walking law): at
+  // either touchdown the other foot is on the ground or lifting off, so no target moves under a foot in the air.
+  if (landing == nullptr) return std::nullopt;
+  const std::size_t j = landing->sequence;
+  const bool walk_to_run = landing->footstep == 0 && j > 0 && nominal_.sequences[j - 1].gait == Gait::walk;
+  if (nominal_.sequences[j].gait != Gait::walk && !walk_to_run) return std::nullopt;
   CarriedShift c{landing->sequence, landing->footstep, landing->touchdown, Eigen::Vector2d::Zero()};
   c.shift = adjusted.sequences[c.sequence].footsteps[c.footstep].position.head<2>() -
             nominal_.sequences[c.sequence].footsteps[c.footstep].position.head<2>();
