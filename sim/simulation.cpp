@@ -688,6 +688,10 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         }
       }
       bool due = false;
+      // The swing in the air whose target a carried shift moved (the walk-to-run landing's: the other foot took off
+      // at the end of the walk-to-run stance), with its reference before the move and its touchdown; it takes over
+      // its new track after the touchdown's replan, as a moved footstep's swing does.
+      std::optional<std::tuple<std::size_t, PlanSample, double>> carried_swing;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) {
         // A moved walking footstep has landed: the later footsteps move with it (StepAdjuster::carry), before the
         // touchdown's replan below — the simulation's Replanner first, then the adjuster; if the adjuster cannot
@@ -698,6 +702,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           if (const std::optional<CarriedShift> c = adjuster->carried_shift(*adjusted_scenario, touchdowns[next_touchdown])) {
             Scenario carried = *adjusted_scenario;
             carry_into_later_footsteps(carried, *c);
+            const PlanSample before = reference_at(s.time);
             try {
               adjusted_replanner->move_footsteps(carried);
               try {
@@ -706,6 +711,9 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
                 adjusted_replanner->move_footsteps(*adjusted_scenario);  // as before: it planned them
                 throw;
               }
+              const Footstep& landed = carried.sequences[c->sequence].footsteps[c->footstep];
+              if (carried.sequences[c->sequence].gait == Gait::run && next_touchdown + 1 < touchdowns.size())
+                carried_swing.emplace(landed.foot == Foot::left ? 1 : 0, before, touchdowns[next_touchdown + 1]);
               adjusted_scenario = std::move(carried);
               result.carried_shifts.push_back({tp, c->sequence, c->footstep, c->shift, false});
             } catch (const std::exception&) {  // ScenarioError/PlanningError: the path stays where it was
@@ -725,6 +733,8 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           replanned = active->replan(measured);
           result.replans.push_back(tp);
           replanned_now = true;
+          if (carried_swing)
+            take_over_swing(std::get<0>(*carried_swing), std::get<1>(*carried_swing), std::get<2>(*carried_swing));
         } catch (const PlanningError&) {
           ++result.replan_failures;  // keep the current reference
         }

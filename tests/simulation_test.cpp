@@ -607,6 +607,40 @@ BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_t
   BOOST_TEST(first.shift.x() < -0.1);
 }
 
+BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_the_air_takes_over) {
+  // StepAdjuster::carried_shift at the walk-to-run landing (the run's first footstep). thesis.yaml pushed forward in
+  // mid single support, 891.25 N ≈ 1.15 m g for 0.1 s (a probe of the robustness scan): the walk-to-run swing lands
+  // ≈ 0.23 m ahead, and the later footsteps move with it — before, the run's next step was that much short and the
+  // robot fell at 4.22 s (measured). At that touchdown the other foot is in the air (it took off at the end of the
+  // walk-to-run stance) and its target moves by the carried shift: it takes its new track over within the foot blend,
+  // as a moved footstep's swing does. Measured in the 0.1 s after the touchdown, that swinging leg's hip roll, hip
+  // pitch and knee peak at 16, 71 and 69 N m with the hand-over, and at 180, 582 and 520 N m without it (its reference
+  // jumping by a fifth of the shift): the bound is the joint's URDF effort (180 N m each), which only the jump passes.
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(891.25, 0.0, 0.0)}, 6.0);
+  o.step_adjustment = StepAdjustmentOptions{};
+  Replanner replanner(sc);
+  const SimulationResult r = simulate(model, replanner, o);
+  BOOST_TEST(!r.fell, r.fall_reason);
+  const auto w2r = std::find_if(r.carried_shifts.begin(), r.carried_shifts.end(),
+                                [](const SimulationResult::StepShift& k) { return k.sequence == 1 && k.footstep == 0; });
+  BOOST_TEST_REQUIRE((w2r != r.carried_shifts.end()));
+  BOOST_TEST(w2r->shift.x() > 0.1);
+  const std::string side = sc.sequences[1].footsteps[0].foot == Foot::left ? "right" : "left";
+  for (const char* joint : {"_hip_roll", "_hip_pitch", "_knee"}) {
+    const std::string name = side + joint;
+    const auto j = static_cast<Eigen::Index>(std::find(r.joint_names.begin(), r.joint_names.end(), name) -
+                                             r.joint_names.begin());
+    BOOST_TEST_REQUIRE(static_cast<std::size_t>(j) < r.joint_names.size(), name);
+    double peak = 0.0;
+    for (const SimulationTick& k : r.ticks)
+      if (k.t >= w2r->t && k.t <= w2r->t + 0.1) peak = std::max(peak, std::abs(k.torques(j)));
+    BOOST_TEST_MESSAGE(name << " peaks at " << peak << " N m after the walk-to-run touchdown");
+    BOOST_TEST(peak <= r.torque_limits[static_cast<std::size_t>(j)], name << ": " << peak << " N m");
+  }
+}
+
 BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_with_a_longer_stance) {
   // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed backward in the flight after run 1's first
   // middle stance (the robustness scan's run_flight instant, 3.907 s), 580 N ≈ 0.75 m g for 0.1 s: the next

@@ -551,8 +551,10 @@ std::optional<CarriedShift> StepAdjuster::carried_shift(const Scenario& adjusted
                                 std::to_string(landings_.size()) + " footsteps in " +
                                 std::to_string(nominal_.sequences.size()) + " sequences, got another shape");
   const Landing* const landing = landing_at(touchdown);
-  // A walking footstep, or a run's first one after a walk (the walk-to-run swing, placed by the walking law): at
-  // either touchdown the other foot is on the ground or lifting off, so no target moves under a foot in the air.
+  // A walking footstep, or a run's first one after a walk (the walk-to-run swing, placed by the walking law). At a
+  // walking touchdown the double support follows and no later swing is under way; at the walk-to-run one the other
+  // foot is in the air (it took off at the end of the walk-to-run stance) and its target moves with the carry: the
+  // simulation hands that swing over to its new track, as for a moved footstep.
   if (landing == nullptr) return std::nullopt;
   const std::size_t j = landing->sequence;
   const bool walk_to_run = landing->footstep == 0 && j > 0 && nominal_.sequences[j - 1].gait == Gait::walk;

@@ -41,7 +41,7 @@
 ///
 /// **Carrying** (carry()). At a walking touchdown the landed footstep's shift carries into every later footstep: the
 /// path moves with the robot, and later shifts are measured from it. The walk-to-run swing's landing is placed by
-/// the law like a walking one.
+/// the law like a walking one, and its shift is carried too.
 ///
 /// **With replanning** (adjust(followed, unreplanned, state)): the footstep moves only when the replanned eCMP
 /// would leave the stance sole; the error is then measured against the plan without replans.
@@ -286,14 +286,16 @@ class StepAdjuster {
   ///         unchanged
   void retime(const StepTiming& timing);
 
-  /// The shift to carry at `touchdown` (options().carry_shift): that of the walking footstep landing there, from its
-  /// nominal foothold to where `adjusted` has it. carry() takes it over. Walking landings only: at a walking
-  /// touchdown no later footstep's swing has lifted off (the double support follows), so no swing in progress
-  /// changes its target.
+  /// The shift to carry at `touchdown` (options().carry_shift): that of the walking footstep landing there, or of the
+  /// walk-to-run swing's (a run's first footstep after a walk), from its nominal foothold to where `adjusted` has it.
+  /// carry() takes it over. Those landings only: at a walking touchdown no later footstep's swing has lifted off (the
+  /// double support follows); at the walk-to-run one the other foot is in the air, toward the next footstep, whose
+  /// move the caller's swing has to take over (the simulation blends it onto its new track). Later running landings
+  /// are not carried (docs/replanning.md, "Carrying the shift").
   /// @param adjusted the scenario as followed (footsteps moved and swings retimed so far)
   /// @param touchdown (s) a touchdown of this StepAdjuster's landings (1e-9 s)
-  /// @return nothing when the option is off, no landing is at `touchdown`, it is not a walking footstep's, or its
-  ///         footstep did not move; otherwise the shift
+  /// @return nothing when the option is off, no landing is at `touchdown`, it is neither a walking footstep's nor
+  ///         the walk-to-run one's, or its footstep did not move; otherwise the shift
   /// @throws std::invalid_argument if `adjusted` has another number of sequences or footsteps than the nominal one
   [[nodiscard]] std::optional<CarriedShift> carried_shift(const Scenario& adjusted, double touchdown) const;
 
