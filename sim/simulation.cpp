@@ -711,9 +711,11 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
                 adjusted_replanner->move_footsteps(*adjusted_scenario);  // as before: it planned them
                 throw;
               }
-              const Footstep& landed = carried.sequences[c->sequence].footsteps[c->footstep];
-              if (carried.sequences[c->sequence].gait == Gait::run && next_touchdown + 1 < touchdowns.size())
-                carried_swing.emplace(landed.foot == Foot::left ? 1 : 0, before, touchdowns[next_touchdown + 1]);
+              // The other foot, if it is in the air: it lands next (the feet alternate while one of them is).
+              const std::size_t other = carried.sequences[c->sequence].footsteps[c->footstep].foot == Foot::left ? 1 : 0;
+              if (!(other == 0 ? before.left_foot : before.right_foot).in_contact &&
+                  next_touchdown + 1 < touchdowns.size())
+                carried_swing.emplace(other, before, touchdowns[next_touchdown + 1]);
               adjusted_scenario = std::move(carried);
               result.carried_shifts.push_back({tp, c->sequence, c->footstep, c->shift, false});
             } catch (const std::exception&) {  // ScenarioError/PlanningError: the path stays where it was
