@@ -528,6 +528,10 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   std::optional<Scenario> adjusted_scenario;
   std::optional<StepAdjuster> adjuster;
   double next_timing_check = 0.0;  // plan time of the next step-timing check
+  // A swing in the air whose target a carried shift moved (at the walk-to-run landing the other foot took off at the
+  // end of the walk-to-run stance): that foot and its touchdown. It takes over its new track at the next replan that
+  // succeeds (the one at the carry's touchdown, normally), as a moved footstep's swing does.
+  std::optional<std::pair<std::size_t, double>> carried_swing;
   if (replanner != nullptr) result.control = o.step_adjustment ? "replan_step_adjust" : "replan";
   if (replanner != nullptr && o.step_adjustment) {
     if (replanner->scenario() == nullptr)
@@ -688,10 +692,6 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
         }
       }
       bool due = false;
-      // The swing in the air whose target a carried shift moved (the walk-to-run landing's: the other foot took off
-      // at the end of the walk-to-run stance), with its reference before the move and its touchdown; it takes over
-      // its new track after the touchdown's replan, as a moved footstep's swing does.
-      std::optional<std::tuple<std::size_t, PlanSample, double>> carried_swing;
       while (next_touchdown < touchdowns.size() && touchdowns[next_touchdown] <= tp) {
         // A moved walking footstep has landed: the later footsteps move with it (StepAdjuster::carry), before the
         // touchdown's replan below — the simulation's Replanner first, then the adjuster; if the adjuster cannot
@@ -702,7 +702,6 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
           if (const std::optional<CarriedShift> c = adjuster->carried_shift(*adjusted_scenario, touchdowns[next_touchdown])) {
             Scenario carried = *adjusted_scenario;
             carry_into_later_footsteps(carried, *c);
-            const PlanSample before = reference_at(s.time);
             try {
               adjusted_replanner->move_footsteps(carried);
               try {
@@ -713,9 +712,9 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
               }
               // The other foot, if it is in the air: it lands next (the feet alternate while one of them is).
               const std::size_t other = carried.sequences[c->sequence].footsteps[c->footstep].foot == Foot::left ? 1 : 0;
-              if (!(other == 0 ? before.left_foot : before.right_foot).in_contact &&
-                  next_touchdown + 1 < touchdowns.size())
-                carried_swing.emplace(other, before, touchdowns[next_touchdown + 1]);
+              const PlanSample now = reference_at(s.time);
+              if (!(other == 0 ? now.left_foot : now.right_foot).in_contact && next_touchdown + 1 < touchdowns.size())
+                carried_swing.emplace(other, touchdowns[next_touchdown + 1]);
               adjusted_scenario = std::move(carried);
               result.carried_shifts.push_back({tp, c->sequence, c->footstep, c->shift, false});
             } catch (const std::exception&) {  // ScenarioError/PlanningError: the path stays where it was
@@ -732,11 +731,16 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       if (due) {
         bool replanned_now = false;
         try {
+          // The followed reference so far (replan() changes only `replanned`), for a carried swing's hand-over.
+          const std::optional<PlanSample> before =
+              carried_swing ? std::optional<PlanSample>(reference_at(s.time)) : std::nullopt;
           replanned = active->replan(measured);
           result.replans.push_back(tp);
           replanned_now = true;
-          if (carried_swing)
-            take_over_swing(std::get<0>(*carried_swing), std::get<1>(*carried_swing), std::get<2>(*carried_swing));
+          if (carried_swing) {
+            take_over_swing(carried_swing->first, *before, carried_swing->second);
+            carried_swing.reset();
+          }
         } catch (const PlanningError&) {
           ++result.replan_failures;  // keep the current reference
         }
