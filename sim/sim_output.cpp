@@ -71,9 +71,19 @@ SimulationSummary summarize(const SimulationResult& r) {
   double sh = 0.0, st = 0.0;
   int plan_ticks = 0;
   ErrorSums plan, hold;
+  if (!r.ticks.empty()) {
+    s.joint_min.assign(nj, std::numeric_limits<double>::infinity());
+    s.joint_max.assign(nj, -std::numeric_limits<double>::infinity());
+  }
   for (const SimulationTick& t : r.ticks) {
     for (std::size_t j = 0; j < nj; ++j)
       s.peak_torque[j] = std::max(s.peak_torque[j], std::abs(t.torques(static_cast<Eigen::Index>(j))));
+    if (static_cast<std::size_t>(t.joint_angles.size()) == nj)
+      for (std::size_t j = 0; j < nj; ++j) {
+        const double q = t.joint_angles(static_cast<Eigen::Index>(j));
+        s.joint_min[j] = std::min(s.joint_min[j], q);
+        s.joint_max[j] = std::max(s.joint_max[j], q);
+      }
     s.max_hand_above_shoulder = std::max(s.max_hand_above_shoulder, t.hand_above_shoulder);
     // 1e-9 s: the tick at the plan's end is the plan's (ticks are k·1 ms from the plan's start, rounded).
     if (r.plan_duration > 0.0 && t.t > r.plan_duration + 1e-9) {
@@ -102,6 +112,13 @@ SimulationSummary summarize(const SimulationResult& r) {
   s.peak_torque_ratio.assign(nj, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t j = 0; j < nj && j < r.torque_limits.size(); ++j)
     if (r.torque_limits[j] > 0.0) s.peak_torque_ratio[j] = s.peak_torque[j] / r.torque_limits[j];
+  // Past the position range: below the lower limit or above the upper one, whichever is more (joints with limits
+  // and an angle seen only).
+  for (std::size_t j = 0; j < s.joint_min.size() && j < r.joint_lower.size() && j < r.joint_upper.size(); ++j) {
+    if (!std::isfinite(s.joint_min[j])) continue;  // no tick carried angles
+    const double beyond = std::max(r.joint_lower[j] - s.joint_min[j], s.joint_max[j] - r.joint_upper[j]);
+    if (beyond > s.max_beyond_joint_range) s.max_beyond_joint_range = beyond, s.beyond_joint_range_joint = static_cast<int>(j);
+  }
   for (const StanceKnee& k : r.stance_knees) {
     double& m = k.running ? s.max_run_knee_flexion : s.max_walk_knee_flexion;
     if (!(m >= k.flexion)) m = k.flexion;  // NaN (none yet) or below
@@ -245,6 +262,19 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   for (std::size_t i = 0; i < r.joint_names.size(); ++i)
     ratio[r.joint_names[i]] = std::isnan(s.peak_torque_ratio[i]) ? nlohmann::json(nullptr) : nlohmann::json(s.peak_torque_ratio[i]);
   j["peak_torque_ratio"] = ratio;
+  // The joints' position ranges as simulated against the URDF's (not enforced: no joint stops in the simulation).
+  nlohmann::json range = nlohmann::json::object();
+  for (std::size_t i = 0; i < r.joint_names.size() && i < s.joint_min.size(); ++i) {
+    if (!std::isfinite(s.joint_min[i])) continue;
+    nlohmann::json e = {{"min", s.joint_min[i]}, {"max", s.joint_max[i]}};
+    if (i < r.joint_lower.size() && i < r.joint_upper.size()) e["lower"] = r.joint_lower[i], e["upper"] = r.joint_upper[i];
+    range[r.joint_names[i]] = std::move(e);
+  }
+  j["joint_range_rad"] = std::move(range);
+  j["max_beyond_joint_range"] = {
+      {"rad", s.max_beyond_joint_range},
+      {"joint", s.beyond_joint_range_joint < 0 ? nlohmann::json(nullptr)
+                                               : nlohmann::json(r.joint_names[static_cast<std::size_t>(s.beyond_joint_range_joint)])}};
   j["max_hand_above_shoulder_m"] =
       std::isfinite(s.max_hand_above_shoulder) ? nlohmann::json(s.max_hand_above_shoulder) : nlohmann::json(nullptr);
   const auto deg_or_null = [](double rad) { return std::isnan(rad) ? nlohmann::json(nullptr) : nlohmann::json(rad * 180.0 / M_PI); };

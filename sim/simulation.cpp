@@ -414,6 +414,8 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
   for (const RobotJoint* j : model.actuated()) {
     result.joint_names.push_back(j->name);
     result.torque_limits.push_back(j->effort);
+    result.joint_lower.push_back(j->lower);
+    result.joint_upper.push_back(j->upper);
   }
   const PlanConstants& pc = plan.constants();
   const std::array<Eigen::Vector3d, 4> corners = sole_corners(pc.foot_length, pc.foot_width);

@@ -131,12 +131,27 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 std::to_string(options_.hand_height_kp) + " and " +
                                 std::to_string(options_.hand_height_kd));
   arms_ = links.hands.size();
+  if (!(options_.knee_guard_band > 0.0) || !(options_.weight_knee_guard >= 0.0) || !(options_.knee_guard_kp >= 0.0) ||
+      !(options_.knee_guard_kd >= 0.0) ||
+      !std::isfinite(options_.knee_guard_band + options_.weight_knee_guard + options_.knee_guard_kp + options_.knee_guard_kd))
+    throw std::invalid_argument("WholeBodyController: knee guard: expected a positive band and non-negative finite "
+                                "weight and gains, got band " + std::to_string(options_.knee_guard_band) + " rad, weight " +
+                                std::to_string(options_.weight_knee_guard) + ", gains " +
+                                std::to_string(options_.knee_guard_kp) + " and " + std::to_string(options_.knee_guard_kd));
+  for (const std::string& knee : links.knees) {
+    const auto a = std::find_if(actuated.begin(), actuated.end(), [&](const RobotJoint* j) { return j->name == knee; });
+    if (a == actuated.end())
+      throw std::invalid_argument("WholeBodyController: knee guard: expected an actuated joint named " + knee + ", got none");
+    knees_.push_back(static_cast<int>(a - actuated.begin()));
+    knee_lower_.push_back((*a)->lower);
+  }
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);
   Workspace& w = *ws_;
   w.B = Eigen::MatrixXd::Zero(w.nv, w.nu);
   w.B.block(6, 0, nj, nj).setIdentity();  // Sᵀ: torques act on the joints only
-  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_);  // centroidal, two feet, torso, posture, hands
+  // centroidal, two feet, torso, posture, hands, knees
+  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_) + static_cast<int>(knees_.size());
   w.D.resize(rows, w.nu);
   w.d.resize(rows);
   w.w.resize(rows);
@@ -265,6 +280,17 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     w.d(r) = o.hand_height_kp * (h_on - h) - o.hand_height_kd * h_dot -
              (hand.bias_acceleration(5) - shoulder.bias_acceleration(5)) - w.hand_row.dot(w.acc_free);
     w.w(r) = o.weight_hand_height * sigma * sigma;
+    ++r;
+  }
+  // Knees bend forward only: q̈ = k_p (q_on − q) − k_d q̇, q_on = lower + band, weighted w σ² (the options); the
+  // joint's acceleration is row 6 + j of ν̇ = Q u + ν̇_MB.
+  for (std::size_t k = 0; k < knees_.size(); ++k) {
+    const int j = knees_[k];
+    const double q = s.joint_positions(j), q_on = knee_lower_[k] + o.knee_guard_band;
+    const double sigma = std::clamp((q_on - q) / o.knee_guard_band, 0.0, 1.0);
+    w.D.row(r) = w.Q.row(6 + j);
+    w.d(r) = o.knee_guard_kp * (q_on - q) - o.knee_guard_kd * s.joint_velocities(j) - w.acc_free(6 + j);
+    w.w(r) = o.weight_knee_guard * sigma * sigma;
     ++r;
   }
 

@@ -102,6 +102,37 @@ BOOST_AUTO_TEST_CASE(the_hold_after_the_plan_is_summarized_separately) {
   BOOST_TEST(j["hold"]["rms_mm"]["dcm"][0].get<double>() == s.hold.rms_dcm_mm.x());
 }
 
+BOOST_AUTO_TEST_CASE(joints_past_their_urdf_range_are_reported) {
+  // The synthetic run's angles: joint a 0, 0.1, 0.2, 0.3 rad, joint b −0.25 rad at every tick. With a in
+  // [−1, 0.25] and b in [0, 1], a ends 0.05 rad above its range and b stays 0.25 rad below its: b is the worst
+  // (the values by hand; 1e-12: one subtraction of numbers below 1).
+  SimulationResult r = synthetic();
+  r.joint_lower = {-1.0, 0.0};
+  r.joint_upper = {0.25, 1.0};
+  const SimulationSummary s = summarize(r);
+  BOOST_TEST_REQUIRE(s.joint_min.size() == 2u);
+  BOOST_TEST(s.joint_min[0] == 0.0);
+  BOOST_TEST(std::abs(s.joint_max[0] - 0.3) < 1e-12);
+  BOOST_TEST(s.joint_min[1] == -0.25);
+  BOOST_TEST(s.joint_max[1] == -0.25);
+  BOOST_TEST(s.beyond_joint_range_joint == 1);
+  BOOST_TEST(std::abs(s.max_beyond_joint_range - 0.25) < 1e-12);
+  const nlohmann::json j = simulation_json(r, s, "a.yaml", "b.urdf", {}, "");
+  BOOST_TEST(j["max_beyond_joint_range"]["joint"].get<std::string>() == "b");
+  BOOST_TEST(std::abs(j["max_beyond_joint_range"]["rad"].get<double>() - 0.25) < 1e-12);
+  BOOST_TEST(std::abs(j["joint_range_rad"]["a"]["max"].get<double>() - 0.3) < 1e-12);
+  BOOST_TEST(j["joint_range_rad"]["a"]["upper"].get<double>() == 0.25);
+  // Widened to hold both, nothing is past its range; without limits nothing is compared.
+  r.joint_lower = {-1.0, -1.0};
+  r.joint_upper = {1.0, 1.0};
+  BOOST_TEST(summarize(r).max_beyond_joint_range == 0.0);
+  BOOST_TEST(summarize(r).beyond_joint_range_joint == -1);
+  r.joint_lower.clear();
+  r.joint_upper.clear();
+  BOOST_TEST(summarize(r).beyond_joint_range_joint == -1);
+  BOOST_TEST(simulation_json(r, summarize(r), "a.yaml", "b.urdf", {}, "")["max_beyond_joint_range"]["joint"].is_null());
+}
+
 BOOST_AUTO_TEST_CASE(csv_and_json_have_the_issue_formats) {
   const SimulationResult r = synthetic();
   std::ostringstream os;

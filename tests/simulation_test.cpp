@@ -368,6 +368,43 @@ BOOST_AUTO_TEST_CASE(every_shipped_scenario_keeps_the_hands_down_and_the_arms_wi
   }
 }
 
+BOOST_AUTO_TEST_CASE(the_stepping_stones_keep_their_knees_bending_forward) {
+  // The simulation has no joint stops: a knee that straightens can pass its URDF lower limit (0, straight) and bend
+  // backward, and the run goes on as if the robot could. stepping-stones.yaml at its former running heights (apex
+  // 0.92 m, touchdown 0.89 m) straightened the swing knee that lifts off the last walking stone in the flight (the
+  // trailing foot held back by its swing polynomial while the CoM rises to the apex) and bent it backward, to
+  // −1.77 rad (measured), where the robot then stood. At the shipped 0.91 / 0.88 m both knees stay within their URDF
+  // range all run long (measured: 0.26 rad at the lowest). The former heights are the check's failing case. The bound:
+  // the URDF lower limit to 1e-3 rad (the recorded angles are the simulated ones; no rounding near that).
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  const auto past_knee_range = [&](const Scenario& sc) {
+    SimulationOptions o;
+    o.frame_period = 0.0;
+    o.step_adjustment = StepAdjustmentOptions{};
+    Replanner replanner(sc);
+    const SimulationResult r = simulate(model, replanner, o);
+    const SimulationSummary s = summarize(r);
+    double beyond = -std::numeric_limits<double>::infinity();
+    for (const std::string& knee : o.links.knees) {
+      const auto j = static_cast<std::size_t>(std::find(r.joint_names.begin(), r.joint_names.end(), knee) -
+                                              r.joint_names.begin());
+      BOOST_TEST_REQUIRE(j < r.joint_names.size(), knee);
+      beyond = std::max(beyond, r.joint_lower[j] - s.joint_min[j]);
+    }
+    BOOST_TEST_MESSAGE("fell " << r.fell << ", knees past their lower limit by " << beyond << " rad");
+    return std::make_pair(r.fell, beyond);
+  };
+  const Scenario shipped = scenario("stepping-stones.yaml");
+  const auto [fell, beyond] = past_knee_range(shipped);
+  BOOST_TEST(!fell);
+  BOOST_TEST(beyond <= 1e-3);
+  Scenario former = shipped;
+  former.running->apex_height = 0.92;
+  former.running->touchdown_height = 0.89;
+  const auto [fell_former, beyond_former] = past_knee_range(former);
+  BOOST_TEST(beyond_former > 0.5);
+}
+
 BOOST_AUTO_TEST_CASE(the_upright_walk_bends_the_stance_knee_at_most_30_degrees_within_every_torque_limit) {
   // Issue 17, item 1: in walking the stance knee bends ≤ 30° at mid single support (human: ≈ 15–20°, J. Perry, Gait
   // Analysis, 1992) — scenarios/walk-upright.yaml, whose heights fit the robot (its comments). In the default closed

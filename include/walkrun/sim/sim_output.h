@@ -50,6 +50,13 @@ struct SimulationSummary {
   /// The highest any hand rose above its shoulder over all ticks (m; SimulationTick::hand_above_shoulder; −∞ when
   /// no hands are named). Negative: the hands stayed below the shoulders throughout.
   double max_hand_above_shoulder = -std::numeric_limits<double>::infinity();
+  /// Per joint, the simulated angle's smallest and largest value over all ticks (rad; SimulationTick::joint_angles;
+  /// empty for a run without ticks).
+  std::vector<double> joint_min, joint_max;
+  /// How far any joint went past its URDF position range over all ticks (rad, ≥ 0: max over the joints of
+  /// lower − joint_min and joint_max − upper; 0 within every range or without limits), and that joint (−1: none).
+  double max_beyond_joint_range = 0.0;
+  int beyond_joint_range_joint = -1;
   /// The largest stance-knee flexion (rad; SimulationResult::stance_knees) at the middle of a walking single support
   /// and at the peak force of a running stance (NaN where the run had none).
   double max_walk_knee_flexion = std::numeric_limits<double>::quiet_NaN();

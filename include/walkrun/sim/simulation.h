@@ -131,6 +131,9 @@ struct SimulationResult {
   RobotLinkNames links;                   ///< the names the run found the robot's parts by
   std::vector<std::string> joint_names;   ///< actuated joints in RobotModel order
   std::vector<double> torque_limits;      ///< their effort limits (N m)
+  /// Their URDF position limits (rad), lower and upper. The simulation does not enforce them (no joint stops):
+  /// SimulationSummary::max_beyond_joint_range reports how far the run went past them.
+  std::vector<double> joint_lower, joint_upper;
   std::vector<SimulationTick> ticks;      ///< plan time ≥ 0 only
   double plan_duration = 0.0;             ///< the plan's duration (s): ticks after it are the hold
   std::vector<PoseFrame> frames;
