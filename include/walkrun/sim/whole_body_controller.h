@@ -107,7 +107,8 @@ struct WholeBodyControllerOptions {
   /// one-sided task ḧ = k_p (h_on − h) − k_d ḣ, h_on = hand_height_limit − hand_height_band, weighted
   /// weight_hand_height · σ², σ = (h − h_on)/band clamped to [0, 1]: off while the hand hangs below h_on, full
   /// weight from the limit up. Unpushed, the shipped scenarios keep the hands ≥ 0.30 m below the shoulders
-  /// (stepping-stones.yaml; thesis.yaml 0.43 m; sim.json `max_hand_above_shoulder_m`), where it is off.
+  /// (stepping-stones.yaml at its former running heights; at its present ones 0.41 m, corner.yaml 0.40 m, thesis.yaml
+  /// 0.43 m; sim.json `max_hand_above_shoulder_m`), where it is off.
   /// hand_height_limit (m): where the task reaches full weight. Measured on thesis.yaml's two strongest survived
   /// running pushes before the carried shift (`--push 3.757,-450,0,0,0.1`, `--push 3.907,-580,0,0,0.1`; without the
   /// task the hands rose 0.44 and 0.47 m above the shoulders): with a band of 0.15 m, at −0.1 m and weight 100 they
