@@ -140,8 +140,10 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 std::to_string(options_.knee_guard_kp) + " and " + std::to_string(options_.knee_guard_kd));
   for (const std::string& knee : links.knees) {
     const auto a = std::find_if(actuated.begin(), actuated.end(), [&](const RobotJoint* j) { return j->name == knee; });
-    if (a == actuated.end())
+    if (a == actuated.end()) {
+      if (options_.weight_knee_guard == 0.0) continue;  // off: nothing to guard
       throw std::invalid_argument("WholeBodyController: knee guard: expected an actuated joint named " + knee + ", got none");
+    }
     knees_.push_back(static_cast<int>(a - actuated.begin()));
     knee_lower_.push_back((*a)->lower);
   }

@@ -79,4 +79,23 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
         with(&WholeBodyControllerOptions::hand_height_limit, std::numeric_limits<double>::quiet_NaN())})
     BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), h),
                       std::invalid_argument);
+  // The knee guard: a band that is not positive, a negative or non-finite weight or gain, and (when on) a knee the
+  // robot does not have, named.
+  for (const WholeBodyControllerOptions& k :
+       {with(&WholeBodyControllerOptions::knee_guard_band, 0.0), with(&WholeBodyControllerOptions::weight_knee_guard, -1.0),
+        with(&WholeBodyControllerOptions::knee_guard_kp, -1.0),
+        with(&WholeBodyControllerOptions::weight_knee_guard, std::numeric_limits<double>::infinity())})
+    BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), k),
+                      std::invalid_argument);
+  RobotLinkNames no_knee;
+  no_knee.knees = {"left_knee", "right_kneecap"};
+  try {
+    WholeBodyController(model, no_knee, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25),
+                        with(&WholeBodyControllerOptions::weight_knee_guard, 1000.0));
+    BOOST_ERROR("a missing knee was accepted with the knee guard on");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()) ==
+               "WholeBodyController: knee guard: expected an actuated joint named right_kneecap, got none");
+  }
+  BOOST_CHECK_NO_THROW(WholeBodyController(model, no_knee, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25)));
 }
