@@ -301,8 +301,9 @@ int run(const Args& a) {
   const std::string beyond_range =
       s.beyond_joint_range_joint < 0
           ? std::string("every joint within its URDF range")
-          : fmt::format("{} {:.2f} rad past its URDF range",
-                        r.joint_names[static_cast<std::size_t>(s.beyond_joint_range_joint)], s.max_beyond_joint_range);
+          : fmt::format("{} {} rad past its URDF range", r.joint_names[static_cast<std::size_t>(s.beyond_joint_range_joint)],
+                        s.max_beyond_joint_range >= 0.01 ? fmt::format("{:.2f}", s.max_beyond_joint_range)
+                                                          : fmt::format("{:.1e}", s.max_beyond_joint_range));
   for (std::size_t i = 0; i < s.peak_torque_ratio.size(); ++i)
     if (s.peak_torque_ratio[i] > worst_ratio.second) worst_ratio = {r.joint_names[i], s.peak_torque_ratio[i]};
   std::cout << fmt::format(
