@@ -8,8 +8,10 @@
 #   0.9591 m, but in simulation that swing's knee straightened in the flight and bent backward, to −1.77 rad, and the
 #   robot ended its walk on it; with the controller's knee guard it fell at 4.0 s. 0.91 m keeps the knees forward:
 #   docs/simulation.md, "Joint ranges".)
-# - touchdown_height 0.88 m and a longer stance T_s = 0.16 s (0.89 m with the 0.91 m apex leaves a stance of the
-#   second run taking off falling, which the planner refuses).
+# - touchdown_height 0.88 m and a longer stance T_s = 0.16 s: the peak leg force is 3.14 body weights (measured:
+#   max force_z / (m g) of `walkrun plan scenarios/stepping-stones.yaml`). Tried: 0.91 / 0.89 m fell in simulation
+#   at 4.5 s (with the knee guard on); an apex of 0.90 m leaves a stance of the second run taking off falling, which
+#   the planner refuses.
 # - heel-to-toe walking eCMP (Fig. 6.2 style) and a focus 0.1 m below each stone.
 robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}
 walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: heel_to_toe, heel_to_toe: 0.03, transfer: 0.40}
