@@ -111,11 +111,14 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
     throw std::invalid_argument("WholeBodyController: expected a non-negative finite arm swing gain and limit, got " +
                                 std::to_string(options_.arm_swing_gain) + " and " +
                                 std::to_string(options_.arm_swing_limit));
+  // The index of the actuated joint named `name`, or −1.
+  const auto index_of = [&actuated](const std::string& name) {
+    const auto a = std::find_if(actuated.begin(), actuated.end(), [&](const RobotJoint* j) { return j->name == name; });
+    return a == actuated.end() ? -1 : static_cast<int>(a - actuated.begin());
+  };
   for (std::size_t k = 0; k < 2; ++k) {
-    const auto a = std::find_if(actuated.begin(), actuated.end(),
-                                [&](const RobotJoint* j) { return j->name == options_.arm_swing_joints[k]; });
-    if (a != actuated.end()) arm_swing_[k] = static_cast<int>(a - actuated.begin());
-    else if (options_.arm_swing_gain > 0.0)
+    arm_swing_[k] = index_of(options_.arm_swing_joints[k]);
+    if (arm_swing_[k] < 0 && options_.arm_swing_gain > 0.0)
       throw std::invalid_argument("WholeBodyController: arm swing: expected an actuated joint named " +
                                   options_.arm_swing_joints[k] + ", got none");
   }
@@ -139,13 +142,13 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 std::to_string(options_.weight_knee_guard) + ", gains " +
                                 std::to_string(options_.knee_guard_kp) + " and " + std::to_string(options_.knee_guard_kd));
   for (const std::string& knee : links.knees) {
-    const auto a = std::find_if(actuated.begin(), actuated.end(), [&](const RobotJoint* j) { return j->name == knee; });
-    if (a == actuated.end()) {
+    const int j = index_of(knee);
+    if (j < 0) {
       if (options_.weight_knee_guard == 0.0) continue;  // off: nothing to guard
       throw std::invalid_argument("WholeBodyController: knee guard: expected an actuated joint named " + knee + ", got none");
     }
-    knees_.push_back(static_cast<int>(a - actuated.begin()));
-    knee_lower_.push_back((*a)->lower);
+    knees_.push_back(j);
+    knee_lower_.push_back(actuated[static_cast<std::size_t>(j)]->lower);
   }
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);

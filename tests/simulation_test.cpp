@@ -48,6 +48,14 @@ detail::WorldSetup toro_world_setup() {
   return setup;
 }
 
+/// The index of the actuated joint `name` in `r` (RobotModel order); fails the test when the run has none.
+std::size_t joint_index(const SimulationResult& r, const std::string& name) {
+  const auto j = static_cast<std::size_t>(std::find(r.joint_names.begin(), r.joint_names.end(), name) -
+                                          r.joint_names.begin());
+  BOOST_TEST_REQUIRE(j < r.joint_names.size(), name);
+  return j;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(standing_three_seconds_drifts_less_than_a_millimetre) {
@@ -386,9 +394,7 @@ BOOST_AUTO_TEST_CASE(the_stepping_stones_keep_their_knees_bending_forward) {
     const SimulationSummary s = summarize(r);
     double beyond = -std::numeric_limits<double>::infinity();
     for (const std::string& knee : o.links.knees) {
-      const auto j = static_cast<std::size_t>(std::find(r.joint_names.begin(), r.joint_names.end(), knee) -
-                                              r.joint_names.begin());
-      BOOST_TEST_REQUIRE(j < r.joint_names.size(), knee);
+      const std::size_t j = joint_index(r, knee);
       beyond = std::max(beyond, r.joint_lower[j] - s.joint_min[j]);
     }
     BOOST_TEST_MESSAGE("fell " << r.fell << ", knees past their lower limit by " << beyond << " rad");
@@ -667,14 +673,12 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
   const std::string side = sc.sequences[1].footsteps[0].foot == Foot::left ? "right" : "left";
   for (const char* joint : {"_hip_roll", "_hip_pitch", "_knee"}) {
     const std::string name = side + joint;
-    const auto j = static_cast<Eigen::Index>(std::find(r.joint_names.begin(), r.joint_names.end(), name) -
-                                             r.joint_names.begin());
-    BOOST_TEST_REQUIRE(static_cast<std::size_t>(j) < r.joint_names.size(), name);
+    const std::size_t j = joint_index(r, name);
     double peak = 0.0;
     for (const SimulationTick& k : r.ticks)
-      if (k.t >= w2r->t && k.t <= w2r->t + 0.1) peak = std::max(peak, std::abs(k.torques(j)));
+      if (k.t >= w2r->t && k.t <= w2r->t + 0.1) peak = std::max(peak, std::abs(k.torques(static_cast<Eigen::Index>(j))));
     BOOST_TEST_MESSAGE(name << " peaks at " << peak << " N m after the walk-to-run touchdown");
-    BOOST_TEST(peak <= r.torque_limits[static_cast<std::size_t>(j)], name << ": " << peak << " N m");
+    BOOST_TEST(peak <= r.torque_limits[j], name << ": " << peak << " N m");
   }
 }
 
@@ -788,9 +792,6 @@ BOOST_AUTO_TEST_CASE(the_arms_swing_in_counter_phase_to_the_legs) {
   // stay within 2° of their posture: the check can fail.
   const RobotModel robot = load_robot_model(toro_urdf_path());
   const Plan plan = make_plan(scenario("walk.yaml"));
-  const auto index = [&](const SimulationResult& r, const std::string& name) {
-    return static_cast<Eigen::Index>(std::find(r.joint_names.begin(), r.joint_names.end(), name) - r.joint_names.begin());
-  };
   const auto run = [&](double gain) {
     SimulationOptions o;
     o.frame_period = 0.0;
@@ -812,12 +813,14 @@ BOOST_AUTO_TEST_CASE(the_arms_swing_in_counter_phase_to_the_legs) {
   const SimulationResult swinging = run(WholeBodyControllerOptions{}.arm_swing_gain);
   BOOST_REQUIRE(!swinging.fell);
   std::vector<double> d, left, right;
+  const auto left_pitch = static_cast<Eigen::Index>(joint_index(swinging, "left_shoulder_pitch"));
+  const auto right_pitch = static_cast<Eigen::Index>(joint_index(swinging, "right_shoulder_pitch"));
   for (const SimulationTick& t : swinging.ticks) {
     if (t.t < 0.0 || t.t > plan.duration()) continue;
     const PlanSample p = plan.evaluate(t.t);
     d.push_back(p.right_foot.position.x() - p.left_foot.position.x());
-    left.push_back(t.joint_angles(index(swinging, "left_shoulder_pitch")));
-    right.push_back(t.joint_angles(index(swinging, "right_shoulder_pitch")));
+    left.push_back(t.joint_angles(left_pitch));
+    right.push_back(t.joint_angles(right_pitch));
   }
   const double cl = correlation(left, d), cr = correlation(right, d);
   const auto [lo, hi] = std::minmax_element(left.begin(), left.end());
@@ -829,8 +832,7 @@ BOOST_AUTO_TEST_CASE(the_arms_swing_in_counter_phase_to_the_legs) {
   const SimulationResult still = run(0.0);
   BOOST_REQUIRE(!still.fell);
   double most = 0.0;
-  for (const SimulationTick& t : still.ticks)
-    most = std::max(most, std::abs(t.joint_angles(index(still, "left_shoulder_pitch"))));
+  for (const SimulationTick& t : still.ticks) most = std::max(most, std::abs(t.joint_angles(left_pitch)));
   BOOST_TEST_MESSAGE("no swing: the left arm within " << most * 180 / M_PI << "°");
   BOOST_TEST(most < 2.0 * M_PI / 180.0);
 }
