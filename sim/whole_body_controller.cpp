@@ -141,10 +141,10 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 "weight and gains, got band " + std::to_string(options_.knee_guard_band) + " rad, weight " +
                                 std::to_string(options_.weight_knee_guard) + ", gains " +
                                 std::to_string(options_.knee_guard_kp) + " and " + std::to_string(options_.knee_guard_kd));
-  for (const std::string& knee : links.knees) {
+  // Off (weight 0, the default): no rows, so the tick computes none.
+  for (const std::string& knee : options_.weight_knee_guard > 0.0 ? links.knees : std::vector<std::string>{}) {
     const int j = index_of(knee);
     if (j < 0) {
-      if (options_.weight_knee_guard == 0.0) continue;  // off: nothing to guard
       throw std::invalid_argument("WholeBodyController: knee guard: expected an actuated joint named " + knee + ", got none");
     }
     knees_.push_back(j);
