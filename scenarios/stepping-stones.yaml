@@ -5,17 +5,18 @@
 #   stone) by at least 0.02 m even where the next stone is 4 cm lower, so every apex stays reachable from the
 #   walk-to-run stance. (0.93 m, before issue 17, asked the right leg for 0.9633 m in the swing that lifts off the
 #   last walking stone — beyond robot.leg_length 0.96 m, `walkrun verify`'s swing reach. 0.92 m passed verify with
-#   0.9591 m, but in simulation that swing's knee straightened in the flight and bent backward, to −1.77 rad, and the
-#   robot ended its walk on it; with the controller's knee guard it fell at 4.0 s. 0.91 m keeps the knees forward:
-#   docs/simulation.md, "Joint ranges".)
-# - touchdown_height 0.88 m and a longer stance T_s = 0.16 s: the peak leg force is 3.14 body weights (measured:
-#   max force_z / (m g) of `walkrun plan scenarios/stepping-stones.yaml`). Tried: 0.91 / 0.89 m fell in simulation
-#   at 4.5 s (with the knee guard on); an apex of 0.90 m leaves a stance of the second run taking off falling, which
-#   the planner refuses.
+#   0.9591 m, but in simulation without joint stops that swing's knee straightened in the flight and bent backward,
+#   to −1.77 rad, and the robot ended its walk on it. docs/simulation.md, "Joint ranges".)
+# - touchdown_height 0.87 m and a longer stance T_s = 0.16 s: the peak leg force is 3.35 body weights (measured:
+#   max force_z / (m g) of `walkrun plan scenarios/stepping-stones.yaml`). With the joint stops (issue 18) the former
+#   0.88 m fell at 4.9 s: the run-to-walk landing asked an ankle for more dorsiflexion than its −0.8 rad. Measured
+#   with the stops over apex 0.90–0.93 × touchdown 0.87–0.90 × stance 0.14–0.18 s: at 0.87 m every apex of 0.90–0.92
+#   m stands to the end (0.90 m / 0.18 s: the planner refuses a stance taking off falling); at 0.88 m some stand, some
+#   lean 0.12 rad into a hip stop; at 0.89–0.90 m all fall, and at 0.93 m all but 0.87 m / 0.18 s.
 # - heel-to-toe walking eCMP (Fig. 6.2 style) and a focus 0.1 m below each stone.
 robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}
 walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: heel_to_toe, heel_to_toe: 0.03, transfer: 0.40}
-running: {stance: 0.16, apex_height: 0.91, touchdown_height: 0.88, min_apex_drop: 0.01, focus_depth: 0.1}
+running: {stance: 0.16, apex_height: 0.91, touchdown_height: 0.87, min_apex_drop: 0.01, focus_depth: 0.1}
 swing:   {height: 0.10}
 start:   {left: [0.0, 0.1, 0.0], right: [0.0, -0.1, 0.0]}
 sequences:

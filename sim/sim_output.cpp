@@ -78,6 +78,11 @@ SimulationSummary summarize(const SimulationResult& r) {
   for (const SimulationTick& t : r.ticks) {
     for (std::size_t j = 0; j < nj; ++j)
       s.peak_torque[j] = std::max(s.peak_torque[j], std::abs(t.torques(static_cast<Eigen::Index>(j))));
+    if (static_cast<std::size_t>(t.stop_torques.size()) == nj) {
+      s.peak_stop_torque.resize(nj, 0.0);
+      for (std::size_t j = 0; j < nj; ++j)
+        s.peak_stop_torque[j] = std::max(s.peak_stop_torque[j], std::abs(t.stop_torques(static_cast<Eigen::Index>(j))));
+    }
     if (static_cast<std::size_t>(t.joint_angles.size()) == nj)
       for (std::size_t j = 0; j < nj; ++j) {
         const double q = t.joint_angles(static_cast<Eigen::Index>(j));
@@ -119,6 +124,8 @@ SimulationSummary summarize(const SimulationResult& r) {
     const double beyond = std::max(r.joint_lower[j] - s.joint_min[j], s.joint_max[j] - r.joint_upper[j]);
     if (beyond > s.max_beyond_joint_range) s.max_beyond_joint_range = beyond, s.beyond_joint_range_joint = static_cast<int>(j);
   }
+  for (std::size_t j = 0; j < s.peak_stop_torque.size(); ++j)
+    if (s.peak_stop_torque[j] > s.max_stop_torque) s.max_stop_torque = s.peak_stop_torque[j], s.stop_torque_joint = static_cast<int>(j);
   for (const StanceKnee& k : r.stance_knees) {
     double& m = k.running ? s.max_run_knee_flexion : s.max_walk_knee_flexion;
     if (!(m >= k.flexion)) m = k.flexion;  // NaN (none yet) or below
@@ -262,7 +269,7 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
   for (std::size_t i = 0; i < r.joint_names.size(); ++i)
     ratio[r.joint_names[i]] = std::isnan(s.peak_torque_ratio[i]) ? nlohmann::json(nullptr) : nlohmann::json(s.peak_torque_ratio[i]);
   j["peak_torque_ratio"] = ratio;
-  // The joints' position ranges as simulated against the URDF's (not enforced: no joint stops in the simulation).
+  // The joints' position ranges as simulated against the URDF's (where the joint stops are, when they are on).
   nlohmann::json range = nlohmann::json::object();
   for (std::size_t i = 0; i < r.joint_names.size() && i < s.joint_min.size(); ++i) {
     if (!std::isfinite(s.joint_min[i])) continue;
@@ -275,6 +282,14 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
       {"rad", s.max_beyond_joint_range},
       {"joint", s.beyond_joint_range_joint < 0 ? nlohmann::json(nullptr)
                                                : nlohmann::json(r.joint_names[static_cast<std::size_t>(s.beyond_joint_range_joint)])}};
+  j["joint_stops"] = {
+      {"enabled", r.joint_stops.enabled},
+      {"stiffness_Nm_per_rad", r.joint_stops.stiffness},
+      {"dissipation_s_per_rad", r.joint_stops.dissipation},
+      {"peak_torque_Nm", by_joint(s.peak_stop_torque)},
+      {"max", {{"Nm", s.max_stop_torque},
+               {"joint", s.stop_torque_joint < 0 ? nlohmann::json(nullptr)
+                                                 : nlohmann::json(r.joint_names[static_cast<std::size_t>(s.stop_torque_joint)])}}}};
   j["max_hand_above_shoulder_m"] =
       std::isfinite(s.max_hand_above_shoulder) ? nlohmann::json(s.max_hand_above_shoulder) : nlohmann::json(nullptr);
   const auto deg_or_null = [](double rad) { return std::isnan(rad) ? nlohmann::json(nullptr) : nlohmann::json(rad * 180.0 / M_PI); };

@@ -131,6 +131,7 @@ struct SimbodyWorld::Impl {
   std::vector<SimTK::MobilizedBodyIndex> hands, shoulders;  // ArmLinks::hands, ::shoulders
   std::vector<SimTK::MobilizedBodyIndex> links;  // RobotModel order
   std::vector<int> joint_q, joint_u;
+  std::vector<SimTK::Force::MobilityLinearStop> stops;  ///< per revolute joint (RobotModel order), when enabled
   SimTK::State state;
   int nu = 0;
   ControlCallback control;
@@ -195,6 +196,14 @@ struct SimbodyWorld::Impl {
         bodies->push_back(b->second);
       }
     for (const RobotLink& l : m.links) links.push_back(robot.bodies.at(l.name));
+    if (setup.joint_stops.enabled) {
+      std::size_t k = 0;  // joint_bodies lists the revolute joints in model order
+      for (const RobotJoint& j : m.joints) {
+        if (j.type != RobotJoint::Type::revolute) continue;
+        stops.emplace_back(forces, matter.getMobilizedBody(robot.joint_bodies[k++]), SimTK::MobilizerQIndex(0),
+                           setup.joint_stops.stiffness, setup.joint_stops.dissipation, j.lower, j.upper);
+      }
+    }
     system.addEventHandler(new ControlHandler(*this, s.control_period));  // the system owns it
     stone_contact.stones = &setup.stones;
     stone_contact.p = c;
@@ -415,6 +424,18 @@ struct SimbodyWorld::Impl {
     for_each_stone_force(state, [&](SimTK::MobilizedBodyIndex b, const Eigen::Vector3d&, const Eigen::Vector3d& f) {
       (b == left ? m.left_force : m.right_force) += f;
     });
+    m.stop_torques = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(joint_u.size()));
+    if (!stops.empty()) {
+      // Each stop's own generalized force, read rather than recomputed (Force::calcForceContribution, which zeroes
+      // its outputs first: one call per stop, on its joint's u only).
+      SimTK::Vector_<SimTK::SpatialVec> body;
+      SimTK::Vector_<SimTK::Vec3> particles;
+      SimTK::Vector mobility;
+      for (std::size_t j = 0; j < stops.size(); ++j) {
+        stops[j].calcForceContribution(state, body, particles, mobility);
+        m.stop_torques(static_cast<Eigen::Index>(j)) = mobility[joint_u[j]];
+      }
+    }
     m.link_poses.reserve(links.size());
     for (SimTK::MobilizedBodyIndex b : links) m.link_poses.push_back(iso(matter.getMobilizedBody(b).getBodyTransform(state)));
     return m;

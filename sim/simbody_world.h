@@ -19,6 +19,7 @@ namespace walkrun::detail {
 /// How the world is built.
 struct WorldSetup {
   ContactParameters contact;
+  JointStops joint_stops;                ///< the revolute joints' stops at their URDF ranges
   double gravity = 9.81;                 ///< g (m/s²), along −z
   double floor_z = 0.0;                  ///< floor half-space top (m)
   std::vector<GroundBox> stones;         ///< stepping stones on the floor (their tops carry the soles)
@@ -35,6 +36,7 @@ struct WorldSetup {
 struct WorldMeasurements {
   Eigen::Vector3d left_force = Eigen::Vector3d::Zero(), right_force = Eigen::Vector3d::Zero();  ///< ground on foot (N)
   std::vector<Eigen::Isometry3d> link_poses;  ///< RobotModel link order
+  Eigen::VectorXd stop_torques;  ///< the joint stops' torques on the joints (n_j, N m; zero inside their ranges)
   double read_seconds = 0.0;  ///< wall time of reading the dynamics (M, h, Jacobians, momentum) this tick (s)
 };
 

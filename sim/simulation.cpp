@@ -397,6 +397,11 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       throw std::invalid_argument(fmt::format("simulate: push: expected a start ≥ 0 s, a positive duration and a finite "
                                               "force, got start {} s, duration {} s, force [{}, {}, {}] N",
                                               p.start, p.duration, p.force.x(), p.force.y(), p.force.z()));
+  if (o.joint_stops.enabled && !(std::isfinite(o.joint_stops.stiffness) && o.joint_stops.stiffness > 0.0 &&
+                                 std::isfinite(o.joint_stops.dissipation) && o.joint_stops.dissipation >= 0.0))
+    throw std::invalid_argument(fmt::format("simulate: joint stops: expected a positive finite stiffness and a "
+                                            "non-negative finite dissipation, got {} N m/rad and {} s/rad",
+                                            o.joint_stops.stiffness, o.joint_stops.dissipation));
   if (!(std::isfinite(o.mass_error) && o.mass_error > -1.0))
     throw std::invalid_argument(fmt::format("simulate: mass error: expected a number > -1, got {}", o.mass_error));
   const std::optional<long long> delay_ticks = delay_in_ticks(o.delay, o.control_period);
@@ -422,6 +427,8 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
 
   detail::WorldSetup setup;
   setup.contact = o.contact;
+  setup.joint_stops = o.joint_stops;
+  result.joint_stops = o.joint_stops;
   setup.gravity = pc.gravity;
   setup.floor_z = 0.0;
   setup.sole_center = o.sole_center ? *o.sole_center : sole_from_urdf(model, o.links);
@@ -882,6 +889,7 @@ SimulationResult simulate_impl(const RobotModel& model, const Plan& plan, const 
       row.torso_tilt = std::acos(std::clamp(s.torso.pose.linear()(2, 2), -1.0, 1.0));
       row.torques = tau;
       row.joint_angles = s.joint_positions;
+      row.stop_torques = m.stop_torques;
       for (const auto& [hand, shoulder] : arms)
         row.hand_above_shoulder = std::max(row.hand_above_shoulder, m.link_poses[hand].translation().z() -
                                                                         m.link_poses[shoulder].translation().z());

@@ -134,29 +134,13 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 std::to_string(options_.hand_height_kp) + " and " +
                                 std::to_string(options_.hand_height_kd));
   arms_ = links.hands.size();
-  if (!(options_.knee_guard_band > 0.0) || !(options_.weight_knee_guard >= 0.0) || !(options_.knee_guard_kp >= 0.0) ||
-      !(options_.knee_guard_kd >= 0.0) ||
-      !std::isfinite(options_.knee_guard_band + options_.weight_knee_guard + options_.knee_guard_kp + options_.knee_guard_kd))
-    throw std::invalid_argument("WholeBodyController: knee guard: expected a positive band and non-negative finite "
-                                "weight and gains, got band " + std::to_string(options_.knee_guard_band) + " rad, weight " +
-                                std::to_string(options_.weight_knee_guard) + ", gains " +
-                                std::to_string(options_.knee_guard_kp) + " and " + std::to_string(options_.knee_guard_kd));
-  // Off (weight 0, the default): no rows, so the tick computes none.
-  for (const std::string& knee : options_.weight_knee_guard > 0.0 ? links.knees : std::vector<std::string>{}) {
-    const int j = index_of(knee);
-    if (j < 0) {
-      throw std::invalid_argument("WholeBodyController: knee guard: expected an actuated joint named " + knee + ", got none");
-    }
-    knees_.push_back(j);
-    knee_lower_.push_back(actuated[static_cast<std::size_t>(j)]->lower);
-  }
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);
   Workspace& w = *ws_;
   w.B = Eigen::MatrixXd::Zero(w.nv, w.nu);
   w.B.block(6, 0, nj, nj).setIdentity();  // Sᵀ: torques act on the joints only
-  // centroidal, two feet, torso, posture, hands, knees
-  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_) + static_cast<int>(knees_.size());
+  // centroidal, two feet, torso, posture, hands
+  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_);
   w.D.resize(rows, w.nu);
   w.d.resize(rows);
   w.w.resize(rows);
@@ -287,18 +271,6 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     w.w(r) = o.weight_hand_height * sigma * sigma;
     ++r;
   }
-  // Knees bend forward only: q̈ = k_p (q_on − q) − k_d q̇, q_on = lower + band, weighted w σ² (the options); the
-  // joint's acceleration is row 6 + j of ν̇ = Q u + ν̇_MB.
-  for (std::size_t k = 0; k < knees_.size(); ++k) {
-    const int j = knees_[k];
-    const double q = s.joint_positions(j), q_on = knee_lower_[k] + o.knee_guard_band;
-    const double sigma = std::clamp((q_on - q) / o.knee_guard_band, 0.0, 1.0);
-    w.D.row(r) = w.Q.row(6 + j);
-    w.d(r) = o.knee_guard_kp * (q_on - q) - o.knee_guard_kd * s.joint_velocities(j) - w.acc_free(6 + j);
-    w.w(r) = o.weight_knee_guard * sigma * sigma;
-    ++r;
-  }
-
   // (7.21): H = Σ Dᵢᵀ Wᵢ Dᵢ + regularisation, g = −Σ Dᵢᵀ Wᵢ dᵢ.
   // With D̃ = W^{1/2} D, d̃ = W^{1/2} d: H = D̃ᵀD̃ and g = −D̃ᵀd̃. The solver reads only H's lower triangle, so the
   // symmetric rank update fills only that half (half the flops of the full product).

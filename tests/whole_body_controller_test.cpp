@@ -67,8 +67,7 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
   }
   missing.arm_swing_gain = 0.0;
   BOOST_CHECK_NO_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), missing));
-  // The hand-height task: a band that is not positive, a negative weight or gain, a limit that is not finite; the knee
-  // guard: a band that is not positive, a negative or non-finite weight or gain.
+  // The hand-height task: a band that is not positive, a negative weight or gain, a limit that is not finite.
   const auto with = [](auto field, double value) {
     WholeBodyControllerOptions h;
     h.*field = value;
@@ -77,22 +76,7 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
   for (const WholeBodyControllerOptions& h :
        {with(&WholeBodyControllerOptions::hand_height_band, 0.0), with(&WholeBodyControllerOptions::weight_hand_height, -1.0),
         with(&WholeBodyControllerOptions::hand_height_kd, -1.0),
-        with(&WholeBodyControllerOptions::hand_height_limit, std::numeric_limits<double>::quiet_NaN()),
-        with(&WholeBodyControllerOptions::knee_guard_band, 0.0), with(&WholeBodyControllerOptions::weight_knee_guard, -1.0),
-        with(&WholeBodyControllerOptions::knee_guard_kp, -1.0),
-        with(&WholeBodyControllerOptions::weight_knee_guard, std::numeric_limits<double>::infinity())})
+        with(&WholeBodyControllerOptions::hand_height_limit, std::numeric_limits<double>::quiet_NaN())})
     BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), h),
                       std::invalid_argument);
-  // The knee guard on: a knee the robot does not have is named.
-  RobotLinkNames no_knee;
-  no_knee.knees = {"left_knee", "right_kneecap"};
-  try {
-    WholeBodyController(model, no_knee, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25),
-                        with(&WholeBodyControllerOptions::weight_knee_guard, 1000.0));
-    BOOST_ERROR("a missing knee was accepted with the knee guard on");
-  } catch (const std::invalid_argument& e) {
-    BOOST_TEST(std::string(e.what()) ==
-               "WholeBodyController: knee guard: expected an actuated joint named right_kneecap, got none");
-  }
-  BOOST_CHECK_NO_THROW(WholeBodyController(model, no_knee, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25)));
 }

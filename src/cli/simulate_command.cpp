@@ -30,6 +30,7 @@ struct Args {
   std::string scenario, out, robot;
   bool report = false;
   bool torque_limits = false;
+  bool joint_stops = true;  // !--no-joint-stops
   bool replan = true;  // !--no-replan: the closed loop of issue 18 (the thesis' open loop with --no-replan)
   bool step_adjust = true;  // !--no-step-adjust: in the closed loop, the step adjustment of issue 18
   bool step_timing = true;  // !--no-step-timing: with step adjustment, the swing's touchdown may come earlier
@@ -235,6 +236,7 @@ int run(const Args& a) {
   // Off by default as in the thesis (WholeBodyControllerOptions::torque_limit_scale); sim.json reports the peaks
   // against the URDF limits either way.
   if (a.torque_limits) o.controller.torque_limit_scale = 1.0;
+  o.joint_stops.enabled = a.joint_stops;
   SimulationResult r;
   const auto run_simulation = [&] {
     try {
@@ -399,6 +401,9 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_flag("!--no-step-timing", args->step_timing,
                 "Step adjustment without step timing. By default a swing whose footstep is held by a kinematic limit "
                 "lands earlier, when that leaves less DCM error at its touchdown (docs/replanning.md)");
+  sub->add_flag("!--no-joint-stops", args->joint_stops,
+                "No mechanical joint stops: the joints may turn past their URDF position ranges. By default a compliant "
+                "stop at each range's bounds resists them (docs/simulation.md, \"Joint ranges\")");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};

@@ -63,11 +63,12 @@ SimulationOptions options_of(const py::dict& options, Loop& loop) {
     else if (k == "torque_limits") {
       // As `walkrun simulate --torque-limits`: enforce the URDF limits in the QP (off by default, as the thesis).
       if (value.cast<bool>()) o.controller.torque_limit_scale = 1.0;
-    } else
+    } else if (k == "joint_stops") o.joint_stops.enabled = value.cast<bool>();  // False: as --no-joint-stops
+    else
       throw py::type_error("simulate() got an unexpected option '" + k +
                            "' (options: replan, step_adjust, step_timing, pushes, mass_error, floor_errors, delay, stop_time, "
                            "settle, hold, control_period, integrator_accuracy, contact_fade, frame_period, "
-                           "max_wall_seconds, torque_limits)");
+                           "max_wall_seconds, torque_limits, joint_stops)");
   }
   if (loop.step_adjust_given && loop.step_adjust && !loop.replan)
     throw py::value_error("step_adjust: expected the closed loop (replan=True), got step_adjust=True with replan=False");

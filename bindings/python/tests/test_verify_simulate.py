@@ -91,6 +91,11 @@ def test_short_simulation_equals_the_cli():
     assert sim["t"][-1] == pytest.approx(0.3, abs=1e-3)  # 1 kHz ticks up to 0.3 s
     with pytest.raises(TypeError, match="unexpected option 'stop'"):
         walkrun.simulate(scenario, stop=0.3)
+    # Without the joint stops, as --no-joint-stops: the same run as the CLI's, recorded as such in sim.json.
+    run_cli("simulate", scenario, "--stop", "0.3", "--no-render", "--no-replan", "--no-joint-stops", "--out", out)
+    free = walkrun.simulate(scenario, stop_time=0.3, replan=False, joint_stops=False)
+    assert_equals_cli(free, out)
+    assert sim.summary["joint_stops"]["enabled"] and not free.summary["joint_stops"]["enabled"]
 
 
 def test_closed_loop_with_a_push_equals_the_cli():

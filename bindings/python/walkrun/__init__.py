@@ -215,7 +215,8 @@ def simulate(scenario, robot=None, **options):
             --floor-error, m), delay (s: --delay), stop_time (plan time to stop at, s), settle (s, default 0.5),
             hold (s, 0.5), control_period
             (s, 1e-3), integrator_accuracy (1e-2), contact_fade (s, 0.01), frame_period (s, 0.02),
-            max_wall_seconds (1800), torque_limits (bool: enforce the URDF torque limits, as --torque-limits).
+            max_wall_seconds (1800), torque_limits (bool: enforce the URDF torque limits, as --torque-limits),
+            joint_stops (bool, default True: stops at the URDF position ranges; False: --no-joint-stops).
     Returns:
         walkrun.Simulation: .summary (sim.json's figures: rms_mm, max_mm, peak_torque, fell, realtime_factor, ...),
         .columns (sim.csv's columns as (n,) arrays: t, ref_com_x, ..., tau_<joint>, q_<joint>), .joint_names, .fell.

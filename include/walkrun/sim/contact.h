@@ -43,6 +43,19 @@ struct ContactParameters {
   double anchor_damping = 900.0;
 };
 
+/// Mechanical joint stops: each revolute joint's URDF position range [lower, upper] enforced in the physics by a
+/// compliant stop (Simbody's Force::MobilityLinearStop) — no torque inside the range, and past a bound by x a torque
+/// τ = −k x (1 + d q̇) opposing it (never pulling back toward the range: Hunt–Crossley-like, zero at first touch).
+/// The controller does not see the stops: a robot driven against one feels a torque it did not command, as a robot
+/// against its hard stops does.
+struct JointStops {
+  bool enabled = true;
+  /// k (N m/rad): 1e4 holds the knee's URDF effort of 180 N m within 0.018 rad (1°) past its bound, and its rate
+  /// √(k/I) ≈ 700 rad/s for the 0.02 kg m² of a foot about its ankle stays far below the contact's.
+  double stiffness = 1e4;
+  double dissipation = 1.0;  ///< d (s/rad): the stop's torque doubles at 1 rad/s further into it
+};
+
 /// A box of the ground (stepping stone), world frame (m).
 struct GroundBox {
   Eigen::Vector3d center, half_extents;  ///< world centre; half-extents along the box's own axes (m)

@@ -57,6 +57,11 @@ struct SimulationSummary {
   /// lower − joint_min and joint_max − upper; 0 within every range or without limits), and that joint (−1: none).
   double max_beyond_joint_range = 0.0;
   int beyond_joint_range_joint = -1;
+  /// The joint stops' largest |torque| per joint over all ticks (N m; SimulationTick::stop_torques; empty for a run
+  /// without ticks), the largest over the joints and that joint (−1: no stop ever carried a torque).
+  std::vector<double> peak_stop_torque;
+  double max_stop_torque = 0.0;
+  int stop_torque_joint = -1;
   /// The largest stance-knee flexion (rad; SimulationResult::stance_knees) at the middle of a walking single support
   /// and at the peak force of a running stance (NaN where the run had none).
   double max_walk_knee_flexion = std::numeric_limits<double>::quiet_NaN();

@@ -46,6 +46,8 @@ struct SimulationOptions {
   /// instead of the planned swing from the planned foothold pressing the foot into the floor it leaves.
   bool start_swings_at_sole = true;
   ContactParameters contact;
+  /// The joints' mechanical stops at their URDF position ranges (`walkrun simulate --no-joint-stops` turns them off).
+  JointStops joint_stops;
   /// Pushes on the torso's mass centre (start in plan time; `walkrun simulate --push T,FX,FY,FZ,DURATION`).
   std::vector<Push> pushes;
   /// Closed loop (issue 18, item 3), used when simulate() is given a Replanner: the reference is replanned from the
@@ -105,6 +107,9 @@ struct SimulationTick {
   Gait gait = Gait::stand;
   Eigen::VectorXd torques;  ///< τ (n_j) (N m)
   Eigen::VectorXd joint_angles;  ///< q (n_j) (rad), the simulated joint positions, in the same order as torques
+  /// The joint stops' torques (n_j, N m; zero inside the URDF ranges, and when SimulationOptions::joint_stops is off):
+  /// what the robot's mechanical stops carried, beside the commanded `torques`.
+  Eigen::VectorXd stop_torques;
   /// The highest hand's height above its shoulder (m), max over RobotLinkNames::hands of z_hand − z_shoulder of
   /// the link origins; −∞ when no hands are named. Negative: every hand below its shoulder.
   double hand_above_shoulder = -std::numeric_limits<double>::infinity();
@@ -131,9 +136,11 @@ struct SimulationResult {
   RobotLinkNames links;                   ///< the names the run found the robot's parts by
   std::vector<std::string> joint_names;   ///< actuated joints in RobotModel order
   std::vector<double> torque_limits;      ///< their effort limits (N m)
-  /// Their URDF position limits (rad), lower and upper. The simulation does not enforce them (no joint stops):
-  /// SimulationSummary::max_beyond_joint_range reports how far the run went past them.
+  /// Their URDF position limits (rad), lower and upper: where the joint stops are (`joint_stops`), which let a joint
+  /// past its bound only as far as the stop's compliance gives; SimulationSummary::max_beyond_joint_range reports how
+  /// far the run went past them.
   std::vector<double> joint_lower, joint_upper;
+  JointStops joint_stops;                 ///< the stops the run had (SimulationOptions::joint_stops)
   std::vector<SimulationTick> ticks;      ///< plan time ≥ 0 only
   double plan_duration = 0.0;             ///< the plan's duration (s): ticks after it are the hold
   std::vector<PoseFrame> frames;

@@ -119,17 +119,6 @@ struct WholeBodyControllerOptions {
   double hand_height_band = 0.10;    ///< (m, > 0) the ramp of the weight below the limit
   double weight_hand_height = 1000.0;
   double hand_height_kp = 100.0, hand_height_kd = 20.0;  ///< (1/s², 1/s): critically damped, 10 rad/s
-  /// Knees that bend forward only: an experiment, off by default (weight 0). The simulation has no joint stops, and
-  /// a knee that straightens fully can pass its URDF lower limit (0: straight) and bend backward (sim.json
-  /// `max_beyond_joint_range`): stepping-stones.yaml's did at its former 0.92 m apex, and thesis.yaml's strong
-  /// recoveries do. Per knee (RobotLinkNames::knees) a one-sided task q̈ = k_p (q_on − q) − k_d q̇,
-  /// q_on = lower + knee_guard_band, weighted weight_knee_guard · σ², σ = (q_on − q)/band clamped to [0, 1]: off
-  /// while the knee is bent by more than the band, full weight at its limit. At 1000 the forward pushes thesis.yaml
-  /// survived with its knees bent backward fall instead (700 N at 1.82 s: at 2.03 s); docs/simulation.md,
-  /// "Joint ranges".
-  double knee_guard_band = 0.10;  ///< (rad, > 0)
-  double weight_knee_guard = 0.0;
-  double knee_guard_kp = 100.0, knee_guard_kd = 20.0;  ///< (1/s², 1/s): critically damped, 10 rad/s
   BoxQpOptions qp;
 };
 
@@ -201,8 +190,6 @@ class WholeBodyController {
   std::vector<bool> upper_body_;  ///< per actuated joint: off the root-to-foot chains
   std::array<int, 2> arm_swing_ = {-1, -1};  ///< arm_swing_joints' indices among the actuated joints (−1: none)
   std::size_t arms_ = 0;  ///< hand–shoulder pairs (RobotLinkNames::hands): rows of the hand-height task
-  std::vector<int> knees_;       ///< RobotLinkNames::knees' indices among the actuated joints: the knee guard's rows
-  std::vector<double> knee_lower_;  ///< their URDF lower limits (rad)
   double mass_ = 0.0;
   std::unique_ptr<Workspace> ws_;
 };
