@@ -6,7 +6,7 @@
 #   walk-to-run stance. (0.93 m, before issue 17, asked the right leg for 0.9633 m in the swing that lifts off the
 #   last walking stone — beyond robot.leg_length 0.96 m, `walkrun verify`'s swing reach. 0.92 m passed verify with
 #   0.9591 m, but in simulation without joint stops that swing's knee straightened in the flight and bent backward,
-#   to −1.77 rad, and the robot ended its walk on it. docs/simulation.md, "Joint ranges".)
+#   to −1.77 rad, and the robot ended its walk on it. docs/simulation.md, "Joint ranges and stops".)
 # - touchdown_height 0.87 m and a longer stance T_s = 0.16 s: the peak leg force is 3.35 body weights (measured:
 #   max force_z / (m g) of `walkrun plan scenarios/stepping-stones.yaml`). With the joint stops (issue 18) the former
 #   0.88 m fell at 4.9 s: the run-to-walk landing asked an ankle for more dorsiflexion than its −0.8 rad. Measured

@@ -403,7 +403,7 @@ Command add_simulate_command(CLI::App& app) {
                 "lands earlier, when that leaves less DCM error at its touchdown (docs/replanning.md)");
   sub->add_flag("!--no-joint-stops", args->joint_stops,
                 "No mechanical joint stops: the joints may turn past their URDF position ranges. By default a compliant "
-                "stop at each range's bounds resists them (docs/simulation.md, \"Joint ranges\")");
+                "stop at each range's bounds resists them (docs/simulation.md, \"Joint ranges and stops\")");
   sub->add_flag("--torque-limits", args->torque_limits,
                 "Enforce the URDF torque limits in the QP (the thesis disabled them, ch. 8; so does the default)");
   return {sub, [args] { return run(*args); }};
