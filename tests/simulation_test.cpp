@@ -658,12 +658,12 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
   BOOST_TEST(r.t >= 1.82);
   BOOST_TEST(r.touchdown < r.previous_touchdown - StepAdjustmentOptions{}.min_retime);
   // The other route to the retimed touchdown: the landing foot's measured normal force. The contact schedule follows
-  // the retimed plan, so the foot carries weight from T' on at the latest, long before the T it had: its first tick
-  // above 50 N after the retime is at most 20 ms after T' (the sole's landing stray of a few mm at ≈ 0.5 m/s
-  // descent), and at least 50 ms before T. With the joint stops it lands earlier than T', by 62 ms (measured): the
-  // footstep held at max_shift is farther from the hip than the crouched leg reaches, the swing knee straightens
-  // onto its stop and the foot drops onto the floor (docs/simulation.md, "Joint ranges and stops"). Without the
-  // stops the knee bent backward instead and the foot landed within 20 ms of T'.
+  // the retimed plan, so the foot carries weight from about T' on, long before the T it had: its first tick above
+  // 50 N after the retime is within 20 ms of T' (the swing lands on the compliant floor as planned, ±the sole's
+  // landing stray of a few mm at ≈ 0.5 m/s descent), and at least 50 ms before T. Measured: 2 ms after T'. With the
+  // joint stops but without the leg reach limit (StepAdjustmentOptions::leg_reach_margin) the footstep held at
+  // max_shift was farther than the crouched leg reaches: the swing knee straightened onto its stop and the foot
+  // landed 62 ms before T' (docs/replanning.md, "The swing leg's reach").
   const Foot landing = sc.sequences[r.sequence].footsteps[r.footstep].foot;
   double landed = std::numeric_limits<double>::infinity();
   for (const SimulationTick& k : timed.ticks)
@@ -672,7 +672,7 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
       break;
     }
   BOOST_TEST_MESSAGE("retimed " << r.previous_touchdown << " -> " << r.touchdown << " s; landed at " << landed << " s");
-  BOOST_TEST(landed <= r.touchdown + 0.02);
+  BOOST_TEST(std::abs(landed - r.touchdown) < 0.02);
   BOOST_TEST(landed < r.previous_touchdown - 0.05);
   // The hold starts at the retimed plan's end.
   BOOST_TEST(timed.plan_duration < make_plan(sc).duration());
@@ -714,11 +714,13 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
   // Without the joint stops: with them, every push that moves the walk-to-run footstep by more than 0.1 m falls
   // (measured, forward: at 1.82 s, 600–850 N carry nothing there and 900 and 950 N fall; at 2.9 and 3.2 s, 300–600 N
   // fall, the knees and hips leaning on their stops with up to 3e4 N m), so the hand-over, a property of the reference, is checked where the physics
-  // lets the robot through.
+  // lets the robot through — and without the leg reach limit (StepAdjustmentOptions::limit_leg_reach), with which the
+  // walk-to-run footstep lands shorter and this push falls at 4.22 s (measured).
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(891.25, 0.0, 0.0)}, 6.0);
   o.step_adjustment = StepAdjustmentOptions{};
+  o.step_adjustment->limit_leg_reach = false;
   o.joint_stops.enabled = false;
   Replanner replanner(sc);
   const SimulationResult r = simulate(model, replanner, o);

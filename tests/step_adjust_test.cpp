@@ -142,7 +142,9 @@ BOOST_AUTO_TEST_CASE(after_a_push_the_adjusted_footstep_keeps_the_replanned_vrp_
   const MeasuredState m = pushed(plan, t, Eigen::Vector2d(0.06, 0.0));
   Replanner kept(thesis());
   const double off_kept = vrp_excursion(kept.replan(m), t, phase.t1, sole);
-  const std::optional<StepAdjustment> a = adjust_next_footstep(thesis(), plan, m);
+  StepAdjustmentOptions o;
+  o.limit_leg_reach = false;  // the stance sole's limits only: the leg reach cuts this 0.22 m move (the next tests)
+  const std::optional<StepAdjustment> a = adjust_next_footstep(thesis(), plan, m, o);
   BOOST_TEST_REQUIRE(a.has_value());
   BOOST_TEST(!a->clamped);
   Replanner adjusted(a->scenario);
@@ -192,6 +194,7 @@ BOOST_AUTO_TEST_CASE(with_replanning_a_footstep_moves_once_the_replanned_ecmp_le
   StepAdjustmentOptions o;
   o.max_shift = 0.5;  // no limit acts on the moves below (≈ 0.26 m)
   o.max_reach = 1.0;
+  o.limit_leg_reach = false;
   StepAdjuster adjuster(thesis(), o);
   // A small error (1.5 cm of DCM, 0.3 s before touchdown): the replan's eCMP stays on the sole, so nothing moves —
   // where the error alone (against the plan without replans) would move the footstep.
@@ -252,10 +255,106 @@ BOOST_AUTO_TEST_CASE(with_replanning_a_footstep_moves_once_the_replanned_ecmp_le
   BOOST_CHECK_THROW((void)StepAdjuster::ecmp_leaves_sole(plan, std::nan("")), std::invalid_argument);
 }
 
+BOOST_AUTO_TEST_CASE(the_predicted_com_is_the_pendulum_integrated_with_the_planned_vrp) {
+  // predicted_com's closed form x̃(τ) = x̃(t) e^{−σ} + ξ̃(t) sinh σ against the other route: RK4 on the state (x, ξ)
+  // with ẋ = (ξ − x)/b (3.1) and ξ̇ = (ξ − v_ref(τ))/b (3.7), the plan's own VRP, from the measured CoM state. 1e-9 m:
+  // RK4 at h = 1e-4 s over ≤ 0.6 s leaves ~1e-13 m, the plan's CoM solves (3.1) with its DCM to ~1e-13 (as above).
+  // The failing case: the CoM error left to decay alone (no sinh σ term) misses by centimetres.
+  const Plan plan = make_plan(thesis());
+  const double b = plan.constants().b;
+  const double t = mid_single_support(plan, 1);
+  MeasuredState m = pushed(plan, t, {0.05, -0.02});
+  m.com += Eigen::Vector3d(0.01, 0.005, 0.002);
+  for (const double tau : {0.05, 0.2, 0.5}) {
+    Eigen::Vector3d x = m.com, xi = m.com + b * m.com_velocity;
+    const int steps = static_cast<int>(std::ceil(tau / 1e-4));
+    const double h = tau / steps;
+    const auto f = [&](double s, const Eigen::Vector3d& xs, const Eigen::Vector3d& xis) {
+      return std::pair<Eigen::Vector3d, Eigen::Vector3d>{(xis - xs) / b, (xis - plan.evaluate(s).vrp) / b};
+    };
+    for (int k = 0; k < steps; ++k) {
+      const double s = t + k * h;
+      const auto [a1, b1] = f(s, x, xi);
+      const auto [a2, b2] = f(s + h / 2, x + h / 2 * a1, xi + h / 2 * b1);
+      const auto [a3, b3] = f(s + h / 2, x + h / 2 * a2, xi + h / 2 * b2);
+      const auto [a4, b4] = f(s + h, x + h * a3, xi + h * b3);
+      x += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+      xi += h / 6 * (b1 + 2 * b2 + 2 * b3 + b4);
+    }
+    const Eigen::Vector3d closed = predicted_com(plan, m, t + tau);
+    BOOST_TEST((closed - x).norm() < 1e-9, "tau " << tau << ": " << (closed - x).norm() << " m");
+    const PlanSample now = plan.evaluate(t);
+    const Eigen::Vector3d decay_only = plan.evaluate(t + tau).com + (m.com - now.com) * std::exp(-tau / b);
+    BOOST_TEST((decay_only - x).norm() > 0.005);
+  }
+  BOOST_CHECK_THROW((void)predicted_com(plan, m, t - 0.01), std::invalid_argument);
+  BOOST_CHECK_THROW((void)predicted_com(plan, m, std::nan("")), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it) {
+  // StepAdjustmentOptions::leg_reach_margin: a forward DCM error of 0.12 m at mid single support wants the footstep
+  // farther than the swing leg reaches from the CoM predicted at the touchdown (max_shift and max_reach raised to
+  // 0.5 and 1 m, so that the reach is the limit that acts). Within reach (the default), the
+  // foothold is at most R = leg_length − margin from that CoM (1e-9 m: the projection's rounding); with the reach
+  // off (the failing case) it lies beyond R. The step timing's touchdowns are held to the same reach.
+  const Plan plan = make_plan(thesis());
+  const double t = mid_single_support(plan, 1);
+  const MeasuredState m = pushed(plan, t, {0.12, 0.0});
+  StepAdjustmentOptions o;
+  o.max_shift = 0.5;
+  o.max_reach = 1.0;
+  const double reach = thesis().robot.leg_length - o.leg_reach_margin;
+  const auto distance = [&](const StepAdjustment& a, const Plan& p, double at) {
+    const Eigen::Vector3d& foothold = a.scenario.sequences[a.sequence].footsteps[a.footstep].position;
+    return (foothold - predicted_com(p, m, at)).norm();
+  };
+  const std::optional<StepAdjustment> held = adjust_next_footstep(thesis(), plan, m, o);
+  BOOST_TEST_REQUIRE(held.has_value());
+  BOOST_TEST(held->clamped);
+  BOOST_TEST(distance(*held, plan, held->touchdown) <= reach + 1e-9);
+  BOOST_TEST(held->shift.norm() < o.max_shift);  // the reach, not max_shift, held it
+  StepAdjustmentOptions off = o;
+  off.limit_leg_reach = false;
+  const std::optional<StepAdjustment> free = adjust_next_footstep(thesis(), plan, m, off);
+  BOOST_TEST_REQUIRE(free.has_value());
+  BOOST_TEST(distance(*free, plan, free->touchdown) > reach + 0.01);
+  BOOST_TEST_MESSAGE("CoM to foothold at touchdown: " << distance(*held, plan, held->touchdown) << " m within reach, "
+                                                      << distance(*free, plan, free->touchdown) << " m without");
+  // Step timing, on the footstep a 0.15 m error puts at max_shift (the default limits, the reach off so that the
+  // footstep is the same): of the touchdowns it may choose, the reach-free search takes one that leaves the foothold
+  // out of reach of the CoM then predicted (the failing case); with the reach, its choice keeps it within, or there
+  // is none.
+  const MeasuredState hard = pushed(plan, t, {0.15, 0.0});
+  StepAdjustmentOptions sole_only;
+  sole_only.limit_leg_reach = false;
+  const std::optional<StepAdjustment> moved = adjust_next_footstep(thesis(), plan, hard, sole_only);
+  BOOST_TEST_REQUIRE(moved.has_value());
+  Scenario adjusted = thesis();
+  adjusted.sequences[moved->sequence].footsteps[moved->footstep].position =
+      moved->scenario.sequences[moved->sequence].footsteps[moved->footstep].position;
+  const Eigen::Vector3d& foothold = adjusted.sequences[moved->sequence].footsteps[moved->footstep].position;
+  const auto retimed_distance = [&](const StepTiming& r) {
+    Scenario s = adjusted;
+    s.sequences[r.sequence].footsteps[r.footstep].single_support = r.single_support;
+    return (foothold - predicted_com(make_plan(s), hard, r.touchdown)).norm();
+  };
+  StepAdjuster anywhere(thesis(), sole_only);
+  const std::optional<StepTiming> any = anywhere.adapt_timing(adjusted, hard);
+  BOOST_TEST_REQUIRE(any.has_value());
+  BOOST_TEST(retimed_distance(*any) > reach);
+  StepAdjuster within(thesis(), StepAdjustmentOptions{});
+  const std::optional<StepTiming> reachable = within.adapt_timing(adjusted, hard);
+  BOOST_TEST_MESSAGE("retimed CoM to foothold: " << retimed_distance(*any) << " m without the reach, "
+                                                 << (reachable ? retimed_distance(*reachable) : 0.0) << " m with it");
+  BOOST_TEST_REQUIRE(reachable.has_value());  // measured: 0.899 m
+  BOOST_TEST(retimed_distance(*reachable) <= reach);
+}
+
 BOOST_AUTO_TEST_CASE(the_limits_hold) {
   const Plan plan = make_plan(thesis());
   const double t = mid_single_support(plan, 1);
   StepAdjustmentOptions o;
+  o.limit_leg_reach = false;  // the stance sole's limits, each alone (the leg reach: its own test)
   // A huge forward error: the shift is cut to max_shift.
   const std::optional<StepAdjustment> far = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.5, 0.0}), o);
   BOOST_TEST_REQUIRE(far.has_value());
@@ -573,6 +672,7 @@ BOOST_AUTO_TEST_CASE(step_timing_lands_earlier_where_the_foothold_is_held_and_fi
   const Plan plan = make_plan(thesis());
   const double t = mid_single_support(plan, 1);
   StepAdjustmentOptions o;
+  o.limit_leg_reach = false;  // every touchdown of the bounds a candidate (the leg reach's filter: its own test)
   StepAdjuster adjuster(thesis(), o);
   // The plan's own state: e_T(T) = 0, nothing to gain.
   BOOST_TEST(!adjuster.adapt_timing(thesis(), pushed(plan, t, {0.0, 0.0})).has_value());

@@ -36,6 +36,7 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("max_shift_backward", o.max_shift_backward, false);
   check_option("max_reach", o.max_reach, false);
   check_option("min_width", o.min_width, false);
+  check_option("leg_reach_margin", o.leg_reach_margin, true);
   check_option("min_time_left", o.min_time_left, true);
   check_option("min_time_after_liftoff", o.min_time_after_liftoff, true);
   check_option("running_min_time_left", o.running_min_time_left, true);
@@ -103,6 +104,45 @@ void StepAdjuster::check(const Plan& plan, const MeasuredState& state, const cha
                                 std::to_string(landings_.size()) + " footsteps, got a plan of " +
                                 std::to_string(swings) + " swings");
 }
+
+Eigen::Vector3d predicted_com(const Plan& plan, const MeasuredState& state, double at) {
+  if (!(std::isfinite(at) && std::isfinite(state.time) && state.com.allFinite() && state.com_velocity.allFinite() &&
+        at >= state.time))
+    throw std::invalid_argument("predicted_com: expected a finite state and a time at or after its " +
+                                format_number(state.time) + " s, got " + format_number(at) + " s");
+  const double b = plan.constants().b;
+  const PlanSample now = plan.evaluate(state.time);
+  // x̃(t) and ξ̃(t) = x̃ + b dx̃/dt (3.1) against the plan; dx̃/ds = ξ̃₀ eˢ − x̃ in s = (τ − t)/b solves to
+  // x̃ = ½ ξ̃₀ eˢ + (x̃₀ − ½ ξ̃₀) e⁻ˢ = x̃₀ e⁻ˢ + ξ̃₀ sinh s.
+  const Eigen::Vector3d com_error = state.com - now.com;
+  const Eigen::Vector3d dcm_error = state.com + b * state.com_velocity - now.dcm;
+  const double sigma = (at - state.time) / b;
+  return plan.evaluate(at).com + com_error * std::exp(-sigma) + dcm_error * std::sinh(sigma);
+}
+
+namespace {
+
+/// The horizontal radius (m) the swing leg reaches around the CoM `com` (m) on the floor at height `z` (m) with the
+/// CoM-to-sole distance `reach`: √(reach² − Δz²), Δz = com_z − z (0 when the CoM stands higher than `reach`).
+double reach_radius(double z, const Eigen::Vector3d& com, double reach) {
+  const double dz = com.z() - z;
+  return dz < reach ? std::sqrt(reach * reach - dz * dz) : 0.0;
+}
+
+/// The largest λ ∈ [0, 1] for which `from` + λ `step` (horizontal, m) is within `radius` of `center`: the root of
+/// |q + λ s|² = r² with q = from − center, s = step (1 when the end is within; 0 when `from` is not).
+double within_radius(const Eigen::Vector2d& from, const Eigen::Vector2d& step, const Eigen::Vector2d& center,
+                     double radius) {
+  const Eigen::Vector2d q = from - center;
+  if ((q + step).norm() <= radius) return 1.0;
+  if (q.norm() >= radius) return 0.0;
+  // a λ² + 2 β λ + c = 0 with a = |s|² > 0 (the end is off the disc, `from` on it), c = |q|² − r² < 0: one positive
+  // root, below 1.
+  const double a = step.squaredNorm(), beta = q.dot(step), c = q.squaredNorm() - radius * radius;
+  return (-beta + std::sqrt(beta * beta - a * c)) / a;
+}
+
+}  // namespace
 
 std::pair<Eigen::Vector2d, bool> StepAdjuster::limited_shift(const Landing& landing, const Eigen::Vector2d& wanted_xy,
                                                              const Eigen::Vector2d& stance, double stance_yaw) const {
@@ -196,6 +236,15 @@ std::optional<StepAdjustment> StepAdjuster::adjust_impl(const Plan& plan, const 
   const FootState& stance = current->left ? ref.right_foot : ref.left_foot;
   std::tie(a.shift, a.clamped) = limited_shift(*current, swing.spec.to.head<2>() + a.fraction * error / gain,
                                                stance.position.head<2>(), stance.yaw);
+  // Then the swing leg's reach from the CoM predicted at the touchdown: the move shortened toward the nominal
+  // footstep, along the same line (the stance sole's limits hold on it: each keeps a convex set, which holds both
+  // its ends).
+  if (o.limit_leg_reach) {
+    const Eigen::Vector3d com = predicted_com(plan, state, a.touchdown);
+    const double lambda = within_radius(nominal_xy, a.shift, com.head<2>(),
+                                        reach_radius(swing.spec.to.z(), com, nominal_.robot.leg_length - o.leg_reach_margin));
+    if (lambda < 1.0) a.shift *= lambda, a.clamped = true;
+  }
   if ((nominal_xy + a.shift - swing.spec.to.head<2>()).norm() < o.min_move) return std::nullopt;
   a.scenario = nominal_;
   a.scenario.sequences[a.sequence].footsteps[a.footstep].position.head<2>() = nominal_xy + a.shift;
@@ -493,6 +542,12 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
     try {
       const Plan p = make_plan(s);
       const double landed = landings_of(s, p)[static_cast<std::size_t>(current - landings_.begin())].touchdown;
+      // Not a touchdown the swing leg cannot reach its footstep at (StepAdjustmentOptions::leg_reach_margin): an
+      // earlier one leaves the CoM farther behind a footstep moved forward.
+      const Eigen::Vector3d com = predicted_com(p, state, landed);
+      if (o.limit_leg_reach && (step.position.head<2>() - com.head<2>()).norm() >
+                                   reach_radius(step.position.z(), com, nominal_.robot.leg_length - o.leg_reach_margin))
+        return {std::numeric_limits<double>::infinity(), at};
       return {predicted(p, landed), landed};
     } catch (const ScenarioError&) {  // a timing the scenario's rules refuse (a walk after a run): not a candidate
     } catch (const PlanningError&) {

@@ -70,6 +70,17 @@ struct StepAdjustmentOptions {
   double max_shift_backward = 0.40;
   double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
+  /// Walking: the landing foothold within R = robot.leg_length − this of the CoM predicted at its touchdown
+  /// (predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, with a margin), so horizontally at
+  /// most √(R² − Δz²) from it, Δz the CoM's height above the foothold; the touchdowns step timing tries are held to it
+  /// too. The horizontal limits above are the stance sole's; this is the swing leg's. In simulation (thesis.yaml, the
+  /// joint stops on) a swing knee reached its straight stop with the CoM 0.94 m from the sole, short of 0.96: the CoM
+  /// is no hip, and the torso bows. Measured with `--push 1.82,F,0,0,0.1` (docs/replanning.md, "The swing leg's
+  /// reach"): without this limit 700 N landed the straightened leg with a 14 kN impact and 5.7 kN m on the knee's
+  /// stop; at 0.03 m the same; at 0.06 m 3.4 kN (the unpushed run's) and no stop beyond the ankles' 70 N m, and
+  /// 900 N 4.8 kN and 1.5 kN m; at 0.09 m both fall.
+  double leg_reach_margin = 0.06;
+  bool limit_leg_reach = true;  ///< false: no leg reach limit (the stance sole's limits only)
   double min_time_left = 0.10;  ///< no adjustment later than this before the touchdown (s): the swing must follow
   /// No adjustment earlier than this after the lift-off (s): the stance change's transient. In thesis.yaml's
   /// unpushed closed loop the measured DCM swings by a few mm in the first 30 ms of every single support (the
@@ -170,6 +181,14 @@ struct StepAdjustment {
   /// brings the replanned end eCMP onto the sole's edge (StepAdjuster::edge_fraction()).
   double fraction = 1.0;
 };
+
+/// The CoM predicted at plan time `at` from the measured state while the VRP follows `plan` (m, world): the linear
+/// inverted pendulum's error dynamics of (3.1) and (3.7) about the plan, x = x_ref + x̃ with the DCM error
+/// ξ̃ = x̃ + b dx̃/dt growing as dξ̃/dt = ξ̃/b, so that dx̃/dt = (ξ̃ − x̃)/b and x̃(at) = x̃(t) e^{−σ} + ξ̃(t) sinh σ,
+/// σ = (at − t)/b (in all three axes: (3.7) is the 3D DCM's).
+/// @param at a plan time ≥ state.time (s)
+/// @throws std::invalid_argument if `at` or the state is not finite or `at` < state.time
+[[nodiscard]] Eigen::Vector3d predicted_com(const Plan& plan, const MeasuredState& state, double at);
 
 /// Step adjustment against one nominal scenario, with the planner's gains cached (Pinocchio's Model/Data split: the
 /// scenario's swings, their footsteps and the nominal plan are read once; the gain plan of a footstep is made the first
