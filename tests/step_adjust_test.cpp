@@ -293,10 +293,12 @@ BOOST_AUTO_TEST_CASE(the_predicted_com_is_the_pendulum_integrated_with_the_plann
 
 BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it) {
   // StepAdjustmentOptions::leg_reach_margin: a forward DCM error of 0.12 m at mid single support wants the footstep
-  // farther than the swing leg reaches from the CoM predicted at the touchdown (max_shift and max_reach raised to
-  // 0.5 and 1 m, so that the reach is the limit that acts). Within reach (the default), the
-  // foothold is at most R = leg_length − margin from that CoM (1e-9 m: the projection's rounding); with the reach
-  // off (the failing case) it lies beyond R. The step timing's touchdowns are held to the same reach.
+  // farther than the swing leg reaches from its hip beside the CoM predicted at the touchdown (max_shift and
+  // max_reach raised to 0.5 and 1 m, so that the reach is the limit that acts). The hip: hip_half_width to the swing
+  // foot's side of the stance heading, at the CoM's height; thesis.yaml walks along +x, so that side is ±y. Within
+  // reach (the default), the foothold is at most R = leg_length − margin from it (1e-9 m: the projection's
+  // rounding); with the reach off (the failing case) it lies beyond R. The step timing's touchdowns are held to the
+  // same reach.
   const Plan plan = make_plan(thesis());
   const double t = mid_single_support(plan, 1);
   const MeasuredState m = pushed(plan, t, {0.12, 0.0});
@@ -304,9 +306,14 @@ BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it)
   o.max_shift = 0.5;
   o.max_reach = 1.0;
   const double reach = thesis().robot.leg_length - o.leg_reach_margin;
+  // The hip of the foot landing on footstep (j, i) when the CoM is at `com` (heading +x).
+  const auto hip = [&](std::size_t j, std::size_t i, Eigen::Vector3d com) {
+    com.y() += (thesis().sequences[j].footsteps[i].foot == Foot::left ? 1.0 : -1.0) * o.hip_half_width;
+    return com;
+  };
   const auto distance = [&](const StepAdjustment& a, const Plan& p, double at) {
     const Eigen::Vector3d& foothold = a.scenario.sequences[a.sequence].footsteps[a.footstep].position;
-    return (foothold - predicted_com(p, m, at)).norm();
+    return (foothold - hip(a.sequence, a.footstep, predicted_com(p, m, at))).norm();
   };
   const std::optional<StepAdjustment> held = adjust_next_footstep(thesis(), plan, m, o);
   BOOST_TEST_REQUIRE(held.has_value());
@@ -318,7 +325,7 @@ BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it)
   const std::optional<StepAdjustment> free = adjust_next_footstep(thesis(), plan, m, off);
   BOOST_TEST_REQUIRE(free.has_value());
   BOOST_TEST(distance(*free, plan, free->touchdown) > reach + 0.01);
-  BOOST_TEST_MESSAGE("CoM to foothold at touchdown: " << distance(*held, plan, held->touchdown) << " m within reach, "
+  BOOST_TEST_MESSAGE("hip to foothold at touchdown: " << distance(*held, plan, held->touchdown) << " m within reach, "
                                                       << distance(*free, plan, free->touchdown) << " m without");
   // Step timing, on the footstep a 0.15 m error puts at max_shift (the default limits, the reach off so that the
   // footstep is the same): of the touchdowns it may choose, the reach-free search takes one that leaves the foothold
@@ -336,7 +343,7 @@ BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it)
   const auto retimed_distance = [&](const StepTiming& r) {
     Scenario s = adjusted;
     s.sequences[r.sequence].footsteps[r.footstep].single_support = r.single_support;
-    return (foothold - predicted_com(make_plan(s), hard, r.touchdown)).norm();
+    return (foothold - hip(r.sequence, r.footstep, predicted_com(make_plan(s), hard, r.touchdown))).norm();
   };
   StepAdjuster anywhere(thesis(), sole_only);
   const std::optional<StepTiming> any = anywhere.adapt_timing(adjusted, hard);
@@ -344,9 +351,9 @@ BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it)
   BOOST_TEST(retimed_distance(*any) > reach);
   StepAdjuster within(thesis(), StepAdjustmentOptions{});
   const std::optional<StepTiming> reachable = within.adapt_timing(adjusted, hard);
-  BOOST_TEST_MESSAGE("retimed CoM to foothold: " << retimed_distance(*any) << " m without the reach, "
+  BOOST_TEST_MESSAGE("retimed, hip to foothold: " << retimed_distance(*any) << " m without the reach, "
                                                  << (reachable ? retimed_distance(*reachable) : 0.0) << " m with it");
-  BOOST_TEST_REQUIRE(reachable.has_value());  // measured: 0.899 m
+  BOOST_TEST_REQUIRE(reachable.has_value());
   BOOST_TEST(retimed_distance(*reachable) <= reach);
 }
 

@@ -37,6 +37,7 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("max_reach", o.max_reach, false);
   check_option("min_width", o.min_width, false);
   check_option("leg_reach_margin", o.leg_reach_margin, true);
+  check_option("hip_half_width", o.hip_half_width, true);
   check_option("min_time_left", o.min_time_left, true);
   check_option("min_time_after_liftoff", o.min_time_after_liftoff, true);
   check_option("running_min_time_left", o.running_min_time_left, true);
@@ -129,13 +130,21 @@ double reach_radius(double z, const Eigen::Vector3d& com, double reach) {
   return dz < reach ? std::sqrt(reach * reach - dz * dz) : 0.0;
 }
 
+/// The swing leg's hip (horizontal, m) beside the CoM `com`: `half_width` toward the swinging foot's side of the
+/// stance sole's heading `yaw` (rad), (−sin ψ, cos ψ) for the left foot, the opposite for the right.
+Eigen::Vector2d swing_hip(const Eigen::Vector3d& com, bool left, double yaw, double half_width) {
+  return com.head<2>() + (left ? 1.0 : -1.0) * half_width * Eigen::Vector2d(-std::sin(yaw), std::cos(yaw));
+}
+
 /// The largest λ ∈ [0, 1] for which `from` + λ `step` (horizontal, m) is within `radius` of `center`: the root of
-/// |q + λ s|² = r² with q = from − center, s = step (1 when the end is within; 0 when `from` is not).
+/// |q + λ s|² = r² with q = from − center, s = step (1 when the end is within). When `from` is out of reach too, the
+/// point of the segment nearest `center`, λ = clamp(−q·s/|s|², 0, 1): no worse than either end (snapping back to
+/// `from` made a footstep jump by its whole shift between ticks, measured on thesis.yaml pushed inward in a flight).
 double within_radius(const Eigen::Vector2d& from, const Eigen::Vector2d& step, const Eigen::Vector2d& center,
                      double radius) {
   const Eigen::Vector2d q = from - center;
-  if ((q + step).norm() <= radius) return 1.0;
-  if (q.norm() >= radius) return 0.0;
+  if ((q + step).norm() <= radius || step.squaredNorm() == 0.0) return 1.0;  // within, or nothing to shorten
+  if (q.norm() >= radius) return std::clamp(-q.dot(step) / step.squaredNorm(), 0.0, 1.0);
   // a λ² + 2 β λ + c = 0 with a = |s|² > 0 (the end is off the disc, `from` on it), c = |q|² − r² < 0: one positive
   // root, below 1.
   const double a = step.squaredNorm(), beta = q.dot(step), c = q.squaredNorm() - radius * radius;
@@ -241,8 +250,9 @@ std::optional<StepAdjustment> StepAdjuster::adjust_impl(const Plan& plan, const 
   // its ends).
   if (o.limit_leg_reach) {
     const Eigen::Vector3d com = predicted_com(plan, state, a.touchdown);
-    const double lambda = within_radius(nominal_xy, a.shift, com.head<2>(),
-                                        reach_radius(swing.spec.to.z(), com, nominal_.robot.leg_length - o.leg_reach_margin));
+    const double lambda =
+        within_radius(nominal_xy, a.shift, swing_hip(com, current->left, stance.yaw, o.hip_half_width),
+                      reach_radius(swing.spec.to.z(), com, nominal_.robot.leg_length - o.leg_reach_margin));
     if (lambda < 1.0) a.shift *= lambda, a.clamped = true;
   }
   if ((nominal_xy + a.shift - swing.spec.to.head<2>()).norm() < o.min_move) return std::nullopt;
@@ -497,6 +507,7 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
   if (ref.gait != Gait::walk || ref.phase != PhaseKind::single_support) return std::nullopt;
 
   const double touchdown = current->touchdown;
+  const double stance_yaw = (current->left ? ref.right_foot : ref.left_foot).yaw;  // the swing hip's side (swing_hip)
   const double lo = std::max(current->liftoff + o.min_single_support, t + o.min_retimed_time_left);
   const double hi = touchdown - o.min_retime;
   if (!(lo <= hi)) return std::nullopt;
@@ -545,8 +556,9 @@ std::optional<StepTiming> StepAdjuster::adapt_timing(const Scenario& adjusted, c
       // Not a touchdown the swing leg cannot reach its footstep at (StepAdjustmentOptions::leg_reach_margin): an
       // earlier one leaves the CoM farther behind a footstep moved forward.
       const Eigen::Vector3d com = predicted_com(p, state, landed);
-      if (o.limit_leg_reach && (step.position.head<2>() - com.head<2>()).norm() >
-                                   reach_radius(step.position.z(), com, nominal_.robot.leg_length - o.leg_reach_margin))
+      if (o.limit_leg_reach &&
+          (step.position.head<2>() - swing_hip(com, current->left, stance_yaw, o.hip_half_width)).norm() >
+              reach_radius(step.position.z(), com, nominal_.robot.leg_length - o.leg_reach_margin))
         return {std::numeric_limits<double>::infinity(), at};
       return {predicted(p, landed), landed};
     } catch (const ScenarioError&) {  // a timing the scenario's rules refuse (a walk after a run): not a candidate

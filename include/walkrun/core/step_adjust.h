@@ -70,17 +70,21 @@ struct StepAdjustmentOptions {
   double max_shift_backward = 0.40;
   double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
-  /// Walking: the landing foothold within R = robot.leg_length − this of the CoM predicted at its touchdown
-  /// (predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, with a margin), so horizontally at
-  /// most √(R² − Δz²) from it, Δz the CoM's height above the foothold; the touchdowns step timing tries are held to it
-  /// too. The horizontal limits above are the stance sole's; this is the swing leg's. In simulation (thesis.yaml, the
+  /// Walking: the landing foothold within R = robot.leg_length − this of the swing hip (hip_half_width beside the CoM
+  /// predicted at its touchdown, predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, from the
+  /// hip and with a margin), so horizontally at most √(R² − Δz²) from it, Δz the CoM's height above the foothold; the
+  /// touchdowns step timing tries are held to it too. The horizontal limits above are the stance sole's; this is the swing leg's. In simulation (thesis.yaml, the
   /// joint stops on) a swing knee reached its straight stop with the CoM 0.94 m from the sole, short of 0.96: the CoM
   /// is no hip, and the torso bows. Measured with `--push 1.82,F,0,0,0.1` (docs/replanning.md, "The swing leg's
   /// reach"): without this limit 700 N landed the straightened leg with a 14 kN impact and 5.7 kN m on the knee's
-  /// stop; at 0.03 m the same; at 0.06 m 3.4 kN (the unpushed run's) and no stop beyond the ankles' 70 N m, and
-  /// 900 N 4.8 kN and 1.5 kN m; at 0.09 m both fall.
+  /// stop; with it 3.9 kN and 84 N m (an ankle's, as unpushed). 0.06 m: with a first version (the foothold moved
+  /// toward the CoM, measured from the CoM) 0.03 m landed 700 N as without the limit and 0.09 m fell.
   double leg_reach_margin = 0.06;
   bool limit_leg_reach = true;  ///< false: no leg reach limit (the stance sole's limits only)
+  /// The swing leg's hip beside the CoM (m), toward its side of the stance sole's heading: the reach is measured
+  /// from there (the Toro-like model's hip joints are 0.1 m to each side of the pelvis): from the CoM, the reach of a
+  /// foot stepping out on its own side was stricter than the leg's.
+  double hip_half_width = 0.10;
   double min_time_left = 0.10;  ///< no adjustment later than this before the touchdown (s): the swing must follow
   /// No adjustment earlier than this after the lift-off (s): the stance change's transient. In thesis.yaml's
   /// unpushed closed loop the measured DCM swings by a few mm in the first 30 ms of every single support (the
