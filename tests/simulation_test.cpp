@@ -713,9 +713,10 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
   // jumping by a fifth of the shift): the bound is the joint's URDF effort (180 N m each), which only the jump passes.
   // Without the joint stops: with them, every push that moves the walk-to-run footstep by more than 0.1 m falls
   // (measured, forward: at 1.82 s, 600–850 N carry nothing there and 900 and 950 N fall; at 2.9 and 3.2 s, 300–600 N
-  // fall, the knees and hips leaning on their stops with up to 3e4 N m), so the hand-over, a property of the reference, is checked where the physics
-  // lets the robot through — and without the leg reach limit (StepAdjustmentOptions::limit_leg_reach), with which the
-  // walk-to-run footstep lands shorter and this push falls at 4.22 s (measured).
+  // fall, the knees and hips leaning on their stops with up to 3e4 N m; before the leg reach limit), so the
+  // hand-over, a property of the reference, is checked where the physics lets the robot through — and without the
+  // leg reach limit (StepAdjustmentOptions::limit_leg_reach), with which the walk-to-run footstep lands shorter and
+  // this push falls at 4.22 s (measured).
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(891.25, 0.0, 0.0)}, 6.0);

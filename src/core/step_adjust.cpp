@@ -123,8 +123,9 @@ Eigen::Vector3d predicted_com(const Plan& plan, const MeasuredState& state, doub
 
 namespace {
 
-/// The horizontal radius (m) the swing leg reaches around the CoM `com` (m) on the floor at height `z` (m) with the
-/// CoM-to-sole distance `reach`: √(reach² − Δz²), Δz = com_z − z (0 when the CoM stands higher than `reach`).
+/// The horizontal radius (m) the swing leg reaches around its hip, at the height of the CoM `com` (m), on a foothold
+/// at height `z` (m) with the hip-to-sole distance `reach`: √(reach² − Δz²), Δz = com_z − z (0 when the CoM stands
+/// higher than `reach`).
 double reach_radius(double z, const Eigen::Vector3d& com, double reach) {
   const double dz = com.z() - z;
   return dz < reach ? std::sqrt(reach * reach - dz * dz) : 0.0;
@@ -245,8 +246,8 @@ std::optional<StepAdjustment> StepAdjuster::adjust_impl(const Plan& plan, const 
   const FootState& stance = current->left ? ref.right_foot : ref.left_foot;
   std::tie(a.shift, a.clamped) = limited_shift(*current, swing.spec.to.head<2>() + a.fraction * error / gain,
                                                stance.position.head<2>(), stance.yaw);
-  // Then the swing leg's reach from the CoM predicted at the touchdown: the move shortened toward the nominal
-  // footstep, along the same line (the stance sole's limits hold on it: each keeps a convex set, which holds both
+  // Then the swing leg's reach from its hip beside the CoM predicted at the touchdown: the move shortened toward the
+  // nominal footstep, along the same line (the stance sole's limits hold on it: each keeps a convex set, which holds both
   // its ends).
   if (o.limit_leg_reach) {
     const Eigen::Vector3d com = predicted_com(plan, state, a.touchdown);

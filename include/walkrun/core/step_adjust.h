@@ -73,9 +73,9 @@ struct StepAdjustmentOptions {
   /// Walking: the landing foothold within R = robot.leg_length − this of the swing hip (hip_half_width beside the CoM
   /// predicted at its touchdown, predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, from the
   /// hip and with a margin), so horizontally at most √(R² − Δz²) from it, Δz the CoM's height above the foothold; the
-  /// touchdowns step timing tries are held to it too. The horizontal limits above are the stance sole's; this is the swing leg's. In simulation (thesis.yaml, the
-  /// joint stops on) a swing knee reached its straight stop with the CoM 0.94 m from the sole, short of 0.96: the CoM
-  /// is no hip, and the torso bows. Measured with `--push 1.82,F,0,0,0.1` (docs/replanning.md, "The swing leg's
+  /// touchdowns step timing tries are held to it too. The horizontal limits above are the stance sole's; this is the
+  /// swing leg's. In simulation (thesis.yaml, the joint stops on) a swing knee reached its straight stop with the CoM
+  /// 0.94 m from the sole, short of 0.96: the CoM is no hip, and the torso bows. Measured with `--push 1.82,F,0,0,0.1` (docs/replanning.md, "The swing leg's
   /// reach"): without this limit 700 N landed the straightened leg with a 14 kN impact and 5.7 kN m on the knee's
   /// stop; with it 3.9 kN and 84 N m (an ankle's, as unpushed). 0.06 m: with a first version (the foothold moved
   /// toward the CoM, measured from the CoM) 0.03 m landed 700 N as without the limit and 0.09 m fell.

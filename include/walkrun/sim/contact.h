@@ -50,8 +50,9 @@ struct ContactParameters {
 /// against its hard stops does.
 struct JointStops {
   bool enabled = true;
-  /// k (N m/rad): 1e4 holds the knee's URDF effort of 180 N m within 0.018 rad (1°) past its bound, and its rate
-  /// √(k/I) ≈ 700 rad/s for the 0.02 kg m² of a foot about its ankle stays far below the contact's.
+  /// k (N m/rad): 1e4 holds the knee's URDF effort of 180 N m within 0.018 rad (1°) past its bound; its mode
+  /// √(k/I) ≈ 700 rad/s for the 0.02 kg m² of a foot about its ankle costs the integrator little (thesis.yaml's
+  /// real-time factor 4.8 against 5.4 without the stops, measured on one machine in one session).
   double stiffness = 1e4;
   double dissipation = 1.0;  ///< d (s/rad): the stop's torque doubles at 1 rad/s further into it
 };
