@@ -299,7 +299,16 @@ int run(const Args& a) {
   const std::filesystem::path dir(a.out);
   const auto degrees = [](double rad) { return std::isnan(rad) ? std::string("–") : fmt::format("{:.0f}°", rad * 180.0 / M_PI); };
   std::pair<std::string, double> worst_ratio{"none", 0.0};  // the joint with the largest peak/limit ratio
-  // Not enforced by the simulation: how far a joint went past its URDF position range.
+  // How far a joint went past its URDF position range (with the joint stops: their compliance), and what the stops
+  // carried.
+  const std::string stops =
+      !r.joint_stops.enabled ? std::string("no joint stops")
+      : s.stop_torque_joint < 0
+          ? std::string("no joint stop touched")
+          : fmt::format("joint stops {} N m at most ({})",
+                        s.max_stop_torque >= 10.0 ? fmt::format("{:.0f}", s.max_stop_torque)
+                                                  : fmt::format("{:.2g}", s.max_stop_torque),
+                        r.joint_names[static_cast<std::size_t>(s.stop_torque_joint)]);
   const std::string beyond_range =
       s.beyond_joint_range_joint < 0
           ? std::string("every joint within its URDF range")
@@ -311,13 +320,13 @@ int run(const Args& a) {
   std::cout << fmt::format(
       "walkrun simulate: {} after {:.2f} s of {:.2f} s; RMS DCM {:.1f}/{:.1f}/{:.1f} mm, CoM {:.1f}/{:.1f}/{:.1f} mm, "
       "VRP {:.1f}/{:.1f}/{:.1f} mm, heading {:.2f}°, torso tilt {:.1f}° max, top speed {:.2f} m/s (plan {:.2f}); stance knee {} walking, "
-      "{} running; peak torque {:.2f} × limit ({}); {}; hands {:.2f} m below the shoulders at the highest; "
+      "{} running; peak torque {:.2f} × limit ({}); {}; {}; hands {:.2f} m below the shoulders at the highest; "
       "real-time factor {:.2f}; QP median {:.1f} µs, tick median {:.1f} µs, {} QP failures -> {}\n",
       r.fell ? "FELL (" + r.fall_reason + ")" : std::string("did not fall"), r.ticks.empty() ? 0.0 : r.ticks.back().t,
       plan.duration(), s.rms_dcm_mm.x(), s.rms_dcm_mm.y(), s.rms_dcm_mm.z(), s.rms_com_mm.x(), s.rms_com_mm.y(),
       s.rms_com_mm.z(), s.rms_vrp_mm.x(), s.rms_vrp_mm.y(), s.rms_vrp_mm.z(), s.rms_heading_deg, s.max_torso_tilt_deg, s.sim_top_speed, s.ref_top_speed,
       degrees(s.max_walk_knee_flexion), degrees(s.max_run_knee_flexion), worst_ratio.second,
-      worst_ratio.first, beyond_range, -s.max_hand_above_shoulder, r.realtime_factor(),
+      worst_ratio.first, beyond_range, stops, -s.max_hand_above_shoulder, r.realtime_factor(),
       s.qp_median_us,
       s.tick_median_us, r.qp_failures, (dir / "sim.json").string());
   if (a.report) print_report(report, dir);
