@@ -356,6 +356,23 @@ void read_sim_json(const fs::path& p, SimRun& s) {
       if (const auto* g = j.find(std::string("peak_torque_by_gait.") + gait); g != nullptr && !g->is_null())
         *peaks = j.per_joint(std::string("peak_torque_by_gait.") + gait);
   }
+  if (const auto* v = j.find("joint_range_rad"); v != nullptr) {
+    if (!v->is_object()) j.fail("joint_range_rad", "an object of joint names to {min, max[, lower, upper]} (rad)", v);
+    for (const auto& item : v->items()) {
+      const std::string path = "joint_range_rad." + item.key();
+      SimRun::JointRange r;  // angles of either sign
+      r.min = j.number(path + ".min");
+      r.max = j.number(path + ".max");
+      if (j.find(path + ".lower") != nullptr) r.lower = j.number(path + ".lower");
+      if (j.find(path + ".upper") != nullptr) r.upper = j.number(path + ".upper");
+      s.joint_ranges[item.key()] = r;
+    }
+  }
+  if (j.find("joint_stops") != nullptr) {
+    s.joint_stops = j.boolean("joint_stops.enabled");
+    if (const auto* p = j.find("joint_stops.peak_torque_Nm"); p != nullptr && !p->is_null())
+      s.peak_stop_torque = j.per_joint("joint_stops.peak_torque_Nm");
+  }
   if (const auto* v = j.find("robot_mass_kg"); v != nullptr && !v->is_null()) {
     const double m = j.number("robot_mass_kg", true);
     if (m > 0.0) s.robot_mass_kg = m;  // 0: a result not made by simulate() (no plan mass)

@@ -71,6 +71,17 @@ struct SimRun {
   /// empty when sim.json has no such key (walkrun before issue 17 item 4) or the run had no tick of that gait
   std::map<std::string, double> peak_torque_walk, peak_torque_run;
   bool has_gait_peaks = false;  ///< sim.json has peak_torque_by_gait
+  /// sim.json joint_range_rad: per joint its simulated smallest and largest angle and, when recorded, its URDF range
+  /// (rad); empty for a sim.json without it (walkrun before the joint-range report)
+  struct JointRange {
+    double min = 0.0, max = 0.0;
+    std::optional<double> lower, upper;
+  };
+  std::map<std::string, JointRange> joint_ranges;
+  /// sim.json joint_stops: whether the run had stops at the URDF ranges (unset: a sim.json from before them, without
+  /// any), and per joint the largest |torque| its stop carried (N m)
+  std::optional<bool> joint_stops;
+  std::map<std::string, double> peak_stop_torque;
   std::optional<double> robot_mass_kg;  ///< sim.json robot_mass_kg (> 0), the mass the plan was made with
   bool fell = false;
   std::optional<double> fell_at;

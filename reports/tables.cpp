@@ -59,6 +59,48 @@ std::string per_kg(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v
 
 }  // namespace
 
+namespace {
+
+/// sim.json's joint ranges and stop torques: per joint the simulated angles against the URDF range, how far past it,
+/// and what its stop carried. Red: a stop that carried more than the joint's torque limit (the motor's rating), or,
+/// without stops, a joint past its range at all.
+Table joint_range_table(const SimRun& s) {
+  const bool stops = s.joint_stops.value_or(false);
+  Table t{"sim-joint-ranges", "Simulation", "Joint ranges and stops",
+          stops ? "The simulated angles (sim.json joint_range_rad) against each joint's URDF range, where the "
+                  "simulation's compliant joint stops are (docs/simulation.md, \"Joint ranges and stops\"): past the "
+                  "range is the stop's compliance; red: the stop carried more than the joint's torque limit."
+                : "The simulated angles (sim.json joint_range_rad) against each joint's URDF range; the run had no joint "
+                  "stops (--no-joint-stops, or a sim.json from before them): red, a joint past its range.",
+          {"joint", "min (rad)", "max (rad)", "URDF range (rad)", "past the range (rad)", "stop torque (N m)", "result"},
+          {},
+          {}};
+  const auto row = [&t](std::vector<std::string> r, int status = 0) {
+    t.rows.push_back(std::move(r));
+    t.status.push_back(status);
+  };
+  for (const auto& [name, r] : s.joint_ranges) {
+    if (!r.lower || !r.upper) {
+      row({name, fmt::format("{:.3f}", r.min), fmt::format("{:.3f}", r.max), "–", "–", "–", ""});
+      continue;
+    }
+    const double past = std::max({0.0, *r.lower - r.min, r.max - *r.upper});
+    const auto st = s.peak_stop_torque.find(name);
+    const auto lim = s.torque_limit.find(name);
+    const double stop = st == s.peak_stop_torque.end() ? 0.0 : st->second;
+    const bool over = stops ? lim != s.torque_limit.end() && std::abs(lim->second) > 0.0 && stop > std::abs(lim->second)
+                            : past > 0.0;
+    row({name, fmt::format("{:.3f}", r.min), fmt::format("{:.3f}", r.max),
+            fmt::format("[{:.2f}, {:.2f}]", *r.lower, *r.upper), past > 0.0 ? fmt::format("{:.2g}", past) : "0",
+            stops ? fmt::format("{:.1f}", stop) : "– (no stops)",
+            over ? (stops ? "stop above the torque limit" : "PAST THE RANGE") : stop > 0.0 ? "on its stop" : "within"},
+        over ? -1 : 1);
+  }
+  return t;
+}
+
+}  // namespace
+
 Table human_torque_table(const ReportData& d) {
   const SimRun& s = *d.sim;
   // The mass the torques are divided by: the plan's (sim.json robot_mass_kg), else the scenario's robot.mass.
@@ -485,6 +527,7 @@ std::vector<Table> make_tables(const ReportData& d) {
     }
     tables.push_back(std::move(tq));
     tables.push_back(human_torque_table(d));
+    if (!s.joint_ranges.empty()) tables.push_back(joint_range_table(s));
 
     Table tm{"sim-timing", "Simulation", "Controller timing", "As recorded by walkrun simulate; the control period is 1000 µs (1 kHz).",
              {"quantity", "value"}, {}, {}};

@@ -777,6 +777,46 @@ BOOST_AUTO_TEST_CASE(malformed_simulation_files_name_the_file_and_the_field) {
 }
 
 
+BOOST_AUTO_TEST_CASE(the_joint_range_table_marks_a_stop_above_its_torque_limit_and_without_stops_a_joint_past_its_range) {
+  // sim.json's joint_range_rad and joint_stops as the simulation writes them, hand-made: waist_q within its range,
+  // left_leg_q1 0.01 rad past its lower bound on a stop that carried 100 N m (the fixture's limit is 180: on its stop),
+  // left_leg_q2 0.03 rad past its upper bound with 300 N m on the stop (above 180: red). Without stops the same
+  // angles make both red, as past their ranges; a sim.json from before the ranges has no such table.
+  const fs::path dir = fresh_dir("sim-joint-ranges");
+  write_plan_and_verify(dir, true, true, false);
+  SimSpec spec;
+  spec.seconds = 1.0;
+  const nlohmann::json base = write_sim(dir, spec);
+  const auto html_with = [&](bool stops) {
+    nlohmann::json j = base;
+    j["joint_range_rad"] = {{"waist_q", {{"min", -0.2}, {"max", 0.3}, {"lower", -0.8}, {"upper", 0.8}}},
+                            {"left_leg_q1", {{"min", -0.51}, {"max", 0.2}, {"lower", -0.5}, {"upper", 0.5}}},
+                            {"left_leg_q2", {{"min", 0.1}, {"max", 2.33}, {"lower", 0.0}, {"upper", 2.3}}}};
+    j["joint_stops"] = {{"enabled", stops},
+                        {"stiffness_Nm_per_rad", 1e4},
+                        {"dissipation_s_per_rad", 1.0},
+                        {"peak_torque_Nm", {{"waist_q", 0.0}, {"left_leg_q1", stops ? 100.0 : 0.0}, {"left_leg_q2", stops ? 300.0 : 0.0}}},
+                        {"max", {{"Nm", stops ? 300.0 : 0.0}, {"joint", stops ? nlohmann::json("left_leg_q2") : nlohmann::json(nullptr)}}}};
+    std::ofstream(dir / "sim.json") << j.dump();
+    const ReportResult r = write_report(dir);
+    BOOST_TEST(has(r.tables, "sim-joint-ranges"));
+    return slurp(r.html);
+  };
+  const std::string with = html_with(true);
+  BOOST_TEST(with.find("<tr class=\"pass\"><td>waist_q</td><td>-0.200</td><td>0.300</td><td>[-0.80, 0.80]</td><td>0</td>"
+                       "<td>0.0</td><td>within</td>") != std::string::npos);
+  BOOST_TEST(with.find("<tr class=\"pass\"><td>left_leg_q1</td><td>-0.510</td><td>0.200</td><td>[-0.50, 0.50]</td>"
+                       "<td>0.01</td><td>100.0</td><td>on its stop</td>") != std::string::npos);
+  BOOST_TEST(with.find("<tr class=\"fail\"><td>left_leg_q2</td><td>0.100</td><td>2.330</td><td>[0.00, 2.30]</td>"
+                       "<td>0.03</td><td>300.0</td><td>stop above the torque limit</td>") != std::string::npos);
+  const std::string without = html_with(false);
+  BOOST_TEST(without.find("<tr class=\"fail\"><td>left_leg_q1</td><td>-0.510</td><td>0.200</td><td>[-0.50, 0.50]</td>"
+                          "<td>0.01</td><td>– (no stops)</td><td>PAST THE RANGE</td>") != std::string::npos);
+  BOOST_TEST(without.find("<tr class=\"pass\"><td>waist_q</td>") != std::string::npos);
+  std::ofstream(dir / "sim.json") << base.dump();
+  BOOST_TEST(!has(write_report(dir).tables, "sim-joint-ranges"));
+}
+
 BOOST_AUTO_TEST_CASE(torque_section_compares_with_human_gait_and_marks_joints_over_their_limit_red) {
   BOOST_REQUIRE(have("pdftotext") && have("pdftoppm"));
   const fs::path dir = fresh_dir("sim-torques");
