@@ -324,7 +324,7 @@ BOOST_AUTO_TEST_CASE(a_footstep_beyond_the_swing_legs_reach_is_landed_within_it)
   off.limit_leg_reach = false;
   const std::optional<StepAdjustment> free = adjust_next_footstep(thesis(), plan, m, off);
   BOOST_TEST_REQUIRE(free.has_value());
-  BOOST_TEST(distance(*free, plan, free->touchdown) > reach + 0.01);
+  BOOST_TEST(distance(*free, plan, free->touchdown) > reach + 0.01);  // measured 0.961 m: well beyond, not by rounding
   BOOST_TEST_MESSAGE("hip to foothold at touchdown: " << distance(*held, plan, held->touchdown) << " m within reach, "
                                                       << distance(*free, plan, free->touchdown) << " m without");
   // Step timing, on the footstep a 0.15 m error puts at max_shift (the default limits, the reach off so that the
