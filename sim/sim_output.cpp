@@ -278,18 +278,16 @@ nlohmann::json simulation_json(const SimulationResult& r, const SimulationSummar
     range[r.joint_names[i]] = std::move(e);
   }
   j["joint_range_rad"] = std::move(range);
-  j["max_beyond_joint_range"] = {
-      {"rad", s.max_beyond_joint_range},
-      {"joint", s.beyond_joint_range_joint < 0 ? nlohmann::json(nullptr)
-                                               : nlohmann::json(r.joint_names[static_cast<std::size_t>(s.beyond_joint_range_joint)])}};
-  j["joint_stops"] = {
-      {"enabled", r.joint_stops.enabled},
-      {"stiffness_Nm_per_rad", r.joint_stops.stiffness},
-      {"dissipation_s_per_rad", r.joint_stops.dissipation},
-      {"peak_torque_Nm", by_joint(s.peak_stop_torque)},
-      {"max", {{"Nm", s.max_stop_torque},
-               {"joint", s.stop_torque_joint < 0 ? nlohmann::json(nullptr)
-                                                 : nlohmann::json(r.joint_names[static_cast<std::size_t>(s.stop_torque_joint)])}}}};
+  // A joint index of the summary by name, or null (−1: none).
+  const auto joint_or_null = [&r](int joint) {
+    return joint < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.joint_names[static_cast<std::size_t>(joint)]);
+  };
+  j["max_beyond_joint_range"] = {{"rad", s.max_beyond_joint_range}, {"joint", joint_or_null(s.beyond_joint_range_joint)}};
+  j["joint_stops"] = {{"enabled", r.joint_stops.enabled},
+                      {"stiffness_Nm_per_rad", r.joint_stops.stiffness},
+                      {"dissipation_s_per_rad", r.joint_stops.dissipation},
+                      {"peak_torque_Nm", by_joint(s.peak_stop_torque)},
+                      {"max", {{"Nm", s.max_stop_torque}, {"joint", joint_or_null(s.stop_torque_joint)}}}};
   j["max_hand_above_shoulder_m"] =
       std::isfinite(s.max_hand_above_shoulder) ? nlohmann::json(s.max_hand_above_shoulder) : nlohmann::json(nullptr);
   const auto deg_or_null = [](double rad) { return std::isnan(rad) ? nlohmann::json(nullptr) : nlohmann::json(rad * 180.0 / M_PI); };

@@ -111,14 +111,11 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
     throw std::invalid_argument("WholeBodyController: expected a non-negative finite arm swing gain and limit, got " +
                                 std::to_string(options_.arm_swing_gain) + " and " +
                                 std::to_string(options_.arm_swing_limit));
-  // The index of the actuated joint named `name`, or −1.
-  const auto index_of = [&actuated](const std::string& name) {
-    const auto a = std::find_if(actuated.begin(), actuated.end(), [&](const RobotJoint* j) { return j->name == name; });
-    return a == actuated.end() ? -1 : static_cast<int>(a - actuated.begin());
-  };
   for (std::size_t k = 0; k < 2; ++k) {
-    arm_swing_[k] = index_of(options_.arm_swing_joints[k]);
-    if (arm_swing_[k] < 0 && options_.arm_swing_gain > 0.0)
+    const auto a = std::find_if(actuated.begin(), actuated.end(),
+                                [&](const RobotJoint* j) { return j->name == options_.arm_swing_joints[k]; });
+    if (a != actuated.end()) arm_swing_[k] = static_cast<int>(a - actuated.begin());
+    else if (options_.arm_swing_gain > 0.0)
       throw std::invalid_argument("WholeBodyController: arm swing: expected an actuated joint named " +
                                   options_.arm_swing_joints[k] + ", got none");
   }
@@ -139,8 +136,7 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
   Workspace& w = *ws_;
   w.B = Eigen::MatrixXd::Zero(w.nv, w.nu);
   w.B.block(6, 0, nj, nj).setIdentity();  // Sᵀ: torques act on the joints only
-  // centroidal, two feet, torso, posture, hands
-  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_);
+  const int rows = 6 + 6 + 6 + 3 + nj + static_cast<int>(arms_);  // centroidal, two feet, torso, posture, hands
   w.D.resize(rows, w.nu);
   w.d.resize(rows);
   w.w.resize(rows);
@@ -271,6 +267,7 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     w.w(r) = o.weight_hand_height * sigma * sigma;
     ++r;
   }
+
   // (7.21): H = Σ Dᵢᵀ Wᵢ Dᵢ + regularisation, g = −Σ Dᵢᵀ Wᵢ dᵢ.
   // With D̃ = W^{1/2} D, d̃ = W^{1/2} d: H = D̃ᵀD̃ and g = −D̃ᵀd̃. The solver reads only H's lower triangle, so the
   // symmetric rank update fills only that half (half the flops of the full product).

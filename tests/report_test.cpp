@@ -281,6 +281,17 @@ nlohmann::json write_sim(const fs::path& dir, const SimSpec& spec) {
   return j;
 }
 
+/// A fresh DIR named `name` with plan.json, verify.json and a 1 s simulation of the fixture (write_sim); returns the
+/// directory and its sim.json.
+std::pair<fs::path, nlohmann::json> one_second_run(const std::string& name) {
+  const fs::path dir = fresh_dir(name);
+  write_plan_and_verify(dir, true, true, false);
+  SimSpec spec;
+  spec.seconds = 1.0;
+  nlohmann::json sim = write_sim(dir, spec);
+  return {dir, std::move(sim)};
+}
+
 /// A w × h RGB PNG: a smooth gradient, or deterministic noise (which does not compress).
 void write_test_png(const fs::path& file, int w, int h, bool noise) {
   std::vector<unsigned char> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
@@ -635,11 +646,7 @@ BOOST_AUTO_TEST_CASE(a_fall_fails_the_report_header) {
 
 BOOST_AUTO_TEST_CASE(files_of_different_scenarios_or_builds_are_refused) {
   // A simulation of another scenario beside the thesis plan: refused, naming the files and their scenarios.
-  const fs::path mixed = fresh_dir("mixed");
-  write_plan_and_verify(mixed, true, true, false);
-  SimSpec spec;
-  spec.seconds = 1.0;
-  nlohmann::json sim = write_sim(mixed, spec);
+  auto [mixed, sim] = one_second_run("mixed");
   const Provenance walk = current_provenance(
       scenario_content_hash(load_scenario(fs::path(WALKRUN_SCENARIO_DIR) / "walk.yaml")));
   sim["provenance"] = provenance_json(walk);
@@ -706,11 +713,7 @@ BOOST_AUTO_TEST_CASE(simulation_only_directory_replans_the_recorded_scenario) {
 }
 
 BOOST_AUTO_TEST_CASE(malformed_simulation_files_name_the_file_and_the_field) {
-  const fs::path dir = fresh_dir("sim-bad");
-  write_plan_and_verify(dir, true, true, false);
-  SimSpec spec;
-  spec.seconds = 1.0;
-  const nlohmann::json good = write_sim(dir, spec);
+  const auto [dir, good] = one_second_run("sim-bad");
   const std::string good_csv = slurp(dir / "sim.csv");
   auto with_json = [&](const std::function<void(nlohmann::json&)>& change) {
     nlohmann::json j = good;
@@ -782,11 +785,7 @@ BOOST_AUTO_TEST_CASE(the_joint_range_table_marks_a_stop_above_its_torque_limit_a
   // left_leg_q1 0.01 rad past its lower bound on a stop that carried 100 N m (the fixture's limit is 180: on its stop),
   // left_leg_q2 0.03 rad past its upper bound with 300 N m on the stop (above 180: red). Without stops the same
   // angles make both red, as past their ranges; a sim.json from before the ranges has no such table.
-  const fs::path dir = fresh_dir("sim-joint-ranges");
-  write_plan_and_verify(dir, true, true, false);
-  SimSpec spec;
-  spec.seconds = 1.0;
-  const nlohmann::json base = write_sim(dir, spec);
+  const auto [dir, base] = one_second_run("sim-joint-ranges");
   const auto html_with = [&](bool stops) {
     nlohmann::json j = base;
     j["joint_range_rad"] = {{"waist_q", {{"min", -0.2}, {"max", 0.3}, {"lower", -0.8}, {"upper", 0.8}}},
@@ -819,11 +818,7 @@ BOOST_AUTO_TEST_CASE(the_joint_range_table_marks_a_stop_above_its_torque_limit_a
 
 BOOST_AUTO_TEST_CASE(torque_section_compares_with_human_gait_and_marks_joints_over_their_limit_red) {
   BOOST_REQUIRE(have("pdftotext") && have("pdftoppm"));
-  const fs::path dir = fresh_dir("sim-torques");
-  write_plan_and_verify(dir, true, true, false);
-  SimSpec spec;
-  spec.seconds = 1.0;
-  const nlohmann::json base = write_sim(dir, spec);
+  const auto [dir, base] = one_second_run("sim-torques");
   // toro.urdf's leg joints (in sim.json only: the CSV keeps the fixture's names). left_knee 300 N m against a
   // 250 N m limit: ratio 1.20, red; right_knee 100 N m: 0.40. By gait, with m = 80 kg: knee walk max(90, 120)/80
   // = 1.50, run max(300, 200)/80 = 3.75 N m/kg, 1.50 × Heiderscheit's 2.5; hip_roll walk 60/80 = 0.75, run
