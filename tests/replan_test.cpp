@@ -429,13 +429,15 @@ BOOST_AUTO_TEST_CASE(moving_footsteps_equals_a_replanner_built_on_the_moved_scen
   // move_footsteps keeps every phase system and its analysis; a Replanner built from scratch on the moved scenario
   // factors its own. Both replan the same state with the same arithmetic on the same matrices (checked equal), so the
   // plans agree bit for bit — in a walk (footstep 2 of the first walk) and in a run (a touchdown of the first run).
+  // The replan before the move, forgotten by reset(), has refactored the phase systems with other values.
   Scenario moved = thesis();
   moved.sequences[0].footsteps[2].position.head<2>() += Eigen::Vector2d(0.04, -0.03);
   moved.sequences[1].footsteps[1].position.head<2>() += Eigen::Vector2d(-0.02, 0.05);
   Replanner r(thesis());
   const std::size_t analyses = r.symbolic_analyses();
   std::mt19937 rng(17);
-  (void)r.replan(perturbed(r.nominal(), 0.2 * r.nominal().duration(), rng));  // a replan state to be forgotten
+  (void)r.replan(perturbed(r.nominal(), 0.2 * r.nominal().duration(), rng));
+  r.reset();
   r.move_footsteps(moved);
   Replanner fresh(moved);
   BOOST_TEST(r.symbolic_analyses() == analyses);  // nothing re-analysed
@@ -449,6 +451,58 @@ BOOST_AUTO_TEST_CASE(moving_footsteps_equals_a_replanner_built_on_the_moved_scen
     const Plan a = r.replan(m), b = fresh.replan(m);
     BOOST_TEST(max_difference(a, b, grid_after(fresh.nominal(), m.time, 0.01)) == 0.0);
   }
+}
+
+BOOST_AUTO_TEST_CASE(moving_the_next_footstep_in_a_stance_keeps_the_plan_being_followed) {
+  // In a middle running stance the replan's freedom is the next stance's focus (replan.h), which its footstep follows
+  // (StepAdjuster::follow_focus); the current stance starts from the focus the flight's replan before it moved. Moving
+  // the next footstep then changes nothing before its touchdown: the freed focus takes the foothold's place in (5.24),
+  // and the current stance keeps its replanned focus. The other route: the same replans with the move, and without
+  // it, compared over the stance and flight before the moved footstep's touchdown (1e-9 m: kJump's rounding bound).
+  // Broken on purpose, as move_footsteps was: a reset() with the move puts the current stance's focus back under its
+  // foot, and the plan being followed jumps (by centimetres).
+  const Plan nominal = Replanner(thesis()).nominal();
+  const std::vector<PlanPhase>& ph = nominal.phases();
+  std::mt19937 rng(41);
+  int stances = 0;
+  for (std::size_t q = 1; q + 2 < ph.size(); ++q) {
+    if (ph[q].gait != Gait::run || ph[q].kind != PhaseKind::stance || ph[q - 1].kind != PhaseKind::flight) continue;
+    const std::size_t next = q + 2;  // stance, flight, the next stance
+    if (ph[next].kind != PhaseKind::stance || ph[next].sequence != ph[q].sequence || next + 1 >= ph.size() ||
+        ph[next + 1].sequence != ph[q].sequence)
+      continue;  // a middle stance of the same run follows (the run-to-walk stance's freedom is another)
+    // The footstep of the next stance: the scenario's footstep at its foothold.
+    Scenario moved = thesis();
+    Footstep* step = nullptr;
+    for (Sequence& seq : moved.sequences)
+      for (Footstep& f : seq.footsteps)
+        if ((f.position - ph[next].support.front()).norm() < 1e-12) step = &f;  // the planned foothold itself
+    BOOST_TEST_REQUIRE(step != nullptr);
+    step->position.head<2>() += Eigen::Vector2d(0.03, -0.02);
+    BOOST_TEST_CONTEXT("stance phase " << q << " at " << ph[q].t0 << " s") {
+      const double t1 = ph[q - 1].t0 + 0.5 * ph[q - 1].duration(), t2 = ph[q].t0 + 0.3 * ph[q].duration();
+      std::vector<double> before_touchdown;
+      for (double t = t2; t < ph[next].t0; t += 0.002) before_touchdown.push_back(t);
+      Replanner r(thesis());
+      const MeasuredState m1 = perturbed(nominal, t1, rng);
+      const MeasuredState m2 = perturbed(r.replan(m1), t2, rng);
+      const Plan followed = r.replan(m2);
+      r.move_footsteps(moved);
+      const double kept = max_difference(r.replan(m2), followed, before_touchdown);
+      BOOST_TEST(kept <= kJump);
+      Replanner broken(thesis());
+      (void)broken.replan(m1);
+      (void)broken.replan(m2);
+      broken.move_footsteps(moved);
+      broken.reset();
+      const double jumped = max_difference(broken.replan(m2), followed, before_touchdown);
+      BOOST_TEST(jumped >= 1e-3);
+      BOOST_TEST_MESSAGE("stance at " << ph[q].t0 << " s: the plan moves " << kept << " m with the move, "
+                                      << jumped << " m with a reset");
+      ++stances;
+    }
+  }
+  BOOST_TEST(stances >= 4);  // thesis.yaml: in each of its two runs, the second and third of its five stances
 }
 
 BOOST_AUTO_TEST_CASE(moving_footsteps_refuses_other_timings_and_leaves_the_replanner_unchanged) {

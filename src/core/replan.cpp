@@ -374,10 +374,25 @@ void Replanner::move_footsteps(const Scenario& moved) {
     throw std::invalid_argument("Replanner::move_footsteps: expected a scenario that differs only in footstep x/y, "
                                 "got one whose plan differs in " + what);
   Plan nominal = build_plan(stages);
+  // What the replans moved stays: a target the move leaves at its nominal value (bit for bit: the same footsteps give
+  // the same arithmetic) keeps its replanned value, and the plan before the last replan keeps its segments. Only the
+  // moved footsteps' own targets take their new nominal values. A reset here put the current stance's focus, moved
+  // by the flight's replans, back under its foot whenever a later footstep moved, and the plan the robot was
+  // following jumped (thesis.yaml, the walk-to-run stance's floor 2 cm high: the CoM at the next touchdown 18 cm
+  // further back, its foothold out of the swing leg's reach, a fall at 4.75 s; docs/replanning.md, "State").
+  const Eigen::MatrixXd was_nominal = m.stages.solution.targets;
+  GlobalSolution current = std::move(m.current);
+  std::vector<Segment> followed = std::move(m.segments);
   m.stages = std::move(stages);
   m.nominal = std::move(nominal);
   m.scenario = moved;
-  reset();
+  const Eigen::MatrixXd& now_nominal = m.stages.solution.targets;
+  WALKRUN_CHECK(now_nominal.rows() == was_nominal.rows() && now_nominal.cols() == was_nominal.cols(),
+                "the same target layout (structural_difference)");
+  for (Eigen::Index r = 0; r < now_nominal.rows(); ++r)
+    if (now_nominal.row(r) != was_nominal.row(r)) current.targets.row(r) = now_nominal.row(r);
+  m.current = std::move(current);
+  m.segments = std::move(followed);
 }
 
 const Scenario* Replanner::scenario() const { return impl_->scenario ? &*impl_->scenario : nullptr; }

@@ -38,7 +38,8 @@
 /// **Not replanned:** the vertical direction (the measured z and ż are checked for finiteness and otherwise not used:
 /// the vertical plan fixes the flight times, and with them the timeline and the stance maps), the footsteps and the
 /// timings. A footstep moved horizontally (step adjustment) changes the targets X and the foot tracks, not the
-/// replan systems: move_footsteps() swaps in the moved scenario's plan and keeps every factorisation.
+/// replan systems: move_footsteps() swaps in the moved scenario's plan and keeps every factorisation and what the
+/// replans moved.
 
 #include <Eigen/Core>
 #include <array>
@@ -99,7 +100,11 @@ class Replanner {
   /// plan (plan_stages, build_plan) instead of one analysis and factorisation per phase. The footholds enter the
   /// global system only through its targets X and the foot tracks; its matrices G, T, the stance maps and the timed
   /// phases are the moved scenario's exactly (checked), so every phase system and its KLU analysis stays valid.
-  /// Afterwards nominal(), scenario() and stages() are the moved scenario's and the replan state is reset().
+  /// Afterwards nominal(), scenario() and stages() are the moved scenario's. The replan state stays: every target
+  /// whose nominal value the move leaves unchanged keeps what the replans made of it (the current stance's focus, the
+  /// current walking phase's start VRP), the moved footsteps' targets take the moved scenario's nominal values, and
+  /// the plan before the last replan keeps its segments. So the next replan continues the plan being followed; reset()
+  /// forgets the replans. With no replan before it, the Replanner equals `Replanner(moved, options)` bit for bit.
   /// @throws ScenarioError, PlanningError as plan_stages(moved); the Replanner is then unchanged
   /// @throws std::invalid_argument if the Replanner was built from stages, or `moved` plans to other timings, heights
   ///         or matrices (anything but the footholds differs); the Replanner is then unchanged
