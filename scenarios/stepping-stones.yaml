@@ -12,7 +12,10 @@
 #   0.88 m fell at 4.9 s: the run-to-walk landing asked an ankle for more dorsiflexion than its −0.8 rad. Measured
 #   with the stops over apex 0.90–0.93 × touchdown 0.87–0.90 × stance 0.14–0.18 s: at 0.87 m every apex of 0.90–0.92
 #   m stands to the end (0.90 m / 0.18 s: the planner refuses a stance taking off falling); at 0.88 m some stand, some
-#   lean 0.12 rad into a hip stop; at 0.89–0.90 m all fall, and at 0.93 m all but 0.87 m / 0.18 s.
+#   lean 0.12 rad into a hip stop; at 0.89–0.90 m all fall, and at 0.93 m all but 0.87 m / 0.18 s. Since footstep
+#   moves keep the replan state and the swing foot's target stays within reach (2026-12-25), apex 0.91 m with
+#   touchdown 0.88 m stands (an ankle stop carries 103 N m at most), 0.89 m stands leaning on a hip stop with 3.5 kN m,
+#   and 0.90 m falls at 5.74 s; 0.87 m stays, the height with the most room.
 # - heel-to-toe walking eCMP (Fig. 6.2 style) and a focus 0.1 m below each stone.
 robot:   {mass: 79.2, gravity: 9.81, foot: {length: 0.22, width: 0.10}}
 walking: {vrp_height: 0.85, double_support: 0.12, single_support: 0.60, ecmp: heel_to_toe, heel_to_toe: 0.03, transfer: 0.40}

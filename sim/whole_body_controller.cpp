@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -130,6 +131,41 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                                 std::to_string(options_.weight_hand_height) + ", gains " +
                                 std::to_string(options_.hand_height_kp) + " and " +
                                 std::to_string(options_.hand_height_kd));
+  if (!(options_.swing_reach_margin >= 0.0))
+    throw std::invalid_argument("WholeBodyController: expected a swing reach margin >= 0 m, got " +
+                                std::to_string(options_.swing_reach_margin));
+  for (std::size_t side = 0; side < 2; ++side) {
+    const std::string& foot = side == 0 ? links.left_foot : links.right_foot;
+    const std::optional<Eigen::Vector3d> sole = sole_center(model.link(foot));
+    const std::vector<const RobotJoint*> chain = joint_chain(model, foot);
+    const auto knee = std::find_if(chain.begin(), chain.end(), [&](const RobotJoint* j) {
+      return std::find(links.knees.begin(), links.knees.end(), j->name) != links.knees.end();
+    });
+    if (!sole || knee == chain.end()) continue;
+    Leg& leg = legs_[side];
+    for (auto j = knee; j != chain.end(); ++j) {
+      const auto a = std::find(actuated.begin(), actuated.end(), *j);
+      leg.below_hip.push_back({a == actuated.end() ? -1 : static_cast<int>(a - actuated.begin()), (*j)->origin,
+                               (*j)->axis});
+    }
+    // The ankle: the first revolute joint below the knee. Thigh = |knee origin| (in the thigh, whose origin is the
+    // hip), shank = |ankle origin| (in the shank); the foot link lies Σ origin below the ankle at zero angles.
+    const auto ankle = std::find_if(std::next(knee), chain.end(),
+                                    [](const RobotJoint* j) { return j->type == RobotJoint::Type::revolute; });
+    if (ankle == chain.end()) {
+      leg.below_hip.clear();
+      continue;
+    }
+    Eigen::Vector3d foot_in_ankle = Eigen::Vector3d::Zero();
+    for (auto j = std::next(ankle); j != chain.end(); ++j) foot_in_ankle += (*j)->origin;
+    leg.foot_in_sole = -*sole;
+    leg.ankle_in_sole = -foot_in_ankle - *sole;
+    leg.length = (*knee)->origin.norm() + (*ankle)->origin.norm();
+    if (std::isfinite(options_.swing_reach_margin) && !(options_.swing_reach_margin < leg.length))
+      throw std::invalid_argument("WholeBodyController: expected a swing reach margin below the leg's " +
+                                  std::to_string(leg.length) + " m (thigh + shank of " + foot + "), got " +
+                                  std::to_string(options_.swing_reach_margin) + " m");
+  }
   arms_ = links.hands.size();
   mass_ = model.total_mass();
   ws_ = std::make_unique<Workspace>(nj);
@@ -145,6 +181,39 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
 }
 
 WholeBodyController::~WholeBodyController() = default;
+
+std::optional<Eigen::Vector3d> WholeBodyController::hip_position(const RobotState& s, int side) const {
+  if (side != 0 && side != 1)
+    throw std::invalid_argument("WholeBodyController::hip_position: expected side 0 (left) or 1 (right), got " +
+                                std::to_string(side));
+  if (s.joint_positions.size() != posture_.size())
+    throw std::invalid_argument("WholeBodyController::hip_position: expected " + std::to_string(posture_.size()) +
+                                " joint positions, got " + std::to_string(s.joint_positions.size()));
+  const Leg& leg = legs_[static_cast<std::size_t>(side)];
+  if (leg.below_hip.empty()) return std::nullopt;
+  // T_thigh = T_foot (Π_knee…foot Trans(o_j) Rot(a_j, q_j))⁻¹ with the measured q_j and sole pose (T_foot = T_sole
+  // Trans(foot_in_sole)); the hip is its origin.
+  Eigen::Isometry3d down = Eigen::Isometry3d::Identity();
+  for (const LegJoint& j : leg.below_hip) {
+    down.translate(j.origin);
+    if (j.index >= 0) down.rotate(Eigen::AngleAxisd(s.joint_positions(j.index), j.axis));
+  }
+  const FrameState& sole = side == 0 ? s.left_foot : s.right_foot;
+  return (sole.pose * Eigen::Translation3d(leg.foot_in_sole) * down.inverse()).translation();
+}
+
+Eigen::Vector3d WholeBodyController::swing_foot_target(const RobotState& s, int side, const FootState& ref) const {
+  const std::optional<Eigen::Vector3d> hip = hip_position(s, side);
+  if (!hip || !std::isfinite(options_.swing_reach_margin)) return ref.position;
+  const Leg& leg = legs_[static_cast<std::size_t>(side)];
+  // The planned foot level at its yaw ψ: its ankle at p + R_z(ψ) a. Beyond |ankle − hip| = ℓ − margin the target
+  // moves along the hip-to-ankle line onto that sphere.
+  const Eigen::Vector3d ankle = ref.position + Eigen::AngleAxisd(ref.yaw, Eigen::Vector3d::UnitZ()) * leg.ankle_in_sole;
+  const Eigen::Vector3d d = ankle - *hip;
+  const double reach = leg.length - options_.swing_reach_margin;
+  if (d.norm() <= reach) return ref.position;
+  return ref.position + (*hip + d * (reach / d.norm()) - ankle);
+}
 
 ControllerCommand WholeBodyController::compute(const RobotState& s, const ControllerReference& ref) {
   Workspace& w = *ws_;
@@ -203,10 +272,11 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     if (stance) {
       a = -o.stance_kd * f.velocity;
     } else {
+      const Eigen::Vector3d target = swing_foot_target(s, side, fr);
       a.head<3>() = fr.yaw_acceleration * Eigen::Vector3d::UnitZ() - o.foot_kp * rotation_error(f.pose.linear(), fr.yaw) +
                     o.foot_kd * (fr.yaw_rate * Eigen::Vector3d::UnitZ() - f.velocity.head<3>());
       a.tail<3>() = fr.acceleration + o.foot_kd * (fr.velocity - f.velocity.tail<3>()) +
-                    o.foot_kp * (fr.position - f.pose.translation());
+                    o.foot_kp * (target - f.pose.translation());
     }
     w.D.block(r, 0, 6, w.nu).noalias() = f.jacobian * w.Q;
     w.d.segment<6>(r) = a - f.bias_acceleration - f.jacobian * w.acc_free;

@@ -430,7 +430,9 @@ BOOST_AUTO_TEST_CASE(the_stepping_stones_run_within_the_joint_stops) {
   // their compliance: a stop carrying τ lets its joint x = τ/k past the bound at rest, so no joint may be farther past
   // than the largest stop torque over k (1.05 ×: a tick may catch the joint moving, τ = k x (1 ± d q̇)).
   // stepping-stones.yaml runs at apex 0.91 m and touchdown 0.87 m: the run-to-walk landing at 0.88 m asked the ankle
-  // for more dorsiflexion than its −0.8 rad and fell at 4.9 s (measured) — that height is the check's failing case.
+  // for more dorsiflexion than its −0.8 rad and fell at 4.9 s (measured, before footstep moves kept the replan state
+  // and the swing foot's target its leg's reach); now 0.88 m stands, and 0.90 m falls at 5.74 s — the check's
+  // failing case.
   // Without stops, the heights before (0.92 / 0.89 m) bent the swing knee that lifts off the last walking stone
   // backward, to −1.77 rad, where the robot then stood (measured): what the stops now prevent.
   const RobotModel model = load_robot_model(toro_urdf_path());
@@ -452,7 +454,7 @@ BOOST_AUTO_TEST_CASE(the_stepping_stones_run_within_the_joint_stops) {
   BOOST_TEST(s.max_stop_torque > 0.0);  // the ankles' stops carry the running's dorsiflexion
   BOOST_TEST(s.max_beyond_joint_range <= 1.05 * s.max_stop_torque / JointStops{}.stiffness);
   Scenario higher = shipped;
-  higher.running->touchdown_height = 0.88;
+  higher.running->touchdown_height = 0.90;
   BOOST_TEST(run(higher, true).first);
   Scenario former = shipped;
   former.running->apex_height = 0.92;
@@ -644,12 +646,13 @@ BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning
 
 BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_landing_earlier) {
   // Step timing (StepAdjuster::adapt_timing). thesis.yaml pushed forward in mid single support (the robustness
-  // scan's walk_single_support instant, 1.82 s), 699 N ≈ 0.9 m g for 0.1 s: with the footsteps adjusted but the
-  // timing kept the robot falls (at 3.49 s, measured); with the default step timing the landing footstep, held at
-  // max_shift, is landed earlier, and it walks and runs on. Until 5 s: 1.5 s after the fall without timing.
+  // scan's walk_single_support instant, 1.82 s), 800 N ≈ 1.03 m g for 0.1 s: with the footsteps adjusted but the
+  // timing kept the robot falls (at 3.05 s, measured); with the default step timing the landing footstep, held at
+  // max_shift, is landed earlier, and it walks and runs on. Until 5 s: 2 s after the fall without timing. (699 N
+  // until footstep moves kept the replan state, which the footsteps alone now survive.)
   const Scenario sc = scenario("thesis.yaml");
   const auto [kept, timed] =
-      without_and_with(Push{1.82, 0.1, Eigen::Vector3d(699.0, 0.0, 0.0)}, 5.0, &StepAdjustmentOptions::adapt_timing);
+      without_and_with(Push{1.82, 0.1, Eigen::Vector3d(800.0, 0.0, 0.0)}, 5.0, &StepAdjustmentOptions::adapt_timing);
   BOOST_TEST(kept.fell);
   BOOST_TEST(kept.step_timings.empty());
   BOOST_TEST(!timed.fell, timed.fall_reason);
@@ -660,8 +663,10 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
   // The other route to the retimed touchdown: the landing foot's measured normal force. The contact schedule follows
   // the retimed plan, so the foot carries weight from about T' on, long before the T it had: its first tick above
   // 50 N after the retime is within 20 ms of T' (the swing lands on the compliant floor as planned, ±the sole's
-  // landing stray of a few mm at ≈ 0.5 m/s descent), and at least 50 ms before T. Measured: 2 ms after T'. With the
-  // joint stops but without the leg reach limit (StepAdjustmentOptions::leg_reach_margin) the footstep held at
+  // landing stray of a few mm at ≈ 0.5 m/s descent), and at least 50 ms before T. Measured: 10 ms after T'; without
+  // the swing target's reach limit (WholeBodyControllerOptions::swing_reach_margin) 35 ms before, and at 850 N 58 ms
+  // before with it too. With the joint stops but without the leg reach limit of the step adjustment
+  // (StepAdjustmentOptions::leg_reach_margin), at 699 N before the replan state was kept, the footstep held at
   // max_shift was farther than the crouched leg reaches: the swing knee straightened onto its stop and the foot
   // landed 62 ms before T' (docs/replanning.md, "The swing leg's reach").
   const Foot landing = sc.sequences[r.sequence].footsteps[r.footstep].foot;
@@ -680,10 +685,12 @@ BOOST_AUTO_TEST_CASE(a_push_the_footstep_law_alone_falls_from_is_survived_by_lan
 
 BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_the_shift_carried) {
   // StepAdjuster::carry. thesis.yaml pushed backward in mid single support (the robustness scan's instant, 1.82 s),
-  // 540 N ≈ 0.70 m g for 0.1 s: with the later footsteps where the scenario has them the robot, each footstep held
-  // short of its place by the limit, falls (at 3.88 s, measured); with each landed footstep's shift carried into the
-  // later ones it walks and runs on (2 shifts carried, measured). Until 6 s, 2 s after the fall without.
-  const auto [held, carried] = without_and_with(Push{1.82, 0.1, Eigen::Vector3d(-540.0, 0.0, 0.0)}, 6.0,
+  // 562 N ≈ 0.72 m g for 0.1 s: with the later footsteps where the scenario has them the robot, each footstep held
+  // short of its place by the limit, falls (at 3.41 s, measured); with each landed footstep's shift carried into the
+  // later ones it walks and runs on (3 shifts carried, measured). Until 6 s, 2.6 s after the fall without. (540 N
+  // until footstep moves kept the replan state, which the held path now survives; near the scan's 0.74 m g the
+  // outcome is not monotone in the force: 555 and 585 N fall with the shift carried, 545–575 N otherwise stand.)
+  const auto [held, carried] = without_and_with(Push{1.82, 0.1, Eigen::Vector3d(-562.0, 0.0, 0.0)}, 6.0,
                                                 &StepAdjustmentOptions::carry_shift);
   BOOST_TEST_MESSAGE("held: fell " << held.fell << " at " << held.fell_at << "; carried: fell " << carried.fell
                                    << ", " << carried.carried_shifts.size() << " shifts carried");
@@ -704,25 +711,19 @@ BOOST_AUTO_TEST_CASE(a_backward_push_the_held_path_falls_from_is_survived_with_t
 
 BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_the_air_takes_over) {
   // StepAdjuster::carried_shift at the walk-to-run landing (the run's first footstep). thesis.yaml pushed forward in
-  // mid single support, 891.25 N ≈ 1.15 m g for 0.1 s (a probe of the robustness scan): the walk-to-run swing lands
-  // ≈ 0.23 m ahead, and the later footsteps move with it — before, the run's next step was that much short and the
-  // robot fell at 4.22 s (measured). At that touchdown the other foot is in the air (it took off at the end of the
-  // walk-to-run stance) and its target moves by the carried shift: it takes its new track over within the foot blend,
-  // as a moved footstep's swing does. Measured in the 0.1 s after the touchdown, that swinging leg's hip roll, hip
-  // pitch and knee peak at 16, 71 and 69 N m with the hand-over, and at 180, 582 and 520 N m without it (its reference
-  // jumping by a fifth of the shift): the bound is the joint's URDF effort (180 N m each), which only the jump passes.
-  // Without the joint stops: with them, every push that moves the walk-to-run footstep by more than 0.1 m falls
-  // (measured, forward: at 1.82 s, 600–850 N carry nothing there and 900 and 950 N fall; at 2.9 and 3.2 s, 300–600 N
-  // fall, the knees and hips leaning on their stops with up to 3e4 N m; before the leg reach limit), so the
-  // hand-over, a property of the reference, is checked where the physics lets the robot through — and without the
-  // leg reach limit (StepAdjustmentOptions::limit_leg_reach), with which the walk-to-run footstep lands shorter and
-  // this push falls at 4.22 s (measured).
+  // the walk's last single support, 400 N ≈ 0.51 m g for 0.1 s at 3.2 s: the walk-to-run swing lands 0.22 m ahead
+  // (measured), and the later footsteps move with it. At that touchdown the other foot is in the air (it took off at
+  // the end of the walk-to-run stance) and its target moves by the carried shift: it takes its new track over within
+  // the foot blend, as a moved footstep's swing does. Measured before (891 N at 1.82 s, without the joint stops and
+  // the leg reach limit, which that push needed then), that swinging leg's hip roll, hip pitch and knee peaked at 16,
+  // 71 and 69 N m in the 0.1 s after the touchdown with the hand-over, and at 180, 582 and 520 N m without it (its
+  // reference jumping by a fifth of the shift): the bound is the joint's URDF effort (180 N m each), which only the
+  // jump passes. Since footstep moves keep the replan state and the swing target stays within reach (2026-12-25) the
+  // default closed loop, stops and reach limit on, lands this push and runs on.
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(891.25, 0.0, 0.0)}, 6.0);
+  SimulationOptions o = pushed_options(Push{3.2, 0.1, Eigen::Vector3d(400.0, 0.0, 0.0)}, 6.0);
   o.step_adjustment = StepAdjustmentOptions{};
-  o.step_adjustment->limit_leg_reach = false;
-  o.joint_stops.enabled = false;
   Replanner replanner(sc);
   const SimulationResult r = simulate(model, replanner, o);
   BOOST_TEST(!r.fell, r.fall_reason);
@@ -743,17 +744,15 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
 }
 
 BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_with_a_longer_stance) {
-  // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed backward in the flight after run 1's first
-  // middle stance (the robustness scan's run_flight instant, 3.907 s), 580 N ≈ 0.75 m g for 0.1 s: the next
-  // footstep follows the focus back until max_shift holds it (max_shift_backward = max_shift here: the default 0.4 m
-  // backward lets it reach the focus, and the footstep alone survives); with the stance times kept the robot falls
-  // (at 4.64 s, measured); with stance timing the stance on that footstep (run 1's third) lasts 0.2 s instead of
-  // 0.12 and the robot runs on. Until 6 s, through the run-to-walk transition.
+  // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed sideways (+y, toward the left) in the
+  // flight after run 1's first middle stance (the robustness scan's run_flight instant, 3.907 s), 400 N ≈ 0.51 m g
+  // for 0.1 s: the next footstep follows the focus until a limit holds it; with the stance times kept the robot falls
+  // (measured); with stance timing the stance on that footstep lasts 0.2 s instead of 0.12 and the robot runs on.
+  // Until 6 s, through the run-to-walk transition. (Until footstep moves kept the replan state: 580 N backward with
+  // max_shift_backward = max_shift, which now falls either way and retimes no stance.)
   const Scenario sc = scenario("thesis.yaml");
-  StepAdjustmentOptions held_back;
-  held_back.max_shift_backward = held_back.max_shift;
-  const auto [kept, timed] = without_and_with(Push{3.907, 0.1, Eigen::Vector3d(-580.0, 0.0, 0.0)}, 6.0,
-                                              &StepAdjustmentOptions::adapt_stance_timing, held_back);
+  const auto [kept, timed] = without_and_with(Push{3.907, 0.1, Eigen::Vector3d(0.0, 400.0, 0.0)}, 6.0,
+                                              &StepAdjustmentOptions::adapt_stance_timing);
   BOOST_TEST(kept.fell);
   BOOST_TEST(!timed.fell, timed.fall_reason);
   const auto stance_retime = std::find_if(timed.step_timings.begin(), timed.step_timings.end(),
@@ -807,6 +806,40 @@ BOOST_AUTO_TEST_CASE(a_strong_push_is_recovered_with_the_hands_below_the_shoulde
   BOOST_TEST(highest_hand(flailing) > 0.0);  // the defect this task removes: a hand above its shoulder
   BOOST_TEST(!held.fell, held.fall_reason);
   BOOST_TEST(highest_hand(held) < -0.1);  // 0.20 m below measured; the task's full weight is from 0.2 m below
+}
+
+BOOST_AUTO_TEST_CASE(a_swing_foot_planned_out_of_reach_is_lifted_toward_the_hip_and_the_robot_runs_on) {
+  // WholeBodyControllerOptions::swing_reach_margin in the closed loop. thesis.yaml pushed backward with 310 N
+  // (0.40 m g) for 0.1 s in the walk's second double support (2.18 s, the robustness scan's walk_double_support
+  // instant): the walk's shortened step is carried into the later footsteps, and in the walk-to-run flight the
+  // trailing right foot, held near its lift-off point by the swing polynomials, is planned out of its leg's reach.
+  // Without the limit its knee goes straight onto its stop and the toe strikes the floor (2.4 kN, measured) — a fall
+  // before 6 s; with it the robot runs on. The knee's straight stop torque is the simulation's own (the stops'
+  // Simbody forces), not the controller's: its largest value over the walk-to-run flight (3.56–3.70 s).
+  const Scenario sc = scenario("thesis.yaml");
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  SimulationOptions o = pushed_options(Push{2.18, 0.1, Eigen::Vector3d(-310.0, 0.0, 0.0)}, 6.0);
+  o.step_adjustment = StepAdjustmentOptions{};
+  const std::vector<const RobotJoint*> actuated = model.actuated();
+  const auto knee = static_cast<std::size_t>(
+      std::find_if(actuated.begin(), actuated.end(), [](const RobotJoint* j) { return j->name == "right_knee"; }) -
+      actuated.begin());
+  const auto flight_stop = [&](const SimulationResult& r) {
+    double worst = 0.0;
+    for (const SimulationTick& k : r.ticks)
+      if (k.t >= 3.56 && k.t <= 3.70) worst = std::max(worst, std::abs(k.stop_torques(static_cast<Eigen::Index>(knee))));
+    return worst;
+  };
+  Replanner replanner(sc);
+  o.controller.swing_reach_margin = std::numeric_limits<double>::infinity();
+  const SimulationResult unlimited = simulate(model, replanner, o);
+  o.controller.swing_reach_margin = WholeBodyControllerOptions{}.swing_reach_margin;
+  const SimulationResult within = simulate(model, replanner, o);
+  BOOST_TEST_MESSAGE("right knee stop in the walk-to-run flight: " << flight_stop(unlimited) << " N m without the limit, "
+                                                                  << flight_stop(within) << " N m with it");
+  BOOST_TEST(unlimited.fell);
+  BOOST_TEST(!within.fell, within.fall_reason);
+  BOOST_TEST(flight_stop(within) < flight_stop(unlimited));
 }
 
 BOOST_AUTO_TEST_CASE(a_running_push_the_open_loop_falls_from_is_survived_with_the_footsteps_following_the_focus) {

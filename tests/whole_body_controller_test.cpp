@@ -80,3 +80,95 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
     BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), h),
                       std::invalid_argument);
 }
+
+namespace {
+
+/// The toro.urdf left leg's sole pose by hand, for a pelvis pose and the leg's joint angles: the hip 0.1 m left of
+/// and 0.1 m below the pelvis origin, yaw (z), roll (x) and pitch (y) about it, the knee 0.4 m down the thigh and the
+/// ankle 0.4 m down the shank, the sole centre 0.10 m below and 0.02 m ahead of the ankle (the bottom face of the
+/// foot link's box, centred at (0.02, 0, −0.075) with height 0.05 m in toro.urdf).
+/// Explicit rotations in the joints' order, no chain product: the route shares no formula with the controller's.
+struct HandLeg {
+  Eigen::Vector3d hip, knee, ankle;
+  Eigen::Isometry3d sole;
+};
+HandLeg hand_left_leg(const Eigen::Isometry3d& pelvis, double yaw, double roll, double pitch, double knee,
+                      double ankle_pitch, double ankle_roll) {
+  using A = Eigen::AngleAxisd;
+  const Eigen::Matrix3d thigh = pelvis.linear() * A(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                                A(roll, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                                A(pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d shank = thigh * A(knee, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d foot = shank * A(ankle_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                               A(ankle_roll, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  HandLeg l;
+  l.hip = pelvis * Eigen::Vector3d(0.0, 0.1, -0.1);
+  l.knee = l.hip + thigh * Eigen::Vector3d(0.0, 0.0, -0.4);
+  l.ankle = l.knee + shank * Eigen::Vector3d(0.0, 0.0, -0.4);
+  l.sole = Eigen::Isometry3d::Identity();
+  l.sole.linear() = foot;
+  l.sole.translation() = l.ankle + foot * Eigen::Vector3d(0.02, 0.0, -0.10);
+  return l;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_swing_foot_target_stays_within_the_legs_reach_of_the_hip) {
+  // WholeBodyControllerOptions::swing_reach_margin. The hip the controller finds from the sole pose and the joint
+  // angles (its chain product, inverted) against the hand-built leg above, in a tilted, turned pelvis; then targets
+  // beyond and within thigh + shank − margin = 0.8 − 0.01 m. Tolerances: a few rotations of O(1) numbers, 1e-14 m.
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  const PlanConstants pc{79.2, 9.81, 0.85, std::sqrt(0.85 / 9.81)};
+  const WholeBodyController c(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25));
+  Eigen::Isometry3d pelvis = Eigen::Isometry3d::Identity();
+  pelvis.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  pelvis.translation() = Eigen::Vector3d(1.2, -0.3, 0.95);
+  const double q[6] = {0.15, -0.1, -0.6, 0.9, -0.35, 0.05};  // hip yaw, roll, pitch, knee, ankle pitch, roll
+  const HandLeg leg = hand_left_leg(pelvis, q[0], q[1], q[2], q[3], q[4], q[5]);
+  RobotState s;
+  s.joint_positions = Eigen::VectorXd::Zero(25);
+  const std::vector<const RobotJoint*> actuated = model.actuated();
+  const char* names[6] = {"left_hip_yaw", "left_hip_roll", "left_hip_pitch", "left_knee", "left_ankle_pitch",
+                          "left_ankle_roll"};
+  for (int k = 0; k < 6; ++k)
+    for (std::size_t j = 0; j < actuated.size(); ++j)
+      if (actuated[j]->name == names[k]) s.joint_positions(static_cast<Eigen::Index>(j)) = q[k];
+  s.left_foot.pose = leg.sole;
+  const std::optional<Eigen::Vector3d> hip = c.hip_position(s, 0);
+  BOOST_TEST_REQUIRE(hip.has_value());
+  BOOST_TEST((*hip - leg.hip).norm() < 1e-14);
+  // The knee's law of cosines, a third route: |ankle − hip| = 2 · 0.4 · cos(θ/2).
+  BOOST_TEST(std::abs((leg.ankle - *hip).norm() - 0.8 * std::cos(0.5 * q[3])) < 1e-14);
+
+  // A level foot at yaw 0.4 whose ankle (R_z(0.4) (−0.02, 0, 0.10) from the sole centre) lies 0.9 m from the hip:
+  // pulled onto 0.79 m along the hip-to-ankle line; one at 0.7 m is left alone.
+  const Eigen::Vector3d away = Eigen::Vector3d(0.3, 0.2, -0.9).normalized();
+  const Eigen::Vector3d sole_to_ankle = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(-0.02, 0.0, 0.10);
+  FootState far;
+  far.yaw = 0.4;
+  far.position = *hip + 0.9 * away - sole_to_ankle;
+  const Eigen::Vector3d t = c.swing_foot_target(s, 0, far);
+  const Eigen::Vector3d ankle = t + sole_to_ankle;
+  BOOST_TEST(std::abs((ankle - *hip).norm() - 0.79) < 1e-14);
+  BOOST_TEST(((ankle - *hip).normalized() - away).norm() < 1e-14);
+  FootState near = far;
+  near.position = *hip + 0.7 * away - sole_to_ankle;
+  BOOST_TEST((c.swing_foot_target(s, 0, near) - near.position).norm() == 0.0);
+  // No limit: the reference itself.
+  WholeBodyControllerOptions unlimited;
+  unlimited.swing_reach_margin = std::numeric_limits<double>::infinity();
+  const WholeBodyController u(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), unlimited);
+  BOOST_TEST((u.swing_foot_target(s, 0, far) - far.position).norm() == 0.0);
+  // Bad arguments.
+  BOOST_CHECK_THROW((void)c.hip_position(s, 2), std::invalid_argument);
+  RobotState short_state = s;
+  short_state.joint_positions = Eigen::VectorXd::Zero(3);
+  BOOST_CHECK_THROW((void)c.hip_position(short_state, 0), std::invalid_argument);
+  for (const double margin : {-0.01, 0.8, std::numeric_limits<double>::quiet_NaN()}) {  // below 0, the whole leg
+    WholeBodyControllerOptions bad;
+    bad.swing_reach_margin = margin;
+    BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), bad),
+                      std::invalid_argument);
+  }
+}

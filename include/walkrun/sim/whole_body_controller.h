@@ -13,6 +13,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "walkrun/core/dcm_tracking.h"
@@ -67,6 +68,14 @@ struct WholeBodyControllerOptions {
   double weight_momentum_angular_running = 1000.0;  ///< the angular rows' weight while running
   double weight_stance_foot = 100.0;   ///< stance foot ν̇ = −k_d ν (soft: the compliant contact is not rigid)
   double weight_swing_foot = 1000.0;  ///< a lagging swing foot lands late and costs the next stance its force
+  /// The swing leg's reach (m): a swing foot's reference is pulled toward the hip until its ankle is within the leg's
+  /// length, thigh + shank (|knee origin| + |ankle origin|, 0.8 m on toro.urdf) less this margin, from the hip (the
+  /// thigh's origin, found from the measured sole and joint angles; swing_foot_target()). Where the plan's foot lies
+  /// beyond, the knee is driven onto its straight stop and the foot, no longer level, strikes the ground (thesis.yaml
+  /// pushed backward with 310 N for 0.1 s at 2.18 s: the trailing foot of the walk-to-run flight 0.4 m behind the hip,
+  /// its toe on the floor with 2.4 kN, a fall at 4.4 s; docs/simulation.md, "The swing leg's reach"). 0.01 m: a knee
+  /// bent 18° at the limit, 2 · 0.4 m · cos(9°) = 0.790 m. Infinite: no limit.
+  double swing_reach_margin = 0.01;
   /// Torso orientation. 2 rather than 5 since the arms hold their posture within their limits (issue 17): the torso
   /// then takes the legs' reaction moments, and at 5 it held so hard that thesis.yaml's VRP error (the DCM law's
   /// correction) rose to 17.7 / 4.7 / 20.3 mm RMS, above the thesis' 12.6 / 5.8 / 24.1 mm; at 2: 10.7 / 3.7 / 17.1 mm
@@ -177,6 +186,17 @@ class WholeBodyController {
   /// Computes u for one tick.
   /// @throws std::invalid_argument if the state has not one hand and one shoulder frame per RobotLinkNames::hands
   [[nodiscard]] ControllerCommand compute(const RobotState& state, const ControllerReference& reference);
+  /// The position target of a swing foot (m, world), the reference `ref` within the leg's reach
+  /// (WholeBodyControllerOptions::swing_reach_margin): where the planned ankle lies farther than thigh + shank −
+  /// margin from the hip, the target moves along the hip-to-ankle line onto that sphere. The hip is the thigh's
+  /// origin, found from the measured sole pose and joint angles of `state`.
+  /// @param side 0 for the left foot, 1 for the right
+  /// @throws std::invalid_argument for another side, or joint positions that are not the model's
+  [[nodiscard]] Eigen::Vector3d swing_foot_target(const RobotState& state, int side, const FootState& ref) const;
+  /// The hip of a leg (m, world): the origin of its knee's parent link (the thigh) in `state`, nullopt for a leg
+  /// without a knee of RobotLinkNames::knees or a foot without a box.
+  /// @throws std::invalid_argument as swing_foot_target()
+  [[nodiscard]] std::optional<Eigen::Vector3d> hip_position(const RobotState& state, int side) const;
   /// The QP of the last compute() call.
   [[nodiscard]] RecordedQp last_qp() const;
   [[nodiscard]] const WholeBodyControllerOptions& options() const { return options_; }
@@ -191,6 +211,21 @@ class WholeBodyController {
   std::array<int, 2> arm_swing_ = {-1, -1};  ///< arm_swing_joints' indices among the actuated joints (−1: none)
   std::size_t arms_ = 0;  ///< hand–shoulder pairs (RobotLinkNames::hands): rows of the hand-height task
   double mass_ = 0.0;
+  /// One joint of a leg below its hip: its actuated index (−1 for a fixed joint), origin and axis in its parent.
+  struct LegJoint {
+    int index = -1;
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitZ();
+  };
+  /// Each leg (left, right) from its hip to its sole, for swing_reach_margin: the joints from the knee to the foot
+  /// link, the foot link's origin in its sole frame, the ankle centre in the sole frame (at zero angles of any joints
+  /// below the ankle) and thigh + shank (m). Empty: no limit (a foot link without a box, or no knee of
+  /// RobotLinkNames::knees on its chain).
+  struct Leg {
+    std::vector<LegJoint> below_hip;
+    Eigen::Vector3d foot_in_sole = Eigen::Vector3d::Zero(), ankle_in_sole = Eigen::Vector3d::Zero();
+    double length = 0.0;
+  };
+  std::array<Leg, 2> legs_;
   std::unique_ptr<Workspace> ws_;
 };
 
