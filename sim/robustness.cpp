@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "walkrun/io/provenance_json.h"
+#include "walkrun/sim/sim_output.h"
 #include "walkrun/sim/whole_body_controller.h"
 
 namespace walkrun {
@@ -266,6 +267,9 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
       p.survived = !r.fell;
       p.fell_at = r.fell ? r.fell_at : 0.0;
       p.fall_reason = r.fall_reason;
+      const SimulationSummary summary = summarize(r);
+      p.max_stop_torque = summary.max_stop_torque;
+      if (summary.stop_torque_joint >= 0) p.stop_torque_joint = r.joint_names[static_cast<std::size_t>(summary.stop_torque_joint)];
     } catch (const std::invalid_argument&) {
       throw;  // bad options or inputs: not a property of the push
     } catch (const std::exception& e) {
@@ -330,7 +334,18 @@ nlohmann::json probe_json(const PushProbe& p) {
           {"failed", p.failed},
           {"fall_reason", p.fall_reason},
           {"stop_t", p.stop_time},
-          {"wall_s", p.wall_seconds}};
+          {"wall_s", p.wall_seconds},
+          {"max_stop_torque_nm", p.max_stop_torque},
+          {"stop_torque_joint", p.stop_torque_joint.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.stop_torque_joint)}};
+}
+
+/// The probe of F*: the survived run of the largest force to the end (the confirmation when there was one), or null.
+const PushProbe* largest_survived_probe(const WindowedBisection& w) {
+  const BisectionResult& b = w.result;
+  const PushProbe* best = nullptr;
+  for (const PushProbe& p : b.probes)
+    if (p.survived && p.force == b.largest_survived && (best == nullptr || p.stop_time >= best->stop_time)) best = &p;
+  return best;
 }
 
 }  // namespace
@@ -367,6 +382,8 @@ nlohmann::json robustness_cell_json(const RobustnessCell& c, double weight) {
           {"confirmed", c.bisection.confirmed},
           {"late_fall", c.bisection.late_fall},
           {"simulations", c.simulations()},
+          {"largest_survived_stop_torque_nm",
+           largest_survived_probe(c.bisection) ? nlohmann::json(largest_survived_probe(c.bisection)->max_stop_torque) : null},
           {"probes", std::move(probes)},
           {"wall_s", wall}};
 }

@@ -21,6 +21,7 @@
 #include "walkrun/io/scenario_yaml.h"
 #include "walkrun/sim/robot_model.h"
 #include "walkrun/sim/robustness.h"
+#include "walkrun/sim/sim_output.h"
 #include "walkrun/sim/simulation.h"
 
 using namespace walkrun;
@@ -319,10 +320,15 @@ BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_wh
         if (mode == "adjust") o.step_adjustment = StepAdjustmentOptions{};
         const SimulationResult r = mode == "open" ? simulate(model, plan, o) : simulate(model, replanner, o);
         BOOST_TEST_MESSAGE("  " << force << " N: " << (r.fell ? "fell at " + std::to_string(r.fell_at) : "survived"));
-        return !r.fell;
+        return std::make_pair(!r.fell, summarize(r).max_stop_torque);
       };
-      BOOST_TEST(survives(f));
-      BOOST_TEST(!survives(f + tol));
+      const auto [survived, stop_torque] = survives(f);
+      BOOST_TEST(survived);
+      BOOST_TEST(!survives(f + tol).first);
+      // The F* run's largest stop torque, as the scan recorded it and as this run's own summary has it: the same
+      // deterministic simulation (1e-12 relative: the JSON's shortest round-trip form of a double).
+      BOOST_TEST(c.at("largest_survived_stop_torque_nm").get<double>() == stop_torque, boost::test_tools::tolerance(1e-12));
+      for (const nlohmann::json& p : c.at("probes")) BOOST_TEST(p.at("max_stop_torque_nm").get<double>() >= 0.0);
     }
   }
   fs::remove_all(dir);

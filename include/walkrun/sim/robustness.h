@@ -118,6 +118,11 @@ struct PushProbe {
   bool failed = false;
   double stop_time = 0.0;     ///< the run's SimulationOptions::stop_time (plan time, s)
   double wall_seconds = 0.0;  ///< the simulation's wall time (s)
+  /// The joint stops' largest |torque| over the run (N m; SimulationSummary::max_stop_torque) and its joint (empty
+  /// when no stop carried any, or the run failed): how hard a survived recovery leaned on the robot's mechanical
+  /// stops, which survival does not bound.
+  double max_stop_torque = 0.0;
+  std::string stop_torque_joint;
 };
 
 /// What a bisection found. `largest_survived` and `smallest_fallen` are forces that were simulated (or 0 when
