@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "walkrun/core/check.h"
 #include "walkrun/io/provenance_json.h"
 #include "walkrun/sim/sim_output.h"
 #include "walkrun/sim/whole_body_controller.h"
@@ -204,6 +205,8 @@ void check_robustness_options(const RobustnessOptions& o) {
     fail("duration", fmt::format("a push duration ≥ one control period ({} s)", o.simulation.control_period),
          fmt::format("{} s", o.duration));
   if (!(o.window >= 0.0)) fail("window", "a time ≥ 0 s (∞: to the plan end)", fmt::format("{} s", o.window));
+  if (!(o.max_stop_torque_ratio > 0.0))
+    fail("max_stop_torque_ratio", "a ratio > 0 (∞: falls only)", fmt::format("{}", o.max_stop_torque_ratio));
 }
 
 std::pair<double, double> robustness_bounds(const PlanConstants& c, const RobustnessOptions& o) {
@@ -248,6 +251,8 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
   const double end = plan.duration() + options.simulation.hold;
   cell.end_time = end;
   cell.stop_time = std::min(instant->time + options.duration + options.window, end);
+  std::vector<double> efforts;  // URDF effort per actuated joint (N m), in the simulation's order
+  for (const RobotJoint* j : model.actuated()) efforts.push_back(j->effort);
   const auto simulate_push = [&](double force, double stop) {
     SimulationOptions o = options.simulation;
     o.pushes.clear();
@@ -270,6 +275,24 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
       const SimulationSummary summary = summarize(r);
       p.max_stop_torque = summary.max_stop_torque;
       if (summary.stop_torque_joint >= 0) p.stop_torque_joint = r.joint_names[static_cast<std::size_t>(summary.stop_torque_joint)];
+      // The stricter survival: no stop above max_stop_torque_ratio × its joint's effort. The first such joint in
+      // the model's order is named.
+      if (p.survived && std::isfinite(options.max_stop_torque_ratio))
+        for (std::size_t j = 0; j < summary.peak_stop_torque.size() && j < efforts.size(); ++j)
+          if (efforts[j] > 0.0 && summary.peak_stop_torque[j] > options.max_stop_torque_ratio * efforts[j]) {
+            p.survived = false;
+            const double bound = options.max_stop_torque_ratio * efforts[j];  // the first tick past it
+            const auto over = std::find_if(r.ticks.begin(), r.ticks.end(), [&](const SimulationTick& k) {
+              return k.stop_torques.size() > static_cast<Eigen::Index>(j) &&
+                     std::abs(k.stop_torques(static_cast<Eigen::Index>(j))) > bound;
+            });
+            WALKRUN_CHECK(over != r.ticks.end(), "a tick with the summary's peak stop torque");
+            p.fell_at = over->t;
+            p.fall_reason = fmt::format("the joint stop of {} carried {:.0f} N m, above {} × its {} N m effort",
+                                        r.joint_names[j], summary.peak_stop_torque[j], options.max_stop_torque_ratio,
+                                        efforts[j]);
+            break;
+          }
     } catch (const std::invalid_argument&) {
       throw;  // bad options or inputs: not a property of the push
     } catch (const std::exception& e) {
@@ -423,6 +446,9 @@ nlohmann::json robustness_json(const RobustnessHeader& h, const std::vector<nloh
             {"tolerance_n", h.tolerance},
             {"tolerance_mg", h.tolerance / weight}}},
           {"confirm_to_end", h.options.confirm_to_end},
+          {"max_stop_torque_ratio", std::isfinite(h.options.max_stop_torque_ratio)
+                                        ? nlohmann::json(h.options.max_stop_torque_ratio)
+                                        : nlohmann::json(nullptr)},
           {"phases", std::move(phases)},
           {"modes", std::move(modes)},
           {"cells", cells},

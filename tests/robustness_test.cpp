@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -236,6 +237,53 @@ BOOST_AUTO_TEST_CASE(push_instants_follow_the_documented_rule_and_directions_the
   BOOST_CHECK_THROW((void)robustness_jobs(o), std::invalid_argument);
   o.directions = 3;
   BOOST_TEST(robustness_jobs(o).size() == 4u * 2u * 3u);
+}
+
+BOOST_AUTO_TEST_CASE(a_recovery_leaning_on_a_joint_stop_beyond_the_ratio_counts_as_a_fall) {
+  // RobustnessOptions::max_stop_torque_ratio. tests/data/robustness-walk.yaml's unpushed walk leans on the left ankle
+  // pitch stop with 9.3 N m (measured; effort 120 N m): at a ratio of 0.01 (1.2 N m) even F = 0 counts as a fall,
+  // named, at the first tick past the bound (its stop torque read from the run's own ticks here); at 1 it does not.
+  // A stricter survival can only lower F* of the same bisection: every force it survives the looser one survives.
+  const Scenario walk = load_scenario(std::string(WALKRUN_TEST_DATA_DIR) + "/robustness-walk.yaml");
+  const Plan plan = make_plan(walk);
+  const RobotModel model = load_robot_model(toro_urdf_path());
+  RobustnessOptions o;
+  o.phases = {PushPhase::walk_single_support};
+  o.modes = {ControlMode::open_loop};
+  o.directions = 1;
+  const double weight = plan.constants().mass * plan.constants().gravity;
+  o.max_force = 0.6 * weight;
+  o.tolerance = 0.3 * weight;  // 2 probes and the confirmation
+  const RobustnessJob job = robustness_jobs(o).front();
+  o.max_stop_torque_ratio = 0.01;
+  const RobustnessCell strict = run_robustness_job(model, plan, nullptr, job, o);
+  BOOST_TEST(strict.bisection.result.unpushed_fell);
+  const PushProbe& unpushed = strict.bisection.result.probes.back();
+  BOOST_TEST(unpushed.force == 0.0);
+  BOOST_TEST(!unpushed.survived);
+  BOOST_TEST(unpushed.fall_reason.find("the joint stop of left_ankle_pitch carried") != std::string::npos, unpushed.fall_reason);
+  BOOST_TEST(unpushed.max_stop_torque > 0.01 * 120.0);
+  // The other route to the time: the unpushed run's own ticks, the first with that stop past 1.2 N m.
+  SimulationOptions u;
+  u.frame_period = 0.0;
+  const SimulationResult r = simulate(model, plan, u);
+  const std::size_t ankle = static_cast<std::size_t>(
+      std::find(r.joint_names.begin(), r.joint_names.end(), "left_ankle_pitch") - r.joint_names.begin());
+  double first = -1.0;
+  for (const SimulationTick& k : r.ticks)
+    if (std::abs(k.stop_torques(static_cast<Eigen::Index>(ankle))) > 1.2) {
+      first = k.t;
+      break;
+    }
+  BOOST_TEST(unpushed.fell_at == first);
+  o.max_stop_torque_ratio = 1.0;
+  const RobustnessCell within = run_robustness_job(model, plan, nullptr, job, o);
+  BOOST_TEST(!within.bisection.result.unpushed_fell);
+  o.max_stop_torque_ratio = std::numeric_limits<double>::infinity();
+  const RobustnessCell loose = run_robustness_job(model, plan, nullptr, job, o);
+  BOOST_TEST(within.bisection.result.largest_survived <= loose.bisection.result.largest_survived);
+  o.max_stop_torque_ratio = 0.0;
+  BOOST_CHECK_THROW((void)robustness_jobs(o), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_CASE(a_small_scan_on_two_ranks_reports_an_fstar_that_survives_when_fstar_plus_tolerance_falls) {

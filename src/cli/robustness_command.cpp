@@ -31,11 +31,13 @@ struct Args {
   std::string duration = "0.1";
   std::string max_force, tolerance;  // not given: 1.0 m g and 0.02 m g
   std::string window = "end";
+  std::string stop_ratio;  // not given: falls only
   bool confirm = true;
   const CLI::Option* phases_option = nullptr;  // `--phases ''` is bad input, not the default
   const CLI::Option* max_force_option = nullptr;
   const CLI::Option* tolerance_option = nullptr;
   const CLI::Option* robot_option = nullptr;
+  const CLI::Option* stop_ratio_option = nullptr;
 };
 
 /// The largest survived force of a cell of robustness.json in m g, as the summary table shows it.
@@ -106,6 +108,8 @@ int run(const Args& a) {
   o.duration = number_option("--duration", a.duration, 1e-3, 10.0, "a push duration in [0.001, 10] s");
   if (a.window != "end") o.window = number_option("--window", a.window, 0.0, 1e4, "end or a time in [0, 10000] s");
   o.confirm_to_end = a.confirm;
+  if (a.stop_ratio_option->count() > 0)
+    o.max_stop_torque_ratio = number_option("--max-stop-torque", a.stop_ratio, 1e-6, 1e6, "a ratio in [1e-6, 1e6]");
   constexpr double big = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::min();
   if (a.max_force_option->count() > 0) o.max_force = number_option("--max-force", a.max_force, tiny, big, "a positive force in N");
   OutputDir out(a.out, {"robustness.json"});
@@ -215,6 +219,9 @@ Command add_robustness_command(CLI::App& app) {
   sub->add_option("--window", args->window,
                   "end, or the bisection's runs stop this long after the push (s): survivals are confirmed to the end")
       ->capture_default_str();
+  args->stop_ratio_option = sub->add_option(
+      "--max-stop-torque", args->stop_ratio,
+      "R: survival also asks every joint stop to carry at most R x its joint's URDF effort (default: falls only)");
   sub->add_flag("!--no-confirm", args->confirm,
                 "Skip simulating each largest survived push to the plan end (the check for falls after the window)");
   args->robot_option = sub->add_option("--robot", args->robot, "URDF of the robot (default: the shipped toro.urdf)");

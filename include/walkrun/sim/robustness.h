@@ -187,6 +187,11 @@ struct RobustnessOptions {
   /// runs to the end if it falls there (RobustnessCell::late_fall). Off: F* is the largest force survived to the
   /// window's end.
   bool confirm_to_end = true;
+  /// Survival also asks every joint stop to carry at most this many times its joint's URDF effort (SimulationSummary::
+  /// peak_stop_torque against RobotJoint::effort; a joint with effort 0 has no bound): a recovery leaning harder on
+  /// the robot's mechanical stops counts as a fall (PushProbe::fall_reason names the joint). ∞ (the default): falls
+  /// only (SimulationResult::fell), as before.
+  double max_stop_torque_ratio = std::numeric_limits<double>::infinity();
   /// The simulation's options; pushes and stop_time are the scan's (set per run), frames are not recorded.
   SimulationOptions simulation;
 };
@@ -206,7 +211,7 @@ struct RobustnessJob {
 [[nodiscard]] std::vector<RobustnessJob> robustness_jobs(const RobustnessOptions& options);
 
 /// Checks the options: at least one distinct phase and mode, D in [1, 360], a duration ≥ 1 control period and
-/// finite, a window ≥ 0 (∞ allowed).
+/// finite, a window ≥ 0 (∞ allowed), a stop torque ratio > 0 (∞ allowed).
 /// @throws std::invalid_argument naming the option: "robustness: directions: expected …, got …"
 void check_robustness_options(const RobustnessOptions& options);
 
