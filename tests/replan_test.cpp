@@ -446,10 +446,12 @@ BOOST_AUTO_TEST_CASE(moving_footsteps_equals_a_replanner_built_on_the_moved_scen
   BOOST_TEST(max_difference(r.nominal(), fresh.nominal(), all) == 0.0);
   // The moved footstep is where the foot lands: the nominal plans differ from the unmoved one's.
   BOOST_TEST(max_difference(r.nominal(), Replanner(thesis()).nominal(), all) > 0.01);
-  for (double f : {0.15, 0.3, 0.45, 0.6}) {
-    const MeasuredState m = perturbed(fresh.nominal(), f * fresh.nominal().duration(), rng);
+  // Consecutive replans on both, in a walk, in the walk-to-run stance (3.5 s: its pinned touchdown acceleration is
+  // read from the replan state, replan.h) and in a run, compared over the whole plan (the segments before t too).
+  for (double t : {1.47, 2.94, 3.5, 4.41, 5.88}) {
+    const MeasuredState m = perturbed(fresh.nominal(), t, rng);
     const Plan a = r.replan(m), b = fresh.replan(m);
-    BOOST_TEST(max_difference(a, b, grid_after(fresh.nominal(), m.time, 0.01)) == 0.0);
+    BOOST_TEST(max_difference(a, b, grid_after(fresh.nominal(), 0.0, 0.01)) == 0.0);
   }
 }
 

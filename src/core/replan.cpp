@@ -380,12 +380,19 @@ void Replanner::move_footsteps(const Scenario& moved) {
   // by the flight's replans, back under its foot whenever a later footstep moved, and the plan the robot was
   // following jumped (thesis.yaml, the walk-to-run stance's floor 2 cm high: the CoM at the next touchdown 18 cm
   // further back, its foothold out of the swing leg's reach, a fall at 4.75 s; docs/replanning.md, "State").
+  // Nothing replanned since the nominal plan (or a reset): the moved scenario's nominal state, as a new Replanner's.
+  const bool replanned = !(m.current.targets.array() == m.stages.solution.targets.array()).all() ||
+                         !(m.current.waypoints.array() == m.stages.solution.waypoints.array()).all();
   const Eigen::MatrixXd was_nominal = m.stages.solution.targets;
   GlobalSolution current = std::move(m.current);
   std::vector<Segment> followed = std::move(m.segments);
   m.stages = std::move(stages);
   m.nominal = std::move(nominal);
   m.scenario = moved;
+  if (!replanned) {
+    reset();
+    return;
+  }
   const Eigen::MatrixXd& now_nominal = m.stages.solution.targets;
   WALKRUN_CHECK(now_nominal.rows() == was_nominal.rows() && now_nominal.cols() == was_nominal.cols(),
                 "the same target layout (structural_difference)");
