@@ -719,7 +719,8 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
   // 71 and 69 N m in the 0.1 s after the touchdown with the hand-over, and at 180, 582 and 520 N m without it (its
   // reference jumping by a fifth of the shift): the bound is the joint's URDF effort (180 N m each), which only the
   // jump passes. Since footstep moves keep the replan state and the swing target stays within reach (2026-12-25) the
-  // default closed loop, stops and reach limit on, lands this push and runs on.
+  // default closed loop, stops and reach limit on, lands this push and runs on: the peaks are 9, 67 and 29 N m
+  // (measured).
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o = pushed_options(Push{3.2, 0.1, Eigen::Vector3d(400.0, 0.0, 0.0)}, 6.0);
