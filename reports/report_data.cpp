@@ -518,8 +518,12 @@ RobustnessRun read_robustness(const fs::path& p) {
     c.late_fall = e.boolean("late_fall");
     if (!c.largest_mg && !c.unpushed_fell) e.fail("largest_survived_mg", "a force ≥ 0 (m g) unless unpushed_fell", e.find("largest_survived_mg"));
     c.simulations = e.count("simulations");
+    if (const auto* v = e.find("largest_survived_stop_torque_nm"); v != nullptr && !v->is_null())
+      c.stop_torque_nm = e.number("largest_survived_stop_torque_nm", true);
     r.cells.push_back(std::move(c));
   }
+  if (const auto* v = j.find("max_stop_torque_ratio"); v != nullptr && !v->is_null())
+    r.max_stop_torque_ratio = j.number("max_stop_torque_ratio", true);
   r.simulations = j.count("simulations");
   r.processes = static_cast<int>(j.count("processes"));
   r.wall_s = j.number("wall_s", true);

@@ -141,8 +141,13 @@ struct RobustnessRun {
     std::optional<double> largest_mg;        ///< F* (m g); none when even the unpushed run fell
     bool survived_max = false, unpushed_fell = false, late_fall = false;
     long long simulations = 0;
+    /// The joint stops' largest |torque| in F*'s run (N m; largest_survived_stop_torque_nm); none without F* or in a
+    /// file written before the field
+    std::optional<double> stop_torque_nm;
   };
   std::vector<Cell> cells;
+  /// Survival also bounded every stop at this many times its joint's URDF effort (--max-stop-torque); none: falls only
+  std::optional<double> max_stop_torque_ratio;
   long long simulations = 0;
   int processes = 1;
   double wall_s = 0.0;

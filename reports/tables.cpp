@@ -574,6 +574,36 @@ std::vector<Table> make_tables(const ReportData& d) {
         t.rows.push_back(std::move(row));
       }
     tables.push_back(std::move(t));
+    // How hard each F* leaned on the joint stops, when the file records it.
+    if (std::any_of(r.cells.begin(), r.cells.end(), [](const RobustnessRun::Cell& c) { return c.stop_torque_nm.has_value(); })) {
+      Table s{"robustness-stops", "Robustness", "Joint-stop torque of each largest survived push",
+              fmt::format("The largest |torque| a joint stop carried in F*'s run (N m; robustness.json "
+                          "largest_survived_stop_torque_nm), per phase class, direction and mode as in the table "
+                          "above; – without F*. {}",
+                          r.max_stop_torque_ratio
+                              ? fmt::format("Survival asked every stop for at most {:g} × its joint's URDF effort.",
+                                            *r.max_stop_torque_ratio)
+                              : std::string("Survival is no fall: it does not bound the stops (walkrun robustness "
+                                            "--max-stop-torque R does).")),
+              {"phase", "push at (s)", "reference foot", "θ (°)", "direction"}, {}, {}};
+      for (const std::string& m : r.modes) s.header.push_back(robustness_mode_name(m) + " (N m)");
+      for (const RobustnessRun::Phase& ph : r.phases)
+        for (int k = 0; k < r.directions; ++k) {
+          std::vector<std::string> row = {ph.name, fmt::format("{:.3f}", ph.push_t), ph.reference_foot, "", ""};
+          for (const std::string& m : r.modes) {
+            std::string cell = "–";
+            for (const RobustnessRun::Cell& c : r.cells)
+              if (c.phase == ph.name && c.mode == m && c.direction == k) {
+                row[3] = fmt::format("{:g}", c.angle_deg);
+                row[4] = c.label;
+                if (c.stop_torque_nm) cell = fmt::format("{:.0f}", *c.stop_torque_nm);
+              }
+            row.push_back(cell);
+          }
+          s.rows.push_back(std::move(row));
+        }
+      tables.push_back(std::move(s));
+    }
   }
   if (d.torque_study) {
     Table t{"torque-study", "Torque study", "Running torque study: every variant",

@@ -365,6 +365,7 @@ nlohmann::json probe_json(const PushProbe& p) {
 /// The probe of F*: the survived run of the largest force to the end (the confirmation when there was one), or null.
 const PushProbe* largest_survived_probe(const WindowedBisection& w) {
   const BisectionResult& b = w.result;
+  if (b.unpushed_fell) return nullptr;  // no F*
   const PushProbe* best = nullptr;
   for (const PushProbe& p : b.probes)
     if (p.survived && p.force == b.largest_survived && (best == nullptr || p.stop_time >= best->stop_time)) best = &p;

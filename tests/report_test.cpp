@@ -906,6 +906,7 @@ RobustnessCell robustness_cell(const Plan& plan, std::size_t index, PushPhase ph
   PushProbe survived, fell;
   survived.survived = true;
   survived.force = b.largest_survived;
+  survived.max_stop_torque = 10.0 * static_cast<double>(index) + 5.0;  // N m, told apart by the job
   fell.force = *b.smallest_fallen;
   fell.fell_at = c.instant.time + 1.0;
   fell.fall_reason = "CoM below 60 % of its standing height";
@@ -976,6 +977,16 @@ BOOST_AUTO_TEST_CASE(robustness_scan_is_drawn_as_one_polar_figure_per_phase_with
         ss + "<td>right</td><td>270</td><td>outward</td><td>0.60</td><td>0.50</td>",
         fl + "<td>right</td><td>180</td><td>backward</td><td>0.50</td><td>falls unpushed</td>"})
     BOOST_TEST(html.find(row) != std::string::npos, row);
+  // The stop torques of F*'s runs: job k's survived probe carried 10 k + 5 N m (jobs 2 and 6 are the single support's
+  // 180° cells, open and step-adjust); – where F* is the maximum, whose run the cell's probes do not hold (job 0),
+  // and where even the unpushed run fell (job 14).
+  BOOST_TEST(has(r.tables, "robustness-stops"));
+  for (const std::string& row :
+       {ss + "<td>right</td><td>180</td><td>backward</td><td>25</td><td>65</td>",
+        ss + "<td>right</td><td>0</td><td>forward</td><td>–</td><td>45</td>",
+        fl + "<td>right</td><td>180</td><td>backward</td><td>105</td><td>–</td>"})
+    BOOST_TEST(html.find(row) != std::string::npos, row);
+  BOOST_TEST(html.find("it does not bound the stops") != std::string::npos);
   // The figure's page has the open-loop (blue, rgb(31, 119, 180)) and the step-adjust (green, rgb(44, 160, 44))
   // curves, and no replan-alone (red) one.
   const std::string title = "Largest survived push, walk_single_support";
