@@ -548,45 +548,9 @@ std::vector<Table> make_tables(const ReportData& d) {
   }
   if (d.robustness) {
     const RobustnessRun& r = *d.robustness;
-    Table t{"robustness", "Robustness", "Largest survived push per phase class and direction",
-            fmt::format("F* in m g (m g = {:.1f} N) of a {:g} s push on the torso's mass centre, from robustness.json; "
-                        "θ in the heading frame (0° forward, 90° left), outward = the reference foot's side. ≥: the "
-                        "maximum {:.2g} m g was survived; late: the bisection's F* fell after its window and was bisected "
-                        "again to the end.",
-                        r.weight_n, r.duration_s, r.max_force_mg),
-            {"phase", "push at (s)", "reference foot", "θ (°)", "direction"}, {}, {}};
-    for (const std::string& m : r.modes) t.header.push_back(robustness_mode_name(m) + " (m g)");
-    for (const RobustnessRun::Phase& ph : r.phases)
-      for (int k = 0; k < r.directions; ++k) {
-        std::vector<std::string> row = {ph.name, fmt::format("{:.3f}", ph.push_t), ph.reference_foot, "", ""};
-        for (const std::string& m : r.modes) {
-          std::string cell = "–";
-          for (const RobustnessRun::Cell& c : r.cells)
-            if (c.phase == ph.name && c.mode == m && c.direction == k) {
-              row[3] = fmt::format("{:g}", c.angle_deg);
-              row[4] = c.label;
-              cell = c.unpushed_fell ? "falls unpushed"
-                                     : fmt::format("{}{:.2f}{}", c.survived_max ? "≥ " : "", c.largest_mg.value_or(0.0),
-                                                   c.late_fall ? " (late)" : "");
-            }
-          row.push_back(cell);
-        }
-        t.rows.push_back(std::move(row));
-      }
-    tables.push_back(std::move(t));
-    // How hard each F* leaned on the joint stops, when the file records it.
-    if (std::any_of(r.cells.begin(), r.cells.end(), [](const RobustnessRun::Cell& c) { return c.stop_torque_nm.has_value(); })) {
-      Table s{"robustness-stops", "Robustness", "Joint-stop torque of each largest survived push",
-              fmt::format("The largest |torque| a joint stop carried in F*'s run (N m; robustness.json "
-                          "largest_survived_stop_torque_nm), per phase class, direction and mode as in the table "
-                          "above; – without F*. {}",
-                          r.max_stop_torque_ratio
-                              ? fmt::format("Survival asked every stop for at most {:g} × its joint's URDF effort.",
-                                            *r.max_stop_torque_ratio)
-                              : std::string("Survival is no fall: it does not bound the stops (walkrun robustness "
-                                            "--max-stop-torque R does).")),
-              {"phase", "push at (s)", "reference foot", "θ (°)", "direction"}, {}, {}};
-      for (const std::string& m : r.modes) s.header.push_back(robustness_mode_name(m) + " (N m)");
+    // One row per phase class and direction, one column per mode: `unit` in the header, `shown` a cell's text.
+    const auto by_cell = [&r](Table t, const std::string& unit, const auto& shown) {
+      for (const std::string& m : r.modes) t.header.push_back(robustness_mode_name(m) + " (" + unit + ")");
       for (const RobustnessRun::Phase& ph : r.phases)
         for (int k = 0; k < r.directions; ++k) {
           std::vector<std::string> row = {ph.name, fmt::format("{:.3f}", ph.push_t), ph.reference_foot, "", ""};
@@ -596,14 +560,44 @@ std::vector<Table> make_tables(const ReportData& d) {
               if (c.phase == ph.name && c.mode == m && c.direction == k) {
                 row[3] = fmt::format("{:g}", c.angle_deg);
                 row[4] = c.label;
-                if (c.stop_torque_nm) cell = fmt::format("{:.0f}", *c.stop_torque_nm);
+                cell = shown(c);
               }
             row.push_back(cell);
           }
-          s.rows.push_back(std::move(row));
+          t.rows.push_back(std::move(row));
         }
-      tables.push_back(std::move(s));
-    }
+      return t;
+    };
+    const std::vector<std::string> columns = {"phase", "push at (s)", "reference foot", "θ (°)", "direction"};
+    tables.push_back(by_cell(
+        Table{"robustness", "Robustness", "Largest survived push per phase class and direction",
+              fmt::format("F* in m g (m g = {:.1f} N) of a {:g} s push on the torso's mass centre, from robustness.json; "
+                          "θ in the heading frame (0° forward, 90° left), outward = the reference foot's side. ≥: the "
+                          "maximum {:.2g} m g was survived; late: the bisection's F* fell after its window and was "
+                          "bisected again to the end.",
+                          r.weight_n, r.duration_s, r.max_force_mg),
+              columns, {}, {}},
+        "m g", [](const RobustnessRun::Cell& c) {
+          return c.unpushed_fell ? std::string("falls unpushed")
+                                 : fmt::format("{}{:.2f}{}", c.survived_max ? "≥ " : "", c.largest_mg.value_or(0.0),
+                                               c.late_fall ? " (late)" : "");
+        }));
+    // How hard each F* leaned on the joint stops, when the file records it.
+    if (std::any_of(r.cells.begin(), r.cells.end(), [](const RobustnessRun::Cell& c) { return c.stop_torque_nm.has_value(); }))
+      tables.push_back(by_cell(
+          Table{"robustness-stops", "Robustness", "Joint-stop torque of each largest survived push",
+                fmt::format("The largest |torque| a joint stop carried in F*'s run (N m; robustness.json "
+                            "largest_survived_stop_torque_nm), per phase class, direction and mode as in the table "
+                            "above; – without F*. {}",
+                            r.max_stop_torque_ratio
+                                ? fmt::format("Survival asked every stop for at most {:g} × its joint's URDF effort.",
+                                              *r.max_stop_torque_ratio)
+                                : std::string("Survival is no fall: it does not bound the stops (walkrun robustness "
+                                              "--max-stop-torque R does).")),
+                columns, {}, {}},
+          "N m", [](const RobustnessRun::Cell& c) {
+            return c.stop_torque_nm ? fmt::format("{:.0f}", *c.stop_torque_nm) : std::string("–");
+          }));
   }
   if (d.torque_study) {
     Table t{"torque-study", "Torque study", "Running torque study: every variant",
