@@ -379,6 +379,7 @@ nlohmann::json robustness_cell_json(const RobustnessCell& c, double weight) {
   // No F* when even the unpushed run fell: null, as the smallest fallen force when the maximum was survived.
   const nlohmann::json null = nullptr;
   const double f = b.largest_survived;
+  const PushProbe* const fstar = largest_survived_probe(c.bisection);
   nlohmann::json probes = nlohmann::json::array();
   double wall = 0.0;
   for (const PushProbe& p : b.probes) probes.push_back(probe_json(p)), wall += p.wall_seconds;
@@ -407,7 +408,7 @@ nlohmann::json robustness_cell_json(const RobustnessCell& c, double weight) {
           {"late_fall", c.bisection.late_fall},
           {"simulations", c.simulations()},
           {"largest_survived_stop_torque_nm",
-           largest_survived_probe(c.bisection) ? nlohmann::json(largest_survived_probe(c.bisection)->max_stop_torque) : null},
+           fstar != nullptr ? nlohmann::json(fstar->max_stop_torque) : null},
           {"probes", std::move(probes)},
           {"wall_s", wall}};
 }
