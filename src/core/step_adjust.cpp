@@ -34,6 +34,7 @@ void check_options(const StepAdjustmentOptions& o) {
   check_option("deadband", o.deadband, true);
   check_option("max_shift", o.max_shift, false);
   check_option("max_shift_backward", o.max_shift_backward, false);
+  check_option("max_shift_outward", o.max_shift_outward, false);
   check_option("max_reach", o.max_reach, false);
   check_option("min_width", o.min_width, false);
   check_option("leg_reach_margin", o.leg_reach_margin, true);
@@ -164,18 +165,23 @@ std::pair<Eigen::Vector2d, bool> StepAdjuster::limited_shift(const Landing& land
   const auto index = static_cast<std::size_t>(&landing - landings_.data());
   WALKRUN_CHECK(index < landings_.size(), "a landing of this StepAdjuster");
   // The cap blends max_shift into max_shift_backward as the move turns against the direction of travel u (none
-  // when the swing steps in place): max(0, −cos θ) = max(0, −û·ŵ).
+  // when the swing steps in place), max(0, −cos θ) = max(0, −û·ŵ), and into max_shift_outward as it turns away from
+  // the stance sole toward the swinging foot's side n (the sole's ±y axis), max(0, sin φ) = max(0, n·ŵ); the larger
+  // of the two raises applies (a move back and out is capped by the larger blend, not their sum).
   const Eigen::Vector2d u = travel(landing);
   const double back =
       u.norm() > kInPlace && wanted.norm() > 0.0 ? std::max(0.0, -u.normalized().dot(wanted.normalized())) : 0.0;
-  const double directional = o.max_shift + (o.max_shift_backward - o.max_shift) * back;
+  const double side = landing.left ? 1.0 : -1.0;  // +y of the stance sole is the left
+  const Eigen::Vector2d outward = side * Eigen::Vector2d(-std::sin(stance_yaw), std::cos(stance_yaw));
+  const double out = wanted.norm() > 0.0 ? std::max(0.0, outward.dot(wanted.normalized())) : 0.0;
+  const double directional =
+      o.max_shift + std::max((o.max_shift_backward - o.max_shift) * back, (o.max_shift_outward - o.max_shift) * out);
   const double cap = o.footstep_max_shift.empty() ? directional : std::min(directional, o.footstep_max_shift[index]);
   if (shift.norm() > cap) shift *= cap / shift.norm();
   // In the stance sole's frame (yaw ψ_s): sideways at least min_width toward the swinging foot's side, at most
   // max_reach away.
   const Eigen::Rotation2Dd to_world(stance_yaw);
   Eigen::Vector2d d = to_world.inverse() * (nominal_xy + shift - stance);
-  const double side = landing.left ? 1.0 : -1.0;  // +y of the stance sole is the left
   if (side * d.y() < o.min_width) d.y() = side * o.min_width;
   if (d.norm() > o.max_reach) d *= o.max_reach / d.norm();
   shift = stance + to_world * d - nominal_xy;

@@ -23,7 +23,7 @@
 /// footstep short of the focus, the next middle stance's duration adapts (adapt_stance_timing()).
 ///
 /// **Limits.** The total shift from the nominal footstep is at most `max_shift` (`max_shift_backward` against the
-/// direction of travel, blended between); the new foothold keeps at least
+/// direction of travel, `max_shift_outward` away from the stance foot, blended between); the new foothold keeps at least
 /// `min_width` sideways from the stance sole's centre line (toward the swinging foot's side, in the stance sole's
 /// frame: the legs never cross) and at most `max_reach` horizontally from the stance sole centre (in running from the
 /// current or last stance sole); no move shorter than `min_move`, none in the time windows of the options.
@@ -63,12 +63,25 @@ struct StepAdjustmentOptions {
   double deadband = 0.01;       ///< predicted touchdown DCM errors |e_T| at most this move nothing (m)
   double max_shift = 0.25;      ///< the largest horizontal move of a footstep from its nominal position (m)
   /// The largest move straight back against the direction of travel (m; the nominal swing's, lift-off foothold to
-  /// landing), blended with max_shift by the move's direction: cap = max_shift + (max_shift_backward − max_shift)
-  /// · max(0, −cos θ), θ the angle between the move and the direction of travel. A shorter step asks no more reach
+  /// landing), blended with max_shift by the move's direction: cap = max_shift + max((max_shift_backward − max_shift)
+  /// · max(0, −cos θ), (max_shift_outward − max_shift) · max(0, sin φ)), θ the angle between the move and the
+  /// direction of travel, φ the move's direction in the stance sole's frame measured from its heading toward the
+  /// swinging foot's side (sin φ = 1 straight away from the stance foot). A shorter step asks no more reach
   /// of the legs; a longer one does, and 0.40 in every direction cost the forward push (thesis.yaml, mid single
   /// support: 1.13 → 0.92 m g; backward 0.54 → 0.72). Measured in docs/replanning.md, "Carrying the shift".
   double max_shift_backward = 0.40;
-  double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
+  /// The largest move straight away from the stance foot, toward the swinging foot's side (m; blended as above). A
+  /// wider step asks little of the legs (0.6 m more than the 0.2 m width puts each foot 0.3 m beside its hip, 20° of
+  /// hip roll of the URDF's 29°), and it is the only answer to a push toward the stance foot's side in its single
+  /// support: the swinging foot cannot cross, so the next outer footstep must land beyond the DCM, which has then
+  /// diverged for a whole step. With 0.25 (max_shift) thesis.yaml's walking single support survived 0.30 m g outward
+  /// and 0.305 bisected finer; with 0.6 and max_reach 0.8, 0.33, and 0.39 m g (300 N) in one run (survival there
+  /// is not monotone in the force: 267 and 291 N fell; docs/simulation.md, "Measured").
+  double max_shift_outward = 0.60;
+  /// The largest horizontal distance of the new foothold from the stance sole (m). 0.8: the outward cap above plus
+  /// the nominal 0.2 m width and a 0.25 m step; with 0.65 the outward cap of 0.6 survived 300 N outward no better
+  /// than 0.25 did (docs/simulation.md). The swing leg's own reach (leg_reach_margin) still holds every foothold.
+  double max_reach = 0.80;
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
   /// Walking: the landing foothold within R = robot.leg_length − this of the swing hip (hip_half_width beside the CoM
   /// predicted at its touchdown, predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, from the
