@@ -680,18 +680,6 @@ std::pair<SimulationResult, SimulationResult> without_and_with(const Push& push,
   return {std::move(without), simulate(model, replanner, o)};
 }
 
-/// The step adjustment's limits before the outward cap (2026-12-25): max_shift away from the stance foot as in every
-/// other direction but back, and max_reach 0.65 m. The cases below that show a feature where a limit holds a
-/// footstep were found with these; with the wider defaults the footstep reaches where the law puts it, and the
-/// contrast (a fall without the feature) is gone: measured, the 400 N flight push survives without stance timing,
-/// and the 310 N double-support push without the swing target's reach limit.
-StepAdjustmentOptions narrow_limits() {
-  StepAdjustmentOptions o;
-  o.max_shift_outward = o.max_shift;
-  o.max_reach = 0.65;
-  return o;
-}
-
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(a_push_the_open_loop_falls_from_is_survived_with_replanning_and_step_adjustment) {
@@ -815,13 +803,13 @@ BOOST_AUTO_TEST_CASE(the_walk_to_run_landing_carries_its_shift_and_the_swing_in_
 BOOST_AUTO_TEST_CASE(a_running_push_the_footstep_alone_falls_from_is_survived_with_a_longer_stance) {
   // Stance timing (StepAdjuster::adapt_stance_timing). thesis.yaml pushed sideways (+y, toward the left) in the
   // flight after run 1's first middle stance (the robustness scan's run_flight instant, 3.907 s), 400 N ≈ 0.51 m g
-  // for 0.1 s: the next footstep follows the focus until a limit holds it (narrow_limits()); with the stance times kept the robot falls
+  // for 0.1 s: the next footstep follows the focus until a limit holds it; with the stance times kept the robot falls
   // (measured); with stance timing the stance on that footstep lasts 0.2 s instead of 0.12 and the robot runs on.
   // Until 6 s, through the run-to-walk transition. (Until footstep moves kept the replan state: 580 N backward with
   // max_shift_backward = max_shift, which now falls either way and retimes no stance.)
   const Scenario sc = scenario("thesis.yaml");
   const auto [kept, timed] = without_and_with(Push{3.907, 0.1, Eigen::Vector3d(0.0, 400.0, 0.0)}, 6.0,
-                                              &StepAdjustmentOptions::adapt_stance_timing, narrow_limits());
+                                              &StepAdjustmentOptions::adapt_stance_timing);
   BOOST_TEST(kept.fell);
   BOOST_TEST(!timed.fell, timed.fall_reason);
   const auto stance_retime = std::find_if(timed.step_timings.begin(), timed.step_timings.end(),
@@ -888,7 +876,7 @@ BOOST_AUTO_TEST_CASE(a_swing_foot_planned_out_of_reach_is_lifted_toward_the_hip_
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
   SimulationOptions o = pushed_options(Push{2.18, 0.1, Eigen::Vector3d(-310.0, 0.0, 0.0)}, 6.0);
-  o.step_adjustment = narrow_limits();
+  o.step_adjustment = StepAdjustmentOptions{};
   const std::vector<const RobotJoint*> actuated = model.actuated();
   const auto knee = static_cast<std::size_t>(
       std::find_if(actuated.begin(), actuated.end(), [](const RobotJoint* j) { return j->name == "right_knee"; }) -

@@ -386,31 +386,38 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
   const Eigen::Vector2d foothold = step.position.head<2>() + cross->shift;
   const Eigen::Vector2d d = Eigen::Rotation2Dd(-stance.yaw) * (foothold - stance.position.head<2>());
   BOOST_TEST(std::abs(side * d.y() - o.min_width) < 1e-12);
-  // Straight away from the stance foot: the cap is max_shift_outward (0.6 m), with max_reach out of the way; with
-  // the default max_reach (0.8 m) the foothold stops 0.8 m from the stance sole centre instead (0.25 m ahead of it
-  // and 0.8 m beside it would be 0.84 m away).
-  StepAdjustmentOptions wide = o;
-  wide.max_reach = 10.0;
-  const std::optional<StepAdjustment> out = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.0, side * 0.5}), wide);
-  BOOST_TEST_REQUIRE(out.has_value());
-  BOOST_TEST(out->clamped);
-  BOOST_TEST(std::abs(out->shift.norm() - o.max_shift_outward) < 1e-9);  // 1e-9 m: sin φ from e/g's components
-  BOOST_TEST(std::abs(out->shift.x()) < 1e-9);                            // straight sideways
-  const std::optional<StepAdjustment> reach = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.0, side * 0.5}), o);
-  BOOST_TEST_REQUIRE(reach.has_value());
-  BOOST_TEST(std::abs((step.position.head<2>() + reach->shift - stance.position.head<2>()).norm() - o.max_reach) < 1e-12);
-  BOOST_TEST(reach->shift.norm() < o.max_shift_outward);
-  // Half-way round, back and away from the stance foot (135° to the travel, +x here): both caps blend, cos θ =
-  // sin φ = cos 45°, and the larger raise applies: max_shift + max(0.15, 0.35) cos 45° = 0.497 m (not the 0.603 m of
-  // their sum); the foothold stays within min_width and max_reach.
+  // Half-way round, back and away from the stance foot (135° to the travel, +x here): the cap blends,
+  // max_shift + (max_shift_backward − max_shift) cos 45° = 0.356 m (the default outward cap is max_shift: no raise
+  // outward); the foothold stays within min_width and max_reach.
   const std::optional<StepAdjustment> oblique =
       adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, side * 0.5}), o);
   BOOST_TEST_REQUIRE(oblique.has_value());
   BOOST_TEST(oblique->clamped);
-  const double raise = std::max(o.max_shift_backward, o.max_shift_outward) - o.max_shift;
-  BOOST_TEST(std::abs(oblique->shift.norm() - (o.max_shift + raise * std::sqrt(0.5))) <
+  BOOST_TEST(std::abs(oblique->shift.norm() - (o.max_shift + (o.max_shift_backward - o.max_shift) * std::sqrt(0.5))) <
              1e-9);  // 1e-9 m: cos θ from e/g's components, equal to rounding
   BOOST_TEST(std::abs(oblique->shift.x() + side * oblique->shift.y()) < 1e-9);  // along (−1, side)
+  // With an outward cap of its own (max_shift_outward 0.6 m, max_reach out of the way): straight away from the
+  // stance foot the move is cut to 0.6 m; back and out at 45° both raises apply to cos 45° and the larger one holds,
+  // max_shift + max(0.15, 0.35) cos 45° = 0.497 m (not the 0.603 m of their sum); with the default max_reach
+  // (0.65 m) the straight one stops 0.65 m from the stance sole centre instead.
+  StepAdjustmentOptions wide = o;
+  wide.max_shift_outward = 0.6;
+  wide.max_reach = 10.0;
+  const std::optional<StepAdjustment> out = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.0, side * 0.5}), wide);
+  BOOST_TEST_REQUIRE(out.has_value());
+  BOOST_TEST(out->clamped);
+  BOOST_TEST(std::abs(out->shift.norm() - wide.max_shift_outward) < 1e-9);  // 1e-9 m: sin φ from e/g's components
+  BOOST_TEST(std::abs(out->shift.x()) < 1e-9);                               // straight sideways
+  const std::optional<StepAdjustment> back_out =
+      adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, side * 0.5}), wide);
+  BOOST_TEST_REQUIRE(back_out.has_value());
+  BOOST_TEST(std::abs(back_out->shift.norm() - (wide.max_shift + (wide.max_shift_outward - wide.max_shift) * std::sqrt(0.5))) <
+             1e-9);
+  wide.max_reach = o.max_reach;
+  const std::optional<StepAdjustment> reach = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.0, side * 0.5}), wide);
+  BOOST_TEST_REQUIRE(reach.has_value());
+  BOOST_TEST(std::abs((step.position.head<2>() + reach->shift - stance.position.head<2>()).norm() - o.max_reach) < 1e-12);
+  BOOST_TEST(reach->shift.norm() < wide.max_shift_outward);
   // No adjustment within min_time_after_liftoff of the lift-off or min_time_left of the touchdown; just outside both
   // windows the same error is adjusted for.
   const PlanPhase* const phase = phase_at(plan, t);
@@ -798,12 +805,11 @@ BOOST_AUTO_TEST_CASE(step_timing_leaves_an_error_alone_that_an_earlier_touchdown
   BOOST_TEST_REQUIRE(held.has_value());
   BOOST_TEST(held->clamped);
   BOOST_TEST(!adjuster.adapt_timing(held->scenario, back).has_value());
-  // Sideways the gate is open: 0.3 m toward the swing side and 0.03 m back, the footstep held by a limit, is
-  // retimed. (0.15 m did with max_reach 0.65 m; with the wider limits since, that footstep is held less and no
-  // earlier touchdown gains the deadband.)
+  // Sideways the gate is open: 0.15 m toward the swing side and 0.03 m back, the footstep held at max_reach, is
+  // retimed.
   const Footstep& step = thesis().sequences[held->sequence].footsteps[held->footstep];
   const double side = step.foot == Foot::left ? 1.0 : -1.0;
-  const MeasuredState aside = pushed(plan, t, {-0.03, side * 0.3});
+  const MeasuredState aside = pushed(plan, t, {-0.03, side * 0.15});
   const std::optional<StepAdjustment> wide = adjuster.adjust(plan, aside);
   BOOST_TEST_REQUIRE(wide.has_value());
   const std::optional<StepTiming> r = adjuster.adapt_timing(wide->scenario, aside);

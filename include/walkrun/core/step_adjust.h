@@ -70,18 +70,19 @@ struct StepAdjustmentOptions {
   /// of the legs; a longer one does, and 0.40 in every direction cost the forward push (thesis.yaml, mid single
   /// support: 1.13 → 0.92 m g; backward 0.54 → 0.72). Measured in docs/replanning.md, "Carrying the shift".
   double max_shift_backward = 0.40;
-  /// The largest move straight away from the stance foot, toward the swinging foot's side (m; blended as above). A
-  /// wider step asks little of the legs (0.6 m more than the 0.2 m width puts each foot 0.3 m beside its hip, 20° of
-  /// hip roll of the URDF's 29°), and it is the only answer to a push toward the stance foot's side in its single
-  /// support: the swinging foot cannot cross, so the next outer footstep must land beyond the DCM, which has then
-  /// diverged for a whole step. With 0.25 (max_shift) thesis.yaml's walking single support survived 0.30 m g outward
-  /// and 0.305 bisected finer; with 0.6 and max_reach 0.8, 0.33, and 0.39 m g (300 N) in one run (survival there
-  /// is not monotone in the force: 267 and 291 N fell; docs/simulation.md, "Measured").
-  double max_shift_outward = 0.60;
-  /// The largest horizontal distance of the new foothold from the stance sole (m). 0.8: the outward cap above plus
-  /// the nominal 0.2 m width and a 0.25 m step; with 0.65 the outward cap of 0.6 survived 300 N outward no better
-  /// than 0.25 did (docs/simulation.md). The swing leg's own reach (leg_reach_margin) still holds every foothold.
-  double max_reach = 0.80;
+  /// The largest move straight away from the stance foot, toward the swinging foot's side (m; blended as above); the
+  /// default, max_shift's 0.25, leaves the cap as it was before this option. A wider step is the answer to a push
+  /// toward the stance foot's side in its single support (the swinging foot cannot cross, so the next outer footstep
+  /// must land beyond the DCM), and asks little of the legs' range (0.6 m more than the 0.2 m width puts each foot
+  /// 0.3 m beside its hip, 20° of hip roll of the URDF's 29°), but the recoveries it adds lean on the joint stops.
+  /// Measured on thesis.yaml with 0.6 and max_reach 0.8 (docs/simulation.md, "Measured": the robustness scan of its
+  /// 32 closed-loop cells with both): survival as no fall gains in 11 cells (walking single support outward
+  /// 0.30 → 0.33 m g, inward 0.52 → 0.73) and loses in 7 (double support forward-inward 0.64 → 0.48); survival that
+  /// also asks every stop to carry at most its joint's effort gains in none and loses in 5 (double support
+  /// backward-inward 0.53 → 0.25, running stance forward 0.45 → 0.30). The gains are recoveries no robot's stops
+  /// would carry, so the default stays.
+  double max_shift_outward = 0.25;
+  double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)
   /// Walking: the landing foothold within R = robot.leg_length − this of the swing hip (hip_half_width beside the CoM
   /// predicted at its touchdown, predicted_com(); `walkrun verify`'s swing reach, |x − sole| ≤ leg_length, from the
