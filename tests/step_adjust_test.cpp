@@ -412,7 +412,7 @@ BOOST_AUTO_TEST_CASE(the_limits_hold) {
       adjust_next_footstep(thesis(), plan, pushed(plan, t, {-0.5, side * 0.5}), wide);
   BOOST_TEST_REQUIRE(back_out.has_value());
   BOOST_TEST(std::abs(back_out->shift.norm() - (wide.max_shift + (wide.max_shift_outward - wide.max_shift) * std::sqrt(0.5))) <
-             1e-9);
+             1e-9);  // 1e-9 m: cos θ and sin φ from e/g's components, equal to rounding
   wide.max_reach = o.max_reach;
   const std::optional<StepAdjustment> reach = adjust_next_footstep(thesis(), plan, pushed(plan, t, {0.0, side * 0.5}), wide);
   BOOST_TEST_REQUIRE(reach.has_value());
