@@ -279,7 +279,7 @@ RobustnessCell run_robustness_job(const RobotModel& model, const Plan& plan, Rep
       if (p.survived && std::isfinite(R) && summary.max_stop_ratio > R) {
         const auto j = static_cast<std::size_t>(summary.stop_ratio_joint);
         const auto over = std::find_if(r.ticks.begin(), r.ticks.end(), [&](const SimulationTick& k) {
-          for (Eigen::Index i = 0; i < k.stop_torques.size(); ++i)
+          for (Eigen::Index i = 0; i < k.stop_torques.size() && static_cast<std::size_t>(i) < r.torque_limits.size(); ++i)
             if (r.torque_limits[static_cast<std::size_t>(i)] > 0.0 &&
                 std::abs(k.stop_torques(i)) > R * r.torque_limits[static_cast<std::size_t>(i)])
               return true;

@@ -533,8 +533,7 @@ BOOST_AUTO_TEST_CASE(thesis_limits_runs_from_standing_to_standing_within_every_t
   const SimulationSummary sum = summarize(r);
   for (std::size_t j = 0; j < r.joint_names.size(); ++j) {
     BOOST_TEST(sum.peak_torque[j] <= (1.0 + 1e-9) * r.torque_limits[j], r.joint_names[j]);
-    double stop = 0.0;
-    for (const SimulationTick& t : r.ticks) stop = std::max(stop, std::abs(t.stop_torques(static_cast<Eigen::Index>(j))));
+    const double stop = sum.peak_stop_torque[j];  // its largest |stop torque| over the run
     BOOST_TEST(stop <= (leg[j] ? 0.05 : 0.25) * r.torque_limits[j], r.joint_names[j] << "'s stop: " << stop << " N m");
   }
   const SimulationSummary unlimited = summarize(run("thesis-limits.yaml", false));
