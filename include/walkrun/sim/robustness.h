@@ -12,7 +12,9 @@
 /// **Directions.** Angle θ in the robot's heading frame at the push time (the controller's torso heading,
 /// torso_heading()): 0 forward, 90° to the left, counter-clockwise seen from above; D directions at θ = 360°·k/D.
 /// Outward and inward are relative to the instant's reference foot (PushInstant::reference_foot): outward is the
-/// reference foot's side.
+/// reference foot's side. In a single support that is the opposite of IHMC's push-recovery tests, which name a push
+/// from the swinging foot (their "inward push in swing" is toward the stance foot's side: walkrun's outward;
+/// docs/simulation.md, "Directions").
 ///
 /// **Survival.** A run survives when SimulationResult::fell is false at its end, the plan end + hold: near the
 /// threshold falls come late (measured on thesis.yaml up to 4.5 s after the push), so by default every run goes to
