@@ -89,6 +89,9 @@ WholeBodyController::WholeBodyController(const RobotModel& model, const RobotLin
                       options_.posture_kp, options_.posture_kd, options_.friction, options_.max_point_force})
     if (!(gain > 0.0) || !std::isfinite(gain))
       throw std::invalid_argument("WholeBodyController: expected positive gains, got " + std::to_string(gain));
+  if (!(options_.weight_torso_roll >= 0.0) || !std::isfinite(options_.weight_torso_roll))
+    throw std::invalid_argument("WholeBodyController: expected a finite, non-negative weight_torso_roll, got " +
+                                std::to_string(options_.weight_torso_roll));
   if (!(options_.weight_posture_upper_body >= 0.0) || !(options_.upper_body_torque_limit_scale > 0.0))
     throw std::invalid_argument("WholeBodyController: expected a non-negative upper-body posture weight and a "
                                 "positive upper-body torque limit scale, got " +
@@ -290,9 +293,14 @@ ControllerCommand WholeBodyController::compute(const RobotState& s, const Contro
     const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d alpha = h.acceleration * z - o.torso_kp * rotation_error(s.torso.pose.linear(), h.yaw) +
                                   o.torso_kd * (h.rate * z - s.torso.velocity.head<3>());
-    w.D.block(r, 0, 3, w.nu).noalias() = s.torso.jacobian.topRows<3>() * w.Q;
-    w.d.segment<3>(r) = alpha - s.torso.bias_acceleration.head<3>() - s.torso.jacobian.topRows<3>() * w.acc_free;
-    w.w.segment<3>(r) << o.weight_torso, o.weight_torso, o.weight_torso_yaw;
+    // The rows in the heading frame, Rᵀ(ψ_h) ω̇ = Rᵀ(ψ_h) α: roll about the heading's forward axis, pitch about its
+    // left one, yaw about z (unchanged by a rotation about z). With equal roll and pitch weights the cost is the
+    // world-frame one, ‖Rᵀ x‖ = ‖x‖.
+    const Eigen::Matrix3d to_heading = Eigen::AngleAxisd(h.yaw, z).toRotationMatrix().transpose();
+    w.D.block(r, 0, 3, w.nu).noalias() = to_heading * (s.torso.jacobian.topRows<3>() * w.Q);
+    w.d.segment<3>(r) =
+        to_heading * (alpha - s.torso.bias_acceleration.head<3>() - s.torso.jacobian.topRows<3>() * w.acc_free);
+    w.w.segment<3>(r) << o.weight_torso_roll, o.weight_torso, o.weight_torso_yaw;
     r += 3;
   }
   // Posture: q̈_j = k_p (q_ref − q) + k_d (q̇_ref − q̇), q_ref the posture plus the arm swing on the shoulder pitch

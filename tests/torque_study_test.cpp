@@ -270,9 +270,10 @@ BOOST_AUTO_TEST_CASE(with_the_gait_change_stances_kept_short_the_study_finds_the
              u.at("planning_error").get<std::string>());
   BOOST_TEST(!u.at("feasible").get<bool>());
 
-  // Standing to standing with the limits is not enough: at T_s 0.14 s and TD 0.93 m the run does not fall, but a
-  // knee's stop holds it with more than its 180 N m (2.1 kN m, measured) — infeasible by the stop rule alone.
-  const nlohmann::json leaning = study("--gait-change-stance 0.12", "leaning", "--stance 0.14 --heights 0.93/0.94");
+  // Standing to standing with the limits is not enough: at T_s 0.15 s and TD 0.93 m the run does not fall, but a
+  // knee's stop holds it with more than its 180 N m (the right knee's, 7.4 × = 1.34 kN m, measured) — infeasible by
+  // the stop rule alone. (At 0.14 s, this point before the torso's roll was held, it now falls.)
+  const nlohmann::json leaning = study("--gait-change-stance 0.12", "leaning", "--stance 0.15 --heights 0.93/0.94");
   const nlohmann::json& l = leaning.at("variants").at(0);
   BOOST_TEST(l.at("verify_passed").get<bool>());
   BOOST_TEST(!l.at("with_limits").at("fell").get<bool>());

@@ -67,7 +67,8 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
   }
   missing.arm_swing_gain = 0.0;
   BOOST_CHECK_NO_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), missing));
-  // The hand-height task: a band that is not positive, a negative weight or gain, a limit that is not finite.
+  // The hand-height task: a band that is not positive, a negative weight or gain, a limit that is not finite; a
+  // torso roll weight that is negative or not finite.
   const auto with = [](auto field, double value) {
     WholeBodyControllerOptions h;
     h.*field = value;
@@ -76,7 +77,9 @@ BOOST_AUTO_TEST_CASE(constructor_rejects_bad_input) {
   for (const WholeBodyControllerOptions& h :
        {with(&WholeBodyControllerOptions::hand_height_band, 0.0), with(&WholeBodyControllerOptions::weight_hand_height, -1.0),
         with(&WholeBodyControllerOptions::hand_height_kd, -1.0),
-        with(&WholeBodyControllerOptions::hand_height_limit, std::numeric_limits<double>::quiet_NaN())})
+        with(&WholeBodyControllerOptions::hand_height_limit, std::numeric_limits<double>::quiet_NaN()),
+        with(&WholeBodyControllerOptions::weight_torso_roll, -1.0),
+        with(&WholeBodyControllerOptions::weight_torso_roll, std::numeric_limits<double>::infinity())})
     BOOST_CHECK_THROW(WholeBodyController(model, RobotLinkNames{}, sole_corners(0.22, 0.1), pc, Eigen::VectorXd::Zero(25), h),
                       std::invalid_argument);
 }

@@ -81,7 +81,9 @@ struct StepAdjustmentOptions {
   /// also asks every stop to carry at most its joint's effort gains in none and loses in 5 (double support
   /// backward-inward 0.53 → 0.25, running stance forward 0.45 → 0.30). With 0.35 (max_reach 0.65): inward 0.52 →
   /// 0.77 as no fall (7 cells gain, 3 lose), none gains with the stops held (2 lose), its F* on the left hip roll's
-  /// stop with 1.79 kN m. The gains are recoveries no robot's stops would carry, so the default stays.
+  /// stop with 1.79 kN m. With the torso's roll held (WholeBodyControllerOptions::weight_torso_roll) and 0.45: walking
+  /// single support outward 0.375 m g as no fall (2.23 × the open loop), but with the stops held 0.27 and inward
+  /// 0.38 (0.30 and 0.67 at 0.25). The gains are recoveries no robot's stops would carry, so the default stays.
   double max_shift_outward = 0.25;
   double max_reach = 0.65;      ///< the largest horizontal distance of the new foothold from the stance sole (m)
   double min_width = 0.12;      ///< the smallest sideways distance from the stance sole's centre line (m)

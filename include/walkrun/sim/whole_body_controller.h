@@ -76,7 +76,7 @@ struct WholeBodyControllerOptions {
   /// its toe on the floor with 2.4 kN, a fall at 4.4 s; docs/simulation.md, "The swing leg's reach"). 0.01 m: a knee
   /// bent 18° at the limit, 2 · 0.4 m · cos(9°) = 0.790 m. Infinite: no limit.
   double swing_reach_margin = 0.01;
-  /// Torso orientation. 2 rather than 5 since the arms hold their posture within their limits (issue 17): the torso
+  /// Torso orientation, its pitch row (roll: weight_torso_roll). 2 rather than 5 since the arms hold their posture within their limits (issue 17): the torso
   /// then takes the legs' reaction moments, and at 5 it held so hard that thesis.yaml's VRP error (the DCM law's
   /// correction) rose to 17.7 / 4.7 / 20.3 mm RMS, above the thesis' 12.6 / 5.8 / 24.1 mm; at 2: 10.7 / 3.7 / 17.1 mm
   /// with a heading error of 2.67° RMS (1 gave 8.1 / 3.2 / 15.5 mm and 3.80°). The torso's largest tilt hardly depends
@@ -85,6 +85,13 @@ struct WholeBodyControllerOptions {
   /// … on its yaw row (the world-z angular acceleration): the heading is the route scenarios' (issue 16: ≤ 3° RMS on
   /// corner.yaml), and holding it does not bend the sagittal force the way holding the pitch does.
   double weight_torso_yaw = 5.0;
+  /// … on its roll row (the angular acceleration about the heading's forward axis; the torso rows are taken in the
+  /// heading frame, so weight_torso stays on the pitch row). The waist turns only in yaw, so the torso's roll is the
+  /// pelvis's, and with the roll at weight_torso a sideways push rolled the pelvis into both hip rolls' ±0.5 rad
+  /// range (the QP's hip strategy once the CoP sits on the sole's edge): thesis.yaml pushed outward with 230 N for
+  /// 0.1 s at 1.82 s had both hip rolls at −0.47 … −0.54 rad from 2.1 to 2.6 s, 523 N m on the right one's stop and
+  /// its motor at 4.39 × its 150 N m limit. See docs/simulation.md, "The torso's roll", for the choice of 50.
+  double weight_torso_roll = 50.0;
   double weight_posture = 0.05;  ///< posture of the leg joints (those on the root-to-foot chains)
   /// Posture of every other joint (waist, arms). With the legs' 0.05 the arms served the torso and swing-foot
   /// tasks: on thesis.yaml shoulder pitch 460 N m and elbow 218 N m, the arms thrown above the head in running, and
@@ -175,7 +182,7 @@ class WholeBodyController {
   /// @param posture q_j reference (n_j) (rad)
   /// @param options gains and weights
   /// @throws std::invalid_argument if posture has the wrong size or a gain is not positive (the hand-height weight
-  ///         and gains: not negative; its band: positive)
+  ///         and gains, weight_torso_roll: not negative and finite; the band: positive)
   WholeBodyController(const RobotModel& model, const RobotLinkNames& links, std::array<Eigen::Vector3d, 4> corners,
                       PlanConstants constants,
                       Eigen::VectorXd posture, WholeBodyControllerOptions options = {});
