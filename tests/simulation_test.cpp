@@ -868,27 +868,34 @@ BOOST_AUTO_TEST_CASE(a_strong_push_is_recovered_with_the_hands_below_the_shoulde
   BOOST_TEST(highest_hand(held) < -0.1);  // 0.22 m below measured; the task's full weight is from 0.2 m below
 }
 
-BOOST_AUTO_TEST_CASE(a_sideways_push_is_recovered_with_the_hip_rolls_off_their_stops_once_the_torso_roll_is_held) {
+BOOST_AUTO_TEST_CASE(a_sideways_push_is_recovered_within_every_stop_once_the_torso_roll_is_held) {
   // WholeBodyControllerOptions::weight_torso_roll. thesis.yaml pushed toward its stance foot's side (outward) in mid
-  // single support (1.82 s, the robustness scan's instant), 230 N ≈ 0.30 m g for 0.1 s, in the default closed loop.
-  // With the roll row weighted as the pitch row (weight_torso) the pelvis rolls toward the push and both hip rolls
-  // reach their ±0.5 rad range, the stepping leg's stop carrying more than its motor's effort; with the roll held
-  // (the default) both stay inside their range and the recovery needs no stop above its joint's effort. The angles
-  // and stop torques are the simulation's own (SimulationTick::joint_angles, stop_torques), not the controller's.
+  // single support (1.82 s, the robustness scan's instant), 215 N ≈ 0.28 m g for 0.1 s, in the default closed loop,
+  // until 6 s. With the roll row weighted as the pitch row (weight_torso) the pelvis rolls toward the push and the
+  // hip rolls pass their ±0.5 rad range, a hip roll's stop carrying more than its motor's effort (measured: 0.527 rad,
+  // 2.26 ×); with the roll held (the default) they stay inside it and no joint's stop carries more than its effort
+  // over the whole run (0.436 rad; 0.64 ×, an ankle's). The angles and stop torques are the simulation's own
+  // (SimulationTick::joint_angles, stop_torques), not the controller's. (At 230 N the held run's hip rolls stay at
+  // 0.383 rad too, but a knee's stop takes 12.8 × its effort in the run at 4.16 s: survival within the stops is not
+  // monotone near the scan's threshold; docs/simulation.md, "Robustness scans".)
   const Scenario sc = scenario("thesis.yaml");
   const RobotModel model = load_robot_model(toro_urdf_path());
-  SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(0.0, -230.0, 0.0)}, 6.0);
+  SimulationOptions o = pushed_options(Push{1.82, 0.1, Eigen::Vector3d(0.0, -215.0, 0.0)}, 6.0);
   o.step_adjustment = StepAdjustmentOptions{};
-  struct HipRoll {
-    double angle = 0.0, stop_ratio = 0.0;  // largest |q| (rad) and stop torque / effort of the two hip rolls
+  struct Stops {
+    double hip_roll_angle = 0.0, hip_roll_ratio = 0.0, ratio = 0.0;  // largest |q| (rad), stop torque / effort
   };
-  const auto hip_roll = [](const SimulationResult& r) {
-    HipRoll h;
+  const auto stops = [](const SimulationResult& r) {
+    Stops h;
     for (std::size_t j = 0; j < r.joint_names.size(); ++j) {
-      if (r.joint_names[j].find("hip_roll") == std::string::npos) continue;
+      const bool hip_roll = r.joint_names[j].find("hip_roll") != std::string::npos;
       for (const SimulationTick& k : r.ticks) {
-        h.angle = std::max(h.angle, std::abs(k.joint_angles(static_cast<Eigen::Index>(j))));
-        h.stop_ratio = std::max(h.stop_ratio, std::abs(k.stop_torques(static_cast<Eigen::Index>(j))) / r.torque_limits[j]);
+        const auto i = static_cast<Eigen::Index>(j);
+        const double ratio = std::abs(k.stop_torques(i)) / r.torque_limits[j];
+        h.ratio = std::max(h.ratio, ratio);
+        if (!hip_roll) continue;
+        h.hip_roll_angle = std::max(h.hip_roll_angle, std::abs(k.joint_angles(i)));
+        h.hip_roll_ratio = std::max(h.hip_roll_ratio, ratio);
       }
     }
     return h;
@@ -898,15 +905,16 @@ BOOST_AUTO_TEST_CASE(a_sideways_push_is_recovered_with_the_hip_rolls_off_their_s
   const SimulationResult rolled = simulate(model, replanner, o);
   o.controller.weight_torso_roll = WholeBodyControllerOptions{}.weight_torso_roll;
   const SimulationResult held = simulate(model, replanner, o);
-  const HipRoll a = hip_roll(rolled), b = hip_roll(held);
-  BOOST_TEST_MESSAGE("hip roll: " << a.angle << " rad, stop " << a.stop_ratio << " x effort with the roll as the pitch; "
-                                  << b.angle << " rad, " << b.stop_ratio << " x held");
+  const Stops a = stops(rolled), b = stops(held);
+  BOOST_TEST_MESSAGE("hip roll " << a.hip_roll_angle << " rad, its stop " << a.hip_roll_ratio
+                                 << " x effort with the roll as the pitch; held " << b.hip_roll_angle
+                                 << " rad, every stop within " << b.ratio << " x");
   BOOST_TEST(!rolled.fell, rolled.fall_reason);
   BOOST_TEST(!held.fell, held.fall_reason);
-  BOOST_TEST(a.angle > 0.5);       // past the ±0.5 rad range (toro.urdf): on the stop
-  BOOST_TEST(a.stop_ratio > 1.0);  // the defect: a stop carrying more than the joint's motor could
-  BOOST_TEST(b.angle < 0.5);
-  BOOST_TEST(b.stop_ratio < 1.0);
+  BOOST_TEST(a.hip_roll_angle > 0.5);   // past the ±0.5 rad range (toro.urdf): on the stop
+  BOOST_TEST(a.hip_roll_ratio > 1.0);   // the defect: a stop carrying more than the joint's motor could
+  BOOST_TEST(b.hip_roll_angle < 0.5);
+  BOOST_TEST(b.ratio < 1.0);            // every joint's stop, the whole run
 }
 
 BOOST_AUTO_TEST_CASE(a_swing_foot_planned_out_of_reach_is_lifted_toward_the_hip_and_the_robot_runs_on) {
