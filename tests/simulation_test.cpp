@@ -915,6 +915,26 @@ BOOST_AUTO_TEST_CASE(a_sideways_push_is_recovered_within_every_stop_once_the_tor
   BOOST_TEST(a.hip_roll_ratio > 1.0);   // the defect: a stop carrying more than the joint's motor could
   BOOST_TEST(b.hip_roll_angle < 0.5);
   BOOST_TEST(b.ratio < 1.0);            // every joint's stop, the whole run
+
+  // The roll row is about the heading's forward axis, not world x: the same scenario and push turned by 90° about
+  // the origin (every foothold, the start, every sole's yaw and the force) recover the same way. Measured: 0.436 rad
+  // and 0.64 × as unturned; with the world-frame rows (weight_torso_roll on world x, here the pitch), a build with
+  // the heading rotation removed, the turned run rolls its hips to 0.533 rad with a stop at 2.87 × its effort.
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Scenario turned = sc;
+  turned.start_left = turn * sc.start_left;
+  turned.start_right = turn * sc.start_right;
+  turned.start_yaw = sc.start_yaw + M_PI / 2;
+  for (Sequence& q : turned.sequences)
+    for (Footstep& f : q.footsteps) f.position = turn * f.position, f.yaw += M_PI / 2;
+  o.pushes = {Push{1.82, 0.1, turn * Eigen::Vector3d(0.0, -215.0, 0.0)}};
+  Replanner turned_replanner(turned);
+  const SimulationResult turned_held = simulate(model, turned_replanner, o);
+  const Stops c = stops(turned_held);
+  BOOST_TEST_MESSAGE("turned by 90°: hip roll " << c.hip_roll_angle << " rad, every stop within " << c.ratio << " x");
+  BOOST_TEST(!turned_held.fell, turned_held.fall_reason);
+  BOOST_TEST(c.hip_roll_angle < 0.5);
+  BOOST_TEST(c.ratio < 1.0);
 }
 
 BOOST_AUTO_TEST_CASE(a_swing_foot_planned_out_of_reach_is_lifted_toward_the_hip_and_the_robot_runs_on) {
