@@ -79,9 +79,9 @@ struct WholeBodyControllerOptions {
   /// Torso orientation, its pitch row (roll: weight_torso_roll). 2 rather than 5 since the arms hold their posture
   /// within their limits (issue 17): the torso then takes the legs' reaction moments, and at 5 it held so hard that
   /// thesis.yaml's VRP error (the DCM law's correction) rose to 17.7 / 4.7 / 20.3 mm RMS, above the thesis' 12.6 /
-  /// 5.8 / 24.1 mm; at 2: 10.7 / 3.7 / 17.1 mm
-  /// with a heading error of 2.67° RMS (1 gave 8.1 / 3.2 / 15.5 mm and 3.80°). The torso's largest tilt hardly depends
-  /// on it (thesis.yaml: 34.1° at 2, 31.9° at 5, 30.1° at 10; sim.json `torso_tilt_deg`). docs/simulation.md.
+  /// 5.8 / 24.1 mm; at 2: 10.7 / 3.7 / 17.1 mm with a heading error of 2.67° RMS (1 gave 8.1 / 3.2 / 15.5 mm and
+  /// 3.80°). The torso's largest tilt hardly depends on it (thesis.yaml: 34.1° at 2, 31.9° at 5, 30.1° at 10;
+  /// sim.json `torso_tilt_deg`). docs/simulation.md.
   double weight_torso = 2.0;
   /// … on its yaw row (the world-z angular acceleration): the heading is the route scenarios' (issue 16: ≤ 3° RMS on
   /// corner.yaml), and holding it does not bend the sagittal force the way holding the pitch does.
